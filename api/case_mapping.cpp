@@ -1,0 +1,256 @@
+#include "api/case_mapping.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "api/json_pointer.hpp"
+
+namespace liqsph::api::detail {
+
+using nlohmann::json;
+
+namespace {
+
+const json& empty_object() {
+  static const json empty = json::object();
+  return empty;
+}
+
+// Member `key` of `obj`, or an empty object when absent.
+const json& section(const json& obj, const char* key) {
+  auto it = obj.find(key);
+  return it == obj.end() ? empty_object() : *it;
+}
+
+template <class T>
+T value_or(const json& obj, const char* key, T fallback) {
+  auto it = obj.find(key);
+  return it == obj.end() ? fallback : it->get<T>();
+}
+
+std::vector<std::string> string_list(const json& obj, const char* key,
+                                     std::vector<std::string> fallback) {
+  auto it = obj.find(key);
+  return it == obj.end() ? fallback : it->get<std::vector<std::string>>();
+}
+
+MaterialSpec map_material(const std::string& name, const json& m) {
+  MaterialSpec out;
+  out.name = name;
+  out.density = m.at("density").get<double>();
+  out.sound_speed = m.at("sound_speed").get<double>();
+  out.gamma = value_or(m, "gamma", 7.0);
+  if (m.contains("kinematic_viscosity"))
+    out.dynamic_viscosity = m["kinematic_viscosity"].get<double>() * out.density;
+  else
+    out.dynamic_viscosity = value_or(m, "dynamic_viscosity", 0.0);
+  return out;
+}
+
+BodySpec map_body(const json& b, std::size_t index) {
+  BodySpec out;
+  out.json_pointer = child_pointer("/bodies", index);
+  out.name = value_or<std::string>(b, "name", "body" + std::to_string(index));
+  out.kind = b.at("kind").get<std::string>() == "wall" ? BodyKind::Wall : BodyKind::Fluid;
+  out.material = value_or<std::string>(b, "material", "");
+  out.layers = value_or(b, "layers", 1);
+  if (b.contains("velocity")) out.velocity = to_point(b["velocity"]);
+  if (b.contains("box")) {
+    BoxShape box;
+    box.min = to_point(b["box"].at("min"));
+    box.max = to_point(b["box"].at("max"));
+    out.shape = box;
+  } else if (b.contains("circle")) {
+    const json& c = b["circle"];
+    CircleShape circle;
+    circle.center = to_point(c.at("center"));
+    circle.radius = c.at("radius").get<double>();
+    circle.filled = value_or(c, "filled", true);
+    out.shape = circle;
+  } else {
+    const json& p = b.at("polyline");
+    PolylineShape line;
+    for (const auto& point : p.at("points")) line.points.push_back(to_point(point));
+    line.closed = value_or(p, "closed", false);
+    out.shape = line;
+  }
+  return out;
+}
+
+Point slope_gravity(const json& slope) {
+  const double g = value_or(slope, "g", 9.81);
+  double theta = 0.0;
+  if (slope.contains("angle_deg"))
+    theta = slope["angle_deg"].get<double>() * std::numbers::pi / 180.0;
+  else
+    theta = std::atan(slope.at("gradient_percent").get<double>() / 100.0);
+  return {g * std::sin(theta), -g * std::cos(theta), 0.0};
+}
+
+void map_physics(const json& physics, CaseSpec& spec) {
+  if (physics.contains("gravity")) spec.gravity = to_point(physics["gravity"]);
+  if (physics.contains("slope")) spec.gravity = slope_gravity(physics["slope"]);
+  spec.density = value_or<std::string>(physics, "density", "continuity") == "summation"
+                     ? DensityMethod::Summation
+                     : DensityMethod::Continuity;
+  const bool viscous = std::any_of(spec.materials.begin(), spec.materials.end(),
+                                   [](const MaterialSpec& m) { return m.dynamic_viscosity > 0; });
+  if (viscous) {
+    const auto form = value_or<std::string>(section(physics, "viscosity"), "form", "morris");
+    spec.viscosity = form == "stress" ? ViscosityForm::Stress : ViscosityForm::Morris;
+    spec.viscosity_eta_factor = value_or(section(physics, "viscosity"), "eta_factor", 0.1);
+  }
+  if (physics.contains("artificial_viscosity")) {
+    const json& av = physics["artificial_viscosity"];
+    ArtificialViscositySpec out;
+    out.alpha = value_or(av, "alpha", out.alpha);
+    out.beta = value_or(av, "beta", out.beta);
+    out.phi_factor = value_or(av, "phi_factor", out.phi_factor);
+    spec.artificial_viscosity = out;
+  }
+  if (physics.contains("xsph")) {
+    XsphSpec out;
+    out.epsilon = value_or(physics["xsph"], "epsilon", out.epsilon);
+    spec.xsph = out;
+  }
+  const json& walls = section(physics, "walls");
+  if (walls.contains("lennard_jones")) {
+    const json& lj = walls["lennard_jones"];
+    LennardJonesSpec out;
+    out.strength = lj.at("strength").get<double>();
+    out.cutoff = value_or(lj, "cutoff", 0.0);
+    out.n1 = value_or(lj, "n1", out.n1);
+    out.n2 = value_or(lj, "n2", out.n2);
+    spec.walls.lennard_jones = out;
+  }
+  spec.walls.sph_interaction = value_or(walls, "sph_interaction", true);
+  spec.walls.no_slip = value_or<std::string>(walls, "no_slip", "zero_velocity") ==
+                               "morris_extrapolation"
+                           ? NoSlip::MorrisExtrapolation
+                           : NoSlip::ZeroVelocity;
+  spec.walls.morris_beta_max = value_or(walls, "beta_max", 1.5);
+}
+
+KernelKind kernel_of(const std::string& name) {
+  if (name == "cubic_spline") return KernelKind::CubicSpline;
+  if (name == "wendland_c2") return KernelKind::WendlandC2;
+  if (name == "gaussian") return KernelKind::Gaussian;
+  return KernelKind::Quintic;
+}
+
+void map_numerics(const json& n, CaseSpec& spec) {
+  spec.kernel = kernel_of(value_or<std::string>(n, "kernel", "quintic"));
+  spec.smoothing_ratio = value_or(n, "smoothing_ratio", 1.05);
+  TimeStepSpec ts;
+  if (n.contains("time_step")) {
+    const json& t = n["time_step"];
+    ts.adaptive = t.at("mode").get<std::string>() == "adaptive";
+    ts.fixed_dt = value_or(t, "dt", ts.fixed_dt);
+    ts.cfl = value_or(t, "cfl", ts.cfl);
+    ts.force = value_or(t, "force", ts.force);
+    ts.viscous = value_or(t, "viscous", ts.viscous);
+    ts.dt_max = value_or(t, "dt_max", ts.dt_max);
+    ts.dt_min = value_or(t, "dt_min", ts.dt_min);
+  }
+  spec.time_step = ts;
+  spec.end_time = n.at("end_time").get<double>();
+  spec.max_steps = value_or<long>(n, "max_steps", 100000000L);
+  spec.threads = value_or(n, "threads", 0);
+  spec.max_particles = value_or<long>(n, "max_particles", 2000000L);
+}
+
+ProbeKind probe_kind(const std::string& type) {
+  if (type == "line") return ProbeKind::Line;
+  if (type == "surge_front") return ProbeKind::SurgeFront;
+  if (type == "column_height") return ProbeKind::ColumnHeight;
+  return ProbeKind::Particle;
+}
+
+ProbeSpec map_probe(const json& p, std::size_t index) {
+  ProbeSpec out;
+  out.json_pointer = child_pointer("/probes", index);
+  out.name = p.at("name").get<std::string>();
+  out.kind = probe_kind(p.at("type").get<std::string>());
+  if (p.contains("position")) out.position = to_point(p["position"]);
+  if (p.contains("from")) out.from = to_point(p["from"]);
+  if (p.contains("to")) out.to = to_point(p["to"]);
+  out.samples = value_or(p, "samples", 50);
+  out.wall_x = value_or(p, "wall_x", 0.0);
+  out.strip_width = value_or(p, "strip_width", 0.0);
+  if (out.kind == ProbeKind::Particle)
+    out.fields = string_list(p, "fields", {"displacement", "velocity"});
+  else if (out.kind == ProbeKind::Line)
+    out.fields = string_list(p, "fields", {"velocity"});
+  return out;
+}
+
+}  // namespace
+
+Point to_point(const json& array) {
+  Point p{};
+  for (std::size_t i = 0; i < 3 && i < array.size(); ++i) p[i] = array[i].get<double>();
+  return p;
+}
+
+CaseSpec map_case(const json& doc, const std::vector<std::string>& material_order) {
+  CaseSpec spec;
+  spec.name = doc.at("name").get<std::string>();
+  spec.dimension = value_or(doc, "dimension", 2);
+  spec.spacing = doc.at("spacing").get<double>();
+
+  const json& domain = doc.at("domain");
+  spec.domain_min = to_point(domain.at("min"));
+  spec.domain_max = to_point(domain.at("max"));
+  for (const auto& axis : string_list(domain, "periodic", {}))
+    spec.periodic[static_cast<std::size_t>(axis.at(0) - 'x')] = true;
+
+  const json& materials = doc.at("materials");
+  std::vector<std::string> names = material_order;
+  const bool order_usable =
+      names.size() == materials.size() &&
+      std::all_of(names.begin(), names.end(), [&](const auto& n) { return materials.contains(n); });
+  if (!order_usable) {
+    names.clear();
+    for (const auto& [name, unused] : materials.items()) {
+      (void)unused;
+      names.push_back(name);
+    }
+  }
+  for (const auto& name : names) spec.materials.push_back(map_material(name, materials.at(name)));
+
+  const json& bodies = doc.at("bodies");
+  for (std::size_t i = 0; i < bodies.size(); ++i) spec.bodies.push_back(map_body(bodies[i], i));
+  // Walls without a material take the one of the first fluid body.
+  std::string first_fluid_material;
+  for (const auto& b : spec.bodies)
+    if (b.kind == BodyKind::Fluid) {
+      first_fluid_material = b.material;
+      break;
+    }
+  for (auto& b : spec.bodies)
+    if (b.material.empty()) b.material = first_fluid_material;
+
+  map_physics(section(doc, "physics"), spec);
+  map_numerics(doc.at("numerics"), spec);
+
+  const json& stability = section(doc, "stability");
+  spec.limits.max_density_deviation = value_or(stability, "max_density_deviation", 0.1);
+  spec.limits.max_speed = value_or(stability, "max_speed", 1e3);
+  spec.limits.stop_on_wall_crossing = value_or(stability, "stop_on_wall_crossing", true);
+
+  if (doc.contains("probes")) {
+    const json& probes = doc["probes"];
+    for (std::size_t i = 0; i < probes.size(); ++i) spec.probes.push_back(map_probe(probes[i], i));
+  }
+
+  const json& output = section(doc, "output");
+  if (output.contains("snapshot_times"))
+    spec.output.snapshot_times = output["snapshot_times"].get<std::vector<double>>();
+  std::sort(spec.output.snapshot_times.begin(), spec.output.snapshot_times.end());
+  spec.output.probe_interval = value_or(output, "probe_interval", 0.0);
+  spec.output.snapshot_fields = string_list(output, "snapshot_fields", {});
+  return spec;
+}
+
+}  // namespace liqsph::api::detail

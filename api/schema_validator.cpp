@@ -1,0 +1,291 @@
+#include "api/schema_validator.hpp"
+
+#include <set>
+#include <string>
+#include <tuple>
+#include <utility>
+
+// GCC 12 reports a false -Wrestrict (GCC bug 105329) inside valijson's JSON pointer code.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
+#include <valijson/adapters/nlohmann_json_adapter.hpp>
+#include <valijson/schema.hpp>
+#include <valijson/schema_parser.hpp>
+#include <valijson/validation_results.hpp>
+#include <valijson/validator.hpp>
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+
+#include "api/json_pointer.hpp"
+#include "api/schema_walk.hpp"
+
+namespace liqsph::api::detail {
+
+using nlohmann::json;
+
+namespace {
+
+// valijson context {"<root>", "[bodies]", "[0]"} -> reference tokens {"bodies", "0"}.
+std::vector<std::string> context_tokens(const std::vector<std::string>& context) {
+  std::vector<std::string> tokens;
+  for (const auto& c : context) {
+    if (c == "<root>") continue;
+    if (c.size() >= 2 && c.front() == '[' && c.back() == ']')
+      tokens.push_back(c.substr(1, c.size() - 2));
+    else
+      tokens.push_back(c);
+  }
+  return tokens;
+}
+
+bool starts_with(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
+
+// Errors that only report that something below failed; the failure itself is reported too.
+bool is_wrapper(const std::string& d) {
+  return starts_with(d, "Failed to validate item #") ||
+         starts_with(d, "Failed to validate against schema associated with property name") ||
+         starts_with(d, "Failed to validate against schema associated with pattern") ||
+         starts_with(d, "Failed to validate against additional properties schema") ||
+         starts_with(d, "Failed to validate against a conditional schema") ||
+         starts_with(d, "Failed to validate against dependent schema") ||
+         starts_with(d, "Failed to validate against child schema #") ||
+         starts_with(d, "Cannot validate item #");
+}
+
+// The keyword behind a valijson description (ordered: longer prefixes first).
+std::string rule_of(const std::string& d) {
+  static const std::vector<std::pair<const char*, const char*>> table = {
+      {"Value type not permitted", "type"},
+      {"Missing required property", "required"},
+      {"Object contains a property that could not be validated", "additionalProperties"},
+      {"Expected number greater than or equal to", "minimum"},
+      {"Expected number greater than", "exclusiveMinimum"},
+      {"Expected number less than or equal to", "maximum"},
+      {"Expected number less than", "exclusiveMaximum"},
+      {"Array should contain no fewer than", "minItems"},
+      {"Array should contain no more than", "maxItems"},
+      {"Array contains more items than allowed", "additionalItems"},
+      {"String should be no fewer than", "minLength"},
+      {"String should be no more than", "maxLength"},
+      {"Object should have no fewer than", "minProperties"},
+      {"Object should have no more than", "maxProperties"},
+      {"Failed to match against any enum values", "enum"},
+      {"Failed to match expected value set by 'const'", "const"},
+      {"Failed to validate against any child schemas allowed by oneOf", "oneOf"},
+      {"Failed to validate against exactly one child schema", "oneOf"},
+      {"Failed to validate against any schemas allowed by anyOf", "anyOf"},
+      {"Target should not validate against schema specified in 'not'", "not"},
+      {"Failed to match regex", "pattern"},
+      {"Elements at indexes", "uniqueItems"},
+      {"Value should be a multiple of", "multipleOf"},
+      {"Failed to any values against subschema in 'contains'", "contains"},
+      {"Missing dependency", "dependencies"},
+  };
+  for (const auto& [prefix, rule] : table)
+    if (starts_with(d, prefix)) return rule;
+  return "schema";
+}
+
+// Text between the first pair of single quotes, e.g. the property of "Missing required
+// property 'name'."
+std::string quoted(const std::string& d) {
+  auto a = d.find('\'');
+  if (a == std::string::npos) return {};
+  auto b = d.rfind('\'');
+  return b > a ? d.substr(a + 1, b - a - 1) : std::string();
+}
+
+std::string show(const json& v) {
+  std::string s = v.dump();
+  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  return s;
+}
+
+std::string join_quoted(const std::vector<std::string>& names, const char* sep) {
+  std::string out;
+  for (std::size_t i = 0; i < names.size(); ++i) out += (i ? sep : "") + ("'" + names[i] + "'");
+  return out;
+}
+
+// Members named by the "required" lists of the branches of a oneOf/anyOf.
+std::vector<std::string> branch_members(const json* branches) {
+  std::vector<std::string> names;
+  if (!branches || !branches->is_array()) return names;
+  for (const auto& b : *branches)
+    if (b.is_object() && b.contains("required"))
+      for (const auto& n : b["required"])
+        if (n.is_string()) names.push_back(n.get<std::string>());
+  return names;
+}
+
+std::string type_name(const json& v) {
+  if (v.is_number_integer()) return "integer";
+  return v.type_name();
+}
+
+class Translator {
+ public:
+  Translator(const json& schema, const json& doc) : walker_(schema), doc_(doc) {}
+
+  void add(const valijson::ValidationResults::Error& e) {
+    const std::string& d = e.description;
+    if (is_wrapper(d)) return;
+    auto tokens = context_tokens(e.context);
+    std::string pointer = make_pointer(tokens);
+    std::string rule = rule_of(d);
+    const json* value = locate(tokens);
+    SchemaNodes nodes = walker_.nodes_at(doc_, tokens);
+
+    // oneOf/anyOf/not here only combine "required" lists, which say nothing about a value
+    // that is not an object; its "type" violation is reported instead.
+    if ((rule == "oneOf" || rule == "anyOf" || rule == "not") && !(value && value->is_object()))
+      return;
+    if (rule == "additionalProperties") return unknown_members(pointer, d, value, nodes);
+    if (rule == "oneOf" || rule == "anyOf") fold_branches(pointer, rule, nodes);
+    push(pointer, rule, explain(rule, d, value, nodes));
+  }
+
+  std::vector<Violation> take() { return std::move(out_); }
+
+ private:
+  const json* locate(const std::vector<std::string>& tokens) const {
+    try {
+      return &doc_.at(json::json_pointer(make_pointer(tokens)));
+    } catch (const json::exception&) {
+      return nullptr;
+    }
+  }
+
+  void push(const std::string& pointer, const std::string& rule, const std::string& message) {
+    if (!seen_.insert({pointer, rule, message}).second) return;
+    out_.push_back({pointer, rule, message});
+    raw_required_.push_back(rule == "required");
+  }
+
+  // One violation per unknown member, at the member itself.
+  void unknown_members(const std::string& pointer, const std::string& d, const json* value,
+                       const SchemaNodes& nodes) {
+    auto allowed = SchemaWalker::allowed_members(nodes);
+    std::vector<std::string> unknown;
+    if (allowed && value && value->is_object()) {
+      for (const auto& [name, unused] : value->items()) {
+        (void)unused;
+        if (!allowed->count(name)) unknown.push_back(name);
+      }
+    }
+    if (unknown.empty()) unknown.push_back(quoted(d));
+    std::string hint;
+    if (allowed) hint = allowed->empty() ? " (no members allowed here)"
+                                         : " (allowed here: " +
+                                               join_quoted({allowed->begin(), allowed->end()}, ", ") +
+                                               ")";
+    for (const auto& name : unknown)
+      push(child_pointer(pointer, name), "additionalProperties",
+           "unknown member '" + name + "'" + hint);
+  }
+
+  // valijson reports "Missing required property 'box'" for every failed branch of a oneOf
+  // just before the oneOf error itself; those belong to the oneOf violation.
+  void fold_branches(const std::string& pointer, const std::string& rule,
+                     const SchemaNodes& nodes) {
+    auto members = branch_members(SchemaWalker::find_keyword(nodes, rule.c_str()));
+    std::set<std::string> names(members.begin(), members.end());
+    while (!out_.empty() && raw_required_.back() && out_.back().pointer == pointer) {
+      const std::string& m = out_.back().message;
+      auto q = quoted(m);
+      if (!names.count(q)) break;
+      seen_.erase({out_.back().pointer, out_.back().rule, m});
+      out_.pop_back();
+      raw_required_.pop_back();
+    }
+  }
+
+  std::string explain(const std::string& rule, const std::string& d, const json* value,
+                      const SchemaNodes& nodes) const {
+    const json* arg = SchemaWalker::find_keyword(nodes, rule.c_str());
+    const std::string got = value ? " (got " + show(*value) + ")" : std::string();
+    if (rule == "required") return "missing required member '" + quoted(d) + "'";
+    if (rule == "type" && arg && value)
+      return "must be of type " + show(*arg) + ", not " + type_name(*value) + " " + show(*value);
+    if (arg && arg->is_number()) {
+      if (rule == "minimum") return "must be >= " + show(*arg) + got;
+      if (rule == "exclusiveMinimum") return "must be > " + show(*arg) + got;
+      if (rule == "maximum") return "must be <= " + show(*arg) + got;
+      if (rule == "exclusiveMaximum") return "must be < " + show(*arg) + got;
+      const std::string count = value && (value->is_array() || value->is_object())
+                                    ? " (got " + std::to_string(value->size()) + ")"
+                                    : got;
+      if (rule == "minItems") return "needs at least " + show(*arg) + " items" + count;
+      if (rule == "maxItems") return "allows at most " + show(*arg) + " items" + count;
+      if (rule == "minProperties") return "needs at least " + show(*arg) + " members" + count;
+      if (rule == "minLength")
+        return *arg == 1 ? "must not be empty" : "needs at least " + show(*arg) + " characters" + got;
+    }
+    if (rule == "enum" && arg) return "must be one of " + show_list(*arg) + got;
+    if (rule == "const" && arg) return "must be " + show(*arg) + got;
+    if (rule == "uniqueItems") return "items must be unique" + got;
+    if (rule == "oneOf" || rule == "anyOf") {
+      auto members = branch_members(arg);
+      if (!members.empty() && value && value->is_object()) {
+        std::vector<std::string> present;
+        for (const auto& m : members)
+          if (value->contains(m)) present.push_back(m);
+        const std::string options = join_quoted(members, ", ");
+        if (present.empty()) return "needs exactly one of " + options + " (none given)";
+        return "needs exactly one of " + options + " (given: " + join_quoted(present, ", ") + ")";
+      }
+    }
+    if (rule == "not" && arg && arg->is_object() && arg->contains("required"))
+      return "members " + join_quoted((*arg)["required"].get<std::vector<std::string>>(), " and ") +
+             " are mutually exclusive";
+    return d;
+  }
+
+  static std::string show_list(const json& options) {
+    std::string out;
+    for (std::size_t i = 0; i < options.size(); ++i) out += (i ? ", " : "") + options[i].dump();
+    return out;
+  }
+
+  SchemaWalker walker_;
+  const json& doc_;
+  std::vector<Violation> out_;
+  std::vector<bool> raw_required_;  // out_[i] came from a "Missing required" error
+  std::set<std::tuple<std::string, std::string, std::string>> seen_;
+};
+
+}  // namespace
+
+const json& case_schema_json() {
+  static const json schema = json::parse(embedded_case_schema());
+  return schema;
+}
+
+std::vector<Violation> validate_case_schema(const json& doc) {
+  // valijson schemas are read-only during validation, so one compiled copy is shared.
+  static const valijson::Schema& schema = [] () -> const valijson::Schema& {
+    static valijson::Schema compiled;
+    valijson::SchemaParser parser(valijson::SchemaParser::kDraft7);
+    valijson::adapters::NlohmannJsonAdapter schema_adapter(case_schema_json());
+    parser.populateSchema(schema_adapter, compiled);
+    return compiled;
+  }();
+
+  valijson::Validator validator(valijson::Validator::kStrongTypes);
+  valijson::ValidationResults results;
+  valijson::adapters::NlohmannJsonAdapter target(doc);
+  if (validator.validate(schema, target, &results)) return {};
+
+  Translator translator(case_schema_json(), doc);
+  valijson::ValidationResults::Error error;
+  while (results.popError(error)) translator.add(error);
+  auto violations = translator.take();
+  if (violations.empty())  // should not happen; never let an invalid case through silently
+    violations.push_back({"", "schema", "document does not conform to the case schema"});
+  return violations;
+}
+
+}  // namespace liqsph::api::detail

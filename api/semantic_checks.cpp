@@ -1,0 +1,281 @@
+#include "api/semantic_checks.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "api/json_pointer.hpp"
+#include "core/fields.hpp"
+
+namespace liqsph::api::detail {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr const char* kAxis = "xyz";
+
+std::string num(double v) { return json(v).dump(); }
+
+std::string known_fields() {
+  std::string out;
+  for (const auto& f : available_fields()) out += (out.empty() ? "" : ", ") + std::string(f.name);
+  return out;
+}
+
+double distance(const Point& a, const Point& b) {
+  double s = 0;
+  for (int d = 0; d < 3; ++d) s += (a[d] - b[d]) * (a[d] - b[d]);
+  return std::sqrt(s);
+}
+
+class Checker {
+ public:
+  Checker(const json& doc, const CaseSpec& spec) : doc_(doc), spec_(spec), dim_(spec.dimension) {}
+
+  std::vector<Violation> run() {
+    domain();
+    bodies();
+    physics();
+    time_step();
+    probes();
+    output();
+    return std::move(out_);
+  }
+
+ private:
+  void add(std::string pointer, std::string rule, std::string message) {
+    out_.push_back({std::move(pointer), std::move(rule), std::move(message)});
+  }
+
+  // Vector at doc pointer `pointer` must have `dimension` components.
+  bool vec_ok(const std::string& pointer) {
+    const json& v = doc_.at(json::json_pointer(pointer));
+    if (static_cast<int>(v.size()) == dim_) return true;
+    add(pointer, "dimension",
+        "has " + std::to_string(v.size()) + " components but the case is " + std::to_string(dim_) +
+            "D");
+    return false;
+  }
+
+  bool has(const std::string& pointer) const { return doc_.contains(json::json_pointer(pointer)); }
+
+  // Box [lo, hi] within the domain (with a relative tolerance)?
+  std::string outside_axes(const Point& lo, const Point& hi) const {
+    std::string axes;
+    for (int d = 0; d < dim_; ++d)
+      if (lo[d] < spec_.domain_min[d] - tol_ || hi[d] > spec_.domain_max[d] + tol_) axes += kAxis[d];
+    return axes;
+  }
+
+  void require_inside(const std::string& pointer, const std::string& what, const Point& lo,
+                      const Point& hi) {
+    if (!domain_ok_) return;
+    const std::string axes = outside_axes(lo, hi);
+    if (axes.empty()) return;
+    std::string msg = what + " reaches outside the domain along ";
+    for (std::size_t i = 0; i < axes.size(); ++i) msg += (i ? ", " : "") + std::string(1, axes[i]);
+    add(pointer, "inside_domain", msg);
+  }
+
+  void domain() {
+    const bool min_ok = vec_ok("/domain/min");
+    const bool lengths = vec_ok("/domain/max") && min_ok;
+    domain_ok_ = lengths;
+    if (lengths) {
+      double extent = 0;
+      for (int d = 0; d < dim_; ++d) {
+        const double lo = spec_.domain_min[d], hi = spec_.domain_max[d];
+        extent = std::max(extent, std::abs(hi - lo));
+        if (lo < hi) continue;
+        domain_ok_ = false;
+        add("/domain", "bounds",
+            std::string("min ") + kAxis[d] + " = " + num(lo) + " must be < max " + kAxis[d] + " = " +
+                num(hi));
+      }
+      tol_ = 1e-9 * extent;
+    }
+    if (!has("/domain/periodic")) return;
+    const json& periodic = doc_["domain"]["periodic"];
+    for (std::size_t k = 0; k < periodic.size(); ++k) {
+      const std::string axis = periodic[k].get<std::string>();
+      if (axis.at(0) - 'x' >= dim_)
+        add(child_pointer("/domain/periodic", k), "dimension",
+            "periodic axis '" + axis + "' does not exist in " + std::to_string(dim_) + "D");
+    }
+  }
+
+  void bodies() {
+    std::set<std::string> materials;
+    for (const auto& m : spec_.materials) materials.insert(m.name);
+    std::map<std::string, std::size_t> names;
+    bool any_fluid = false;
+    double estimate = 0;
+    for (std::size_t i = 0; i < spec_.bodies.size(); ++i) {
+      const BodySpec& body = spec_.bodies[i];
+      const std::string at = body.json_pointer;
+      any_fluid = any_fluid || body.kind == BodyKind::Fluid;
+      if (has(at + "/name") && !names.emplace(body.name, i).second)
+        add(at + "/name", "duplicate",
+            "body name '" + body.name + "' is already used by /bodies/" +
+                std::to_string(names[body.name]));
+      if (has(at + "/material") && !materials.count(body.material))
+        add(at + "/material", "reference", "unknown material '" + body.material + "'");
+      if (has(at + "/velocity")) vec_ok(at + "/velocity");
+      if (shape(body, at)) estimate += estimate_particles(body, dim_, spec_.spacing);
+    }
+    if (!any_fluid) add("/bodies", "fluid_required", "the case needs at least one fluid body");
+    if (estimate > static_cast<double>(spec_.max_particles)) {
+      std::ostringstream msg;
+      msg << "the bodies need about " << std::llround(estimate)
+          << " particles (fluid + wall), more than max_particles = " << spec_.max_particles;
+      add("/numerics/max_particles", "particle_cap", msg.str());
+    }
+  }
+
+  // Checks one body's shape; true when it is well formed (so its size can be estimated).
+  bool shape(const BodySpec& body, const std::string& at) {
+    if (const auto* box = std::get_if<BoxShape>(&body.shape)) {
+      const std::string p = at + "/box";
+      const bool min_ok = vec_ok(p + "/min");
+      if (!vec_ok(p + "/max") || !min_ok) return false;
+      bool ordered = true;
+      for (int d = 0; d < dim_; ++d)
+        if (!(box->min[d] < box->max[d])) {
+          ordered = false;
+          add(p, "bounds",
+              std::string("min ") + kAxis[d] + " = " + num(box->min[d]) + " must be < max " +
+                  kAxis[d] + " = " + num(box->max[d]));
+        }
+      if (ordered) require_inside(p, "box", box->min, box->max);
+      return ordered;
+    }
+    if (const auto* circle = std::get_if<CircleShape>(&body.shape)) {
+      const std::string p = at + "/circle";
+      if (dim_ != 2) {
+        add(p, "dimension", "circle bodies exist only in 2D cases");
+        return false;
+      }
+      if (!vec_ok(p + "/center")) return false;
+      const Point& c = circle->center;
+      const double r = circle->radius;
+      require_inside(p, "circle", {c[0] - r, c[1] - r, 0}, {c[0] + r, c[1] + r, 0});
+      return true;
+    }
+    const auto& line = std::get<PolylineShape>(body.shape);
+    const std::string p = at + "/polyline";
+    if (dim_ != 2) {
+      add(p, "dimension", "polyline bodies exist only in 2D cases");
+      return false;
+    }
+    bool ok = true;
+    for (std::size_t k = 0; k < line.points.size(); ++k) {
+      const std::string pk = child_pointer(p + "/points", k);
+      if (vec_ok(pk))
+        require_inside(pk, "point", line.points[k], line.points[k]);
+      else
+        ok = false;
+    }
+    return ok;
+  }
+
+  void physics() {
+    if (has("/physics/gravity")) vec_ok("/physics/gravity");
+    if (const auto& lj = spec_.walls.lennard_jones; lj && lj->n1 <= lj->n2)
+      add("/physics/walls/lennard_jones", "bounds",
+          "n1 = " + std::to_string(lj->n1) + " must be greater than n2 = " + std::to_string(lj->n2));
+  }
+
+  void time_step() {
+    const TimeStepSpec& ts = spec_.time_step;
+    if (!ts.adaptive && !(ts.fixed_dt > 0))
+      add("/numerics/time_step/dt", "range", "the fixed time step must be > 0");
+    if (ts.adaptive && ts.dt_min > ts.dt_max)
+      add("/numerics/time_step", "bounds",
+          "dt_min = " + num(ts.dt_min) + " must be <= dt_max = " + num(ts.dt_max));
+  }
+
+  void fields(const std::string& pointer, const json& list) {
+    for (std::size_t j = 0; j < list.size(); ++j) {
+      const std::string name = list[j].get<std::string>();
+      if (!find_field(name))
+        add(child_pointer(pointer, j), "unknown_field",
+            "unknown field '" + name + "' (available: " + known_fields() + ")");
+    }
+  }
+
+  void probes() {
+    std::map<std::string, std::size_t> names;
+    for (std::size_t i = 0; i < spec_.probes.size(); ++i) {
+      const ProbeSpec& probe = spec_.probes[i];
+      const std::string at = probe.json_pointer;
+      if (!names.emplace(probe.name, i).second)
+        add(at + "/name", "duplicate",
+            "probe name '" + probe.name + "' is already used by /probes/" +
+                std::to_string(names[probe.name]));
+      const std::pair<const char*, const Point*> points[] = {
+          {"position", &probe.position}, {"from", &probe.from}, {"to", &probe.to}};
+      for (const auto& [member, point] : points) {
+        const std::string p = at + "/" + member;
+        if (has(p) && vec_ok(p)) require_inside(p, std::string("probe ") + member, *point, *point);
+      }
+      if (probe.kind == ProbeKind::ColumnHeight && domain_ok_ &&
+          (probe.wall_x < spec_.domain_min[0] - tol_ || probe.wall_x > spec_.domain_max[0] + tol_))
+        add(at + "/wall_x", "inside_domain",
+            "wall_x = " + num(probe.wall_x) + " lies outside the domain's x range");
+      if (has(at + "/fields")) fields(at + "/fields", doc_.at(json::json_pointer(at + "/fields")));
+    }
+  }
+
+  void output() {
+    if (has("/output/snapshot_times")) {
+      const json& times = doc_["output"]["snapshot_times"];
+      for (std::size_t k = 0; k < times.size(); ++k) {
+        const double t = times[k].get<double>();
+        if (t < 0 || t > spec_.end_time)
+          add(child_pointer("/output/snapshot_times", k), "range",
+              "snapshot time " + num(t) + " s lies outside [0, end_time = " + num(spec_.end_time) +
+                  " s]");
+      }
+    }
+    if (has("/output/snapshot_fields")) fields("/output/snapshot_fields", doc_["output"]["snapshot_fields"]);
+  }
+
+  const json& doc_;
+  const CaseSpec& spec_;
+  const int dim_;
+  bool domain_ok_ = false;
+  double tol_ = 0;
+  std::vector<Violation> out_;
+};
+
+}  // namespace
+
+double estimate_particles(const BodySpec& body, int dimension, double spacing) {
+  const double layers = std::max(1, body.layers);
+  if (const auto* box = std::get_if<BoxShape>(&body.shape)) {
+    double n = 1;
+    for (int d = 0; d < dimension; ++d) n *= std::max(0.0, box->max[d] - box->min[d]) / spacing;
+    return n;
+  }
+  if (const auto* c = std::get_if<CircleShape>(&body.shape)) {
+    if (c->filled) return std::numbers::pi * c->radius * c->radius / (spacing * spacing);
+    return 2 * std::numbers::pi * c->radius / spacing * layers;
+  }
+  const auto& line = std::get<PolylineShape>(body.shape);
+  double length = 0;
+  for (std::size_t k = 1; k < line.points.size(); ++k)
+    length += distance(line.points[k - 1], line.points[k]);
+  if (line.closed && line.points.size() > 2) length += distance(line.points.back(), line.points.front());
+  return length / spacing * layers;
+}
+
+std::vector<Violation> semantic_checks(const json& doc, const CaseSpec& spec) {
+  return Checker(doc, spec).run();
+}
+
+}  // namespace liqsph::api::detail

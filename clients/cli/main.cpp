@@ -1,0 +1,101 @@
+// liqsph: command-line front end.
+//   liqsph run CASE.json [--out DIR] [--threads N] [--quiet]
+//   liqsph validate CASE.json
+// Exit codes: 0 success, 1 usage or I/O error, 2 invalid case, 3 unstable run, 4 cancelled.
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "api/case_parser.hpp"
+#include "api/validation_error.hpp"
+#include "clients/cli/progress_printer.hpp"
+#include "core/error.hpp"
+#include "core/io/hdf5_writer.hpp"
+#include "core/sim/run.hpp"
+
+namespace {
+
+constexpr int kExitOk = 0, kExitUsage = 1, kExitBadCase = 2, kExitUnstable = 3, kExitCancelled = 4;
+
+int usage() {
+  std::fprintf(stderr,
+               "usage: liqsph run CASE.json [--out DIR] [--threads N] [--quiet]\n"
+               "       liqsph validate CASE.json\n"
+               "exit codes: 0 ok, 1 usage/io error, 2 invalid case, 3 unstable run, 4 cancelled\n");
+  return kExitUsage;
+}
+
+bool read_file(const std::string& path, std::string& text) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  text = ss.str();
+  return true;
+}
+
+int report_invalid(const std::string& path, const liqsph::api::ValidationError& e) {
+  std::fprintf(stderr, "%s: invalid case (%zu problem%s)\n", path.c_str(), e.violations().size(),
+               e.violations().size() == 1 ? "" : "s");
+  for (const auto& v : e.violations())
+    std::fprintf(stderr, "  %s: [%s] %s\n", v.pointer.empty() ? "(root)" : v.pointer.c_str(),
+                 v.rule.c_str(), v.message.c_str());
+  return kExitBadCase;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 3) return usage();
+  const std::string command = argv[1], path = argv[2];
+  std::string out_dir, text;
+  int threads = -1;
+  bool quiet = false;
+  for (int i = 3; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--out") && i + 1 < argc) out_dir = argv[++i];
+    else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) threads = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--quiet")) quiet = true;
+    else return usage();
+  }
+  if (command != "run" && command != "validate") return usage();
+  if (!read_file(path, text)) {
+    std::fprintf(stderr, "%s: cannot read the case file\n", path.c_str());
+    return kExitUsage;
+  }
+  liqsph::CaseSpec spec;
+  try {
+    spec = liqsph::api::parse_case(text);
+  } catch (const liqsph::api::ValidationError& e) {
+    return report_invalid(path, e);
+  }
+  if (command == "validate") {
+    std::printf("%s: valid case '%s'\n", path.c_str(), spec.name.c_str());
+    return kExitOk;
+  }
+  if (threads >= 0) spec.threads = threads;
+  if (out_dir.empty()) out_dir = "out/" + spec.name;
+  try {
+    liqsph::io::Hdf5ResultWriter writer(out_dir);
+    auto progress = [&](const liqsph::Progress& p) {
+      if (!quiet) liqsph::cli::print_progress(stdout, p);
+      return true;
+    };
+    const auto summary = liqsph::run_case(spec, writer, progress, 2.0);
+    liqsph::cli::print_summary(stdout, summary);
+    std::printf("results: %s\n", std::filesystem::path(writer.h5_path()).string().c_str());
+    std::printf("paraview: %s\n", std::filesystem::path(writer.xdmf_path()).string().c_str());
+    if (summary.outcome == liqsph::RunOutcome::Unstable) return kExitUnstable;
+    if (summary.outcome == liqsph::RunOutcome::Cancelled) return kExitCancelled;
+    return kExitOk;
+  } catch (const liqsph::CaseError& e) {
+    std::fprintf(stderr, "%s: invalid case\n  %s: %s\n", path.c_str(),
+                 e.where().empty() ? "(root)" : e.where().c_str(), e.what());
+    return kExitBadCase;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitUsage;
+  }
+}

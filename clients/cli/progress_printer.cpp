@@ -1,0 +1,25 @@
+#include "clients/cli/progress_printer.hpp"
+
+namespace liqsph::cli {
+
+void print_progress(std::FILE* out, const Progress& p) {
+  std::fprintf(out,
+               "t = %.5g / %.5g s  step %ld  dt = %.3g s  ETA %.0f s  %.3g particle-steps/s"
+               "  max|rho/rho0-1| = %.2e  max|v| = %.3g m/s\n",
+               p.time, p.end_time, p.step, p.dt, p.eta_s, p.particle_steps_per_second,
+               p.monitors.max_density_deviation, p.monitors.max_speed);
+  std::fflush(out);
+}
+
+void print_summary(std::FILE* out, const RunSummary& s) {
+  const char* outcome = s.outcome == RunOutcome::Completed ? "completed"
+                        : s.outcome == RunOutcome::Unstable ? "UNSTABLE"
+                                                            : "cancelled";
+  std::fprintf(out, "run %s: t = %.6g s, %ld steps, %.2f s wall, %.3g particle-steps/s\n", outcome,
+               s.time, s.steps, s.wall_seconds, s.particle_steps_per_second);
+  if (!s.reason.empty()) std::fprintf(out, "reason: %s (monitor %s)\n", s.reason.c_str(), s.monitor.c_str());
+  std::fprintf(out, "modules (seconds, calls):\n");
+  for (const auto& m : s.modules) std::fprintf(out, "  %-72s %9.3f %8ld\n", m.name.c_str(), m.seconds, m.calls);
+}
+
+}  // namespace liqsph::cli

@@ -1,0 +1,61 @@
+#pragma once
+// Small typed building blocks over the HDF5 C API: groups, attributes, string and
+// double datasets, and extendable (appendable) datasets. Every function takes the
+// file's path only to name it in the IoError it throws.
+#include <hdf5.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/io/hdf5_handles.hpp"
+
+namespace liqsph::io::h5 {
+
+// A dataset shape: `rows` x `cols`, stored 1-D (rows) when cols == 0.
+struct Shape {
+  hsize_t rows = 0;
+  hsize_t cols = 0;
+};
+
+// The path of an open object inside its file ("/snapshots/000000"), for messages.
+std::string object_name(hid_t obj);
+
+GroupHandle create_group(const std::string& file, hid_t parent, const std::string& name);
+
+void write_attr_string(const std::string& file, hid_t obj, const std::string& name,
+                       const std::string& value);
+void write_attr_double(const std::string& file, hid_t obj, const std::string& name,
+                       double value);
+void write_attr_int(const std::string& file, hid_t obj, const std::string& name,
+                    std::int64_t value);
+
+// A scalar variable-length UTF-8 string dataset.
+void write_string(const std::string& file, hid_t parent, const std::string& name,
+                  const std::string& value);
+// A 1-D dataset of variable-length UTF-8 strings.
+void write_strings(const std::string& file, hid_t parent, const std::string& name,
+                   const std::vector<std::string>& values);
+
+// Contiguous little-endian float64 dataset from row-major `data`; returns it open.
+DatasetHandle write_doubles(const std::string& file, hid_t parent, const std::string& name,
+                            const double* data, Shape shape);
+void write_int64s(const std::string& file, hid_t parent, const std::string& name,
+                  const std::vector<std::int64_t>& values);
+
+// A chunked dataset of file type `type` with zero rows and an unlimited row count.
+DatasetHandle create_extendable(const std::string& file, hid_t parent,
+                                const std::string& name, hid_t type, hsize_t cols,
+                                hsize_t chunk_rows);
+// Grows `dset` by `rows` rows of `cols` (0: 1-D) values of memory type `mem_type`.
+void append_rows(const std::string& file, hid_t dset, hid_t mem_type, const void* data,
+                 hsize_t rows, hsize_t cols);
+
+}  // namespace liqsph::io::h5
+
+namespace liqsph::io {
+// Throws IoError(file, call, ...) unless `name` is usable as one HDF5 link name
+// (non-empty, no '/', not "." or "..").
+void require_link_name(const std::string& file, const char* call, const std::string& what,
+                       const std::string& name);
+}  // namespace liqsph::io

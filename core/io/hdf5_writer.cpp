@@ -1,0 +1,254 @@
+#include "core/io/hdf5_writer.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <numeric>
+#include <system_error>
+
+#include "core/io/hdf5_primitives.hpp"
+#include "core/io/io_error.hpp"
+
+namespace liqsph::io {
+
+namespace {
+
+constexpr int kFormatVersion = 1;
+
+const char* outcome_name(RunOutcome outcome) {
+  switch (outcome) {
+    case RunOutcome::Completed: return "completed";
+    case RunOutcome::Unstable: return "unstable";
+    case RunOutcome::Cancelled: return "cancelled";
+  }
+  return "unknown";
+}
+
+std::string snapshot_name(std::size_t index) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%06zu", index);
+  return buf;
+}
+
+}  // namespace
+
+Hdf5ResultWriter::Hdf5ResultWriter(std::filesystem::path directory, std::string base_name)
+    : directory_(std::move(directory)), base_(std::move(base_name)) {
+  file_ = partial_path().string();
+}
+
+Hdf5ResultWriter::~Hdf5ResultWriter() {
+  std::lock_guard lock(hdf5_mutex());
+  if (!h5_.valid()) return;
+  try {
+    flush_probes();
+  } catch (...) {
+    // Keep whatever is already in the file; the run is being abandoned anyway.
+  }
+  try {
+    close_file();
+  } catch (...) {
+  }
+}
+
+std::filesystem::path Hdf5ResultWriter::partial_path() const {
+  return directory_ / (base_ + ".h5.partial");
+}
+std::filesystem::path Hdf5ResultWriter::h5_path() const { return directory_ / (base_ + ".h5"); }
+std::filesystem::path Hdf5ResultWriter::xdmf_path() const {
+  return directory_ / (base_ + ".xdmf");
+}
+
+void Hdf5ResultWriter::require_open(const char* call) const {
+  if (!begun_) throw IoError(file_, call, "begin() has not been called");
+  if (finished_) throw IoError(file_, call, "the run has already been finished");
+  if (!h5_.valid()) throw IoError(file_, call, "the file was closed after an earlier error");
+}
+
+void Hdf5ResultWriter::begin(const RunHeader& header) {
+  std::lock_guard lock(hdf5_mutex());
+  silence_hdf5_errors();
+  if (begun_) throw IoError(file_, "begin", "begin() was already called");
+  require_link_name(file_, "begin", "base", base_);
+
+  std::error_code ec;
+  std::filesystem::create_directories(directory_, ec);
+  if (ec) throw IoError(directory_.string(), "create_directories", ec.message());
+  for (const auto& stale : {h5_path(), xdmf_path()}) {
+    std::filesystem::remove(stale, ec);
+    if (ec) throw IoError(stale.string(), "remove", ec.message());
+  }
+
+  h5_ = FileHandle(check(H5Fcreate(file_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
+                         file_, "H5Fcreate", "creating the result file"));
+  begun_ = true;
+  try {
+    write_header(header);
+    check(H5Fflush(h5_.get(), H5F_SCOPE_GLOBAL), file_, "H5Fflush", "after the header");
+  } catch (...) {
+    // Leave a closed `.partial` behind; later calls report the earlier failure.
+    try {
+      close_file();
+    } catch (...) {
+    }
+    throw;
+  }
+}
+
+void Hdf5ResultWriter::write_header(const RunHeader& header) {
+  const hid_t root = h5_.get();
+  h5::write_attr_string(file_, root, "format", "liqsph-results");
+  h5::write_attr_int(file_, root, "format_version", kFormatVersion);
+  h5::write_attr_string(file_, root, "case_name", header.case_name);
+  h5::write_attr_int(file_, root, "dimension", header.dimension);
+  h5::write_attr_int(file_, root, "fluid_particles",
+                     static_cast<std::int64_t>(header.fluid_particles));
+  h5::write_attr_int(file_, root, "wall_particles",
+                     static_cast<std::int64_t>(header.wall_particles));
+  h5::write_attr_double(file_, root, "spacing", header.spacing);
+  h5::write_attr_string(file_, root, "spacing_unit", "m");
+  h5::write_attr_double(file_, root, "smoothing_length", header.smoothing_length);
+  h5::write_attr_string(file_, root, "smoothing_length_unit", "m");
+
+  h5::write_string(file_, root, "case", header.case_json);
+  {
+    GroupHandle modules = h5::create_group(file_, root, "modules");
+    h5::write_strings(file_, modules.get(), "names", header.modules);
+  }
+
+  GroupHandle probes = h5::create_group(file_, root, "probes");
+  probes_.reserve(header.probes.size());
+  for (const ProbeLayout& layout : header.probes) {
+    probes_.emplace_back(file_, probes.get(), layout, kProbeFlushEvery);
+  }
+  snapshots_group_ = h5::create_group(file_, root, "snapshots");
+}
+
+void Hdf5ResultWriter::snapshot(const SnapshotView& snap) {
+  std::lock_guard lock(hdf5_mutex());
+  require_open("snapshot");
+
+  const auto position = std::find_if(snap.fields.begin(), snap.fields.end(),
+                                     [](const FieldView& f) { return f.name == "position"; });
+  if (position == snap.fields.end() || position->components != 3) {
+    throw IoError(file_, "snapshot", "a snapshot needs a 'position' field of 3 components");
+  }
+  const std::size_t count = position->count;
+  for (const FieldView& f : snap.fields) {
+    require_link_name(file_, "snapshot", "field", f.name);
+    if (f.components < 1 || f.count != count || (f.count > 0 && f.data == nullptr)) {
+      throw IoError(file_, "snapshot",
+                    "field '" + f.name + "' must hold " + std::to_string(count) +
+                        " rows of >= 1 components with data");
+    }
+  }
+
+  XdmfSnapshot record;
+  record.group = "/snapshots/" + snapshot_name(snapshots_.size());
+  record.time = snap.time;
+  record.step = snap.step;
+  record.count = count;
+
+  GroupHandle group =
+      h5::create_group(file_, snapshots_group_.get(), snapshot_name(snapshots_.size()));
+  h5::write_attr_double(file_, group.get(), "time", snap.time);
+  h5::write_attr_string(file_, group.get(), "time_unit", "s");
+  h5::write_attr_int(file_, group.get(), "step", snap.step);
+  for (const FieldView& f : snap.fields) {
+    const hsize_t cols = f.components == 1 ? 0 : static_cast<hsize_t>(f.components);
+    DatasetHandle dset = h5::write_doubles(file_, group.get(), f.name, f.data, {f.count, cols});
+    h5::write_attr_string(file_, dset.get(), "unit", f.unit);
+    record.fields.push_back({f.name, f.components});
+  }
+  group.reset();
+
+  ensure_connectivity(count);
+  flush_probes();
+  check(H5Fflush(h5_.get(), H5F_SCOPE_GLOBAL), file_, "H5Fflush", record.group);
+  snapshots_.push_back(std::move(record));
+}
+
+void Hdf5ResultWriter::ensure_connectivity(std::size_t count) {
+  if (!connectivity_.valid()) {
+    const hsize_t chunk = std::clamp<std::size_t>(count, 1, 65536);
+    connectivity_ = h5::create_extendable(file_, h5_.get(), "connectivity", H5T_STD_I32LE, 0,
+                                          chunk);
+  }
+  if (count <= connectivity_size_) return;
+  if (count > static_cast<std::size_t>(INT32_MAX)) {
+    throw IoError(file_, "snapshot", "more particles than 32-bit connectivity can index");
+  }
+  std::vector<std::int32_t> indices(count - connectivity_size_);
+  std::iota(indices.begin(), indices.end(), static_cast<std::int32_t>(connectivity_size_));
+  h5::append_rows(file_, connectivity_.get(), H5T_NATIVE_INT32, indices.data(), indices.size(),
+                  0);
+  connectivity_size_ = count;
+}
+
+void Hdf5ResultWriter::probe_samples(const std::vector<ProbeSample>& samples) {
+  std::lock_guard lock(hdf5_mutex());
+  require_open("probe_samples");
+  for (const ProbeSample& sample : samples) {
+    if (sample.probe >= probes_.size()) {
+      throw IoError(file_, "probe_samples",
+                    "sample for probe index " + std::to_string(sample.probe) + " but only " +
+                        std::to_string(probes_.size()) + " probes were declared");
+    }
+    probes_[sample.probe].add(sample);
+  }
+}
+
+void Hdf5ResultWriter::flush_probes() {
+  for (ProbeRecorder& probe : probes_) probe.flush();
+}
+
+void Hdf5ResultWriter::finish(const RunSummary& summary) {
+  std::lock_guard lock(hdf5_mutex());
+  require_open("finish");
+  flush_probes();
+  {
+    GroupHandle run = h5::create_group(file_, h5_.get(), "run");
+    const hid_t g = run.get();
+    h5::write_attr_string(file_, g, "outcome", outcome_name(summary.outcome));
+    h5::write_attr_string(file_, g, "reason", summary.reason);
+    h5::write_attr_string(file_, g, "monitor", summary.monitor);
+    h5::write_attr_double(file_, g, "value", summary.value);
+    h5::write_attr_double(file_, g, "limit", summary.limit);
+    h5::write_attr_double(file_, g, "time", summary.time);
+    h5::write_attr_string(file_, g, "time_unit", "s");
+    h5::write_attr_int(file_, g, "steps", summary.steps);
+    h5::write_attr_double(file_, g, "wall_seconds", summary.wall_seconds);
+    h5::write_attr_double(file_, g, "particle_steps_per_second",
+                          summary.particle_steps_per_second);
+
+    std::vector<std::string> names;
+    std::vector<double> seconds;
+    std::vector<std::int64_t> calls;
+    for (const ModuleTiming& m : summary.modules) {
+      names.push_back(m.name);
+      seconds.push_back(m.seconds);
+      calls.push_back(m.calls);
+    }
+    GroupHandle modules = h5::create_group(file_, g, "modules");
+    h5::write_strings(file_, modules.get(), "name", names);
+    DatasetHandle secs =
+        h5::write_doubles(file_, modules.get(), "seconds", seconds.data(), {seconds.size(), 0});
+    h5::write_attr_string(file_, secs.get(), "unit", "s");
+    h5::write_int64s(file_, modules.get(), "calls", calls);
+  }
+  close_file();
+
+  std::error_code ec;
+  std::filesystem::rename(partial_path(), h5_path(), ec);
+  if (ec) throw IoError(file_, "rename", "to '" + h5_path().string() + "': " + ec.message());
+  finished_ = true;
+  write_xdmf(xdmf_path(), h5_path().filename().string(), snapshots_, connectivity_size_);
+}
+
+void Hdf5ResultWriter::close_file() {
+  probes_.clear();
+  connectivity_.reset();
+  snapshots_group_.reset();
+  check(h5_.reset(), file_, "H5Fclose", "closing the result file");
+}
+
+}  // namespace liqsph::io

@@ -1,0 +1,63 @@
+#pragma once
+// ResultSink that records a run into one HDF5 file plus an XDMF sidecar for ParaView.
+// Layout: core/io/LAYOUT.md. While the run is going the file is `<base>.h5.partial`;
+// finish() renames it to `<base>.h5` and writes `<base>.xdmf`.
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/io/hdf5_handles.hpp"
+#include "core/io/probe_recorder.hpp"
+#include "core/io/xdmf_writer.hpp"
+#include "core/results.hpp"
+
+namespace liqsph::io {
+
+class Hdf5ResultWriter : public ResultSink {
+ public:
+  // Probe samples are buffered and written once this many are pending for a probe
+  // (and always at every snapshot and at finish).
+  static constexpr std::size_t kProbeFlushEvery = 64;
+
+  explicit Hdf5ResultWriter(std::filesystem::path directory, std::string base_name = "results");
+  // Without finish(): flushes what it can, closes the file and leaves the `.partial` name.
+  ~Hdf5ResultWriter() override;
+  Hdf5ResultWriter(const Hdf5ResultWriter&) = delete;
+  Hdf5ResultWriter& operator=(const Hdf5ResultWriter&) = delete;
+
+  // All four throw IoError (file path, failing call, HDF5's message). begin() creates the
+  // directory and replaces any `<base>.h5`/`.xdmf` left there by an earlier run.
+  void begin(const RunHeader& header) override;
+  void snapshot(const SnapshotView& snap) override;
+  void probe_samples(const std::vector<ProbeSample>& samples) override;
+  void finish(const RunSummary& summary) override;
+
+  std::filesystem::path partial_path() const;  // <dir>/<base>.h5.partial
+  std::filesystem::path h5_path() const;       // <dir>/<base>.h5
+  std::filesystem::path xdmf_path() const;     // <dir>/<base>.xdmf
+  std::size_t snapshots_written() const { return snapshots_.size(); }
+  bool finished() const { return finished_; }
+
+ private:
+  void require_open(const char* call) const;
+  void write_header(const RunHeader& header);
+  void ensure_connectivity(std::size_t count);
+  void flush_probes();
+  void close_file();
+
+  std::filesystem::path directory_;
+  std::string base_;
+  std::string file_;  // partial path as text, for error messages
+
+  FileHandle h5_;
+  GroupHandle snapshots_group_;
+  DatasetHandle connectivity_;
+  std::size_t connectivity_size_ = 0;
+  std::vector<ProbeRecorder> probes_;
+  std::vector<XdmfSnapshot> snapshots_;
+  bool begun_ = false;
+  bool finished_ = false;
+};
+
+}  // namespace liqsph::io

@@ -1,0 +1,13 @@
+// Pair-loop instantiations for the Gaussian kernel (see pair_forces_table.hpp).
+#include "core/physics/pair_forces_table.hpp"
+
+namespace liqsph::detail {
+
+template <int D>
+PairForcesFn<D> gaussian_pair_forces(unsigned mask) {
+  return pair_table<D, kernels::Gaussian<D>>(mask);
+}
+template PairForcesFn<2> gaussian_pair_forces<2>(unsigned);
+template PairForcesFn<3> gaussian_pair_forces<3>(unsigned);
+
+}  // namespace liqsph::detail

@@ -1,0 +1,141 @@
+#pragma once
+// The fused pair loop: one traversal of the neighbour lists evaluates every pairwise term a
+// case asks for. The active terms are a compile-time bit mask, so an absent term is not
+// even a branch in the hot loop; physics/pair_forces_registry.cpp instantiates each valid
+// mask for each kernel and dimension, and the Simulation picks one when it compiles a case.
+//
+// For a fluid particle i and each neighbour j (fluid or SPH-interacting wall), with
+// x_ij = x_i - x_j, v_ij = v_i - v_j and grad W = x_ij/r dW/dr:
+//   pressure        a_i -= m_j (p_i/rho_i^2 + p_j/rho_j^2) grad W                 eq. 3.22
+//   continuity      drho_i += m_j v_ij . grad W                                    eq. 3.20
+//   viscosity.morris  a_i += m_j (mu_i + mu_j) (x_ij . grad W) v_ij
+//                          / (rho_i rho_j (r^2 + eta^2))              Morris et al. 1997 eq. 8
+//     +no_slip: for a wall neighbour B, v_AB = beta (v_A - v_B) with
+//       beta = min(beta_max, 1 + d_B/d_A), d = distance to the wall surface: Morris et al.
+//       1997's extrapolated boundary velocity, which puts the no-slip plane on the surface
+//   viscosity.stress  a_i += m_j (mu_i e_i/rho_i^2 + mu_j e_j/rho_j^2) . grad W   eq. 3.22
+//   artificial_viscosity  a_i -= m_j Pi_ij grad W, Pi_ij from eqs. 3.30-3.32
+//   xsph            dx_i/dt correction  -eps sum m_j v_ij W_ij / rho_bar_ij        eq. 4.1
+//   body_force      the accumulator starts at g
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/case_spec.hpp"
+#include "core/neighbours/cell_grid.hpp"
+#include "core/particles/particle_set.hpp"
+
+namespace liqsph {
+
+enum PairTerm : unsigned {
+  kContinuity = 1u << 0,
+  kViscMorris = 1u << 1,
+  kViscStress = 1u << 2,
+  kArtificialViscosity = 1u << 3,
+  kXsph = 1u << 4,
+  kMorrisNoSlip = 1u << 5,  // with kViscMorris: extrapolated wall velocities
+};
+inline constexpr unsigned kPairTermMaskCount = 1u << 6;
+inline constexpr bool valid_pair_mask(unsigned m) {
+  return !((m & kViscMorris) && (m & kViscStress)) && (!(m & kMorrisNoSlip) || (m & kViscMorris));
+}
+
+inline std::vector<std::string> pair_term_names(unsigned mask) {
+  std::vector<std::string> names{"pressure"};
+  if (mask & kContinuity) names.push_back("continuity");
+  if (mask & kViscMorris) names.push_back(mask & kMorrisNoSlip ? "viscosity.morris+no_slip" : "viscosity.morris");
+  if (mask & kViscStress) names.push_back("viscosity.stress");
+  if (mask & kArtificialViscosity) names.push_back("artificial_viscosity");
+  if (mask & kXsph) names.push_back("xsph");
+  return names;
+}
+
+template <int D>
+struct PairContext {
+  ParticleSet<D>* particles = nullptr;
+  const CellGrid<D>* grid = nullptr;
+  const std::vector<std::uint32_t>* fluid = nullptr;  // slots of fluid particles
+  double h = 0.0, support = 3.0;                       // smoothing length, support in h
+  Vec<D> gravity = Vec<D>::Zero();
+  double av_alpha = 0.0, av_beta = 0.0, av_phi2 = 0.0;  // phi^2 = (phi_factor h)^2
+  double xsph_epsilon = 0.0;
+  double beta_max = 1.5;  // Morris et al. 1997 cap on the no-slip extrapolation
+  double eta2 = 0.0;      // (eta_factor h)^2, keeps 1/r^2 finite in the Morris term
+  unsigned executed_mask = ~0u;  // written by the loop that ran: the mask it was built with
+};
+
+template <int D, class K, unsigned Mask>
+void pair_forces(PairContext<D>& c) {
+  using V = Vec<D>;
+  using M = Mat<D>;
+  ParticleSet<D>& P = *c.particles;
+  const auto& fluid = *c.fluid;
+  const double h = c.h, radius2 = (c.support * h) * (c.support * h);
+  const double eta2 = c.eta2;
+  const std::int64_t n = static_cast<std::int64_t>(fluid.size());
+
+#pragma omp parallel for schedule(static)
+  for (std::int64_t k = 0; k < n; ++k) {
+    const std::uint32_t i = fluid[k];
+    const V xi = P.x[i], vi = P.v_eval[i];
+    const double rhoi = P.rho_eval[i];
+    const double pi_r2 = P.p[i] / (rhoi * rhoi);
+    [[maybe_unused]] const double mui = P.mu[i], ci = P.c0[i];
+    [[maybe_unused]] M si = M::Zero();
+    if constexpr ((Mask & kViscStress) != 0) si = P.strain_rate[i] * (mui / (rhoi * rhoi));
+    V acc = c.gravity;
+    [[maybe_unused]] double drho = 0.0;
+    [[maybe_unused]] V xs = V::Zero();
+
+    c.grid->for_each_neighbour(xi, radius2, P.x, [&](std::uint32_t j, const V& xij, double r2) {
+      if (j == i) return;
+      const double r = std::sqrt(r2);
+      const V gw = xij * (K::dw(r / h, h) / r);
+      const double mj = P.m[j], rhoj = P.rho_eval[j];
+      acc -= (mj * (pi_r2 + P.p[j] / (rhoj * rhoj))) * gw;
+      if constexpr ((Mask & (kContinuity | kViscMorris | kArtificialViscosity | kXsph)) != 0) {
+        const V vij = vi - P.v_eval[j];
+        if constexpr ((Mask & kContinuity) != 0) drho += mj * vij.dot(gw);
+        if constexpr ((Mask & kViscMorris) != 0) {
+          double beta = 1.0;
+          if constexpr ((Mask & kMorrisNoSlip) != 0) {
+            if (P.kind[j] == ParticleKind::Wall) {
+              const double dA = P.wall_normal[j].dot(xij) - P.wall_depth[j];
+              beta = dA * (c.beta_max - 1.0) > P.wall_depth[j] ? 1.0 + P.wall_depth[j] / dA : c.beta_max;
+            }
+          }
+          acc += (beta * mj * (mui + P.mu[j]) * xij.dot(gw) / (rhoi * rhoj * (r2 + eta2))) * vij;
+        }
+        if constexpr ((Mask & kArtificialViscosity) != 0) {
+          const double vx = vij.dot(xij);
+          if (vx < 0.0) {
+            const double phi = h * vx / (r2 + c.av_phi2);
+            const double pi_ij = (-c.av_alpha * 0.5 * (ci + P.c0[j]) * phi + c.av_beta * phi * phi) /
+                                 (0.5 * (rhoi + rhoj));
+            acc -= (mj * pi_ij) * gw;
+          }
+        }
+        if constexpr ((Mask & kXsph) != 0) xs -= (mj * K::w(r / h, h) / (0.5 * (rhoi + rhoj))) * vij;
+      }
+      if constexpr ((Mask & kViscStress) != 0) {
+        const M sj = P.strain_rate[j] * (P.mu[j] / (rhoj * rhoj));
+        acc += mj * ((si + sj) * gw);
+      }
+    });
+
+    P.a[i] = acc;
+    if constexpr ((Mask & kContinuity) != 0) P.drho[i] = drho;
+    if constexpr ((Mask & kXsph) != 0) P.xsph[i] = c.xsph_epsilon * xs;
+  }
+  c.executed_mask = Mask;
+}
+
+template <int D>
+using PairForcesFn = void (*)(PairContext<D>&);
+
+// The instantiation for (kernel, mask); throws std::invalid_argument for an invalid mask.
+template <int D>
+PairForcesFn<D> find_pair_forces(KernelKind kernel, unsigned mask);
+
+}  // namespace liqsph

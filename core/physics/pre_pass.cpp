@@ -1,0 +1,60 @@
+#include "core/physics/pre_pass.hpp"
+
+#include <cmath>
+
+#include "core/kernels/kernels.hpp"
+
+namespace liqsph {
+
+template <int D>
+void summation_density(PrePassContext<D>& c) {
+  kernels::with_kernel<D>(c.kernel, [&](auto kernel) {
+    using K = decltype(kernel);
+    ParticleSet<D>& P = *c.particles;
+    const auto& targets = *c.fluid;
+    const double h = c.h, radius2 = std::pow(K::support() * h, 2);
+    const std::int64_t n = static_cast<std::int64_t>(targets.size());
+#pragma omp parallel for schedule(static)
+    for (std::int64_t k = 0; k < n; ++k) {
+      const std::uint32_t i = targets[k];
+      double rho = 0.0;
+      c.grid->for_each_neighbour(P.x[i], radius2, P.x, [&](std::uint32_t j, const Vec<D>&, double r2) {
+        rho += P.m[j] * K::w(std::sqrt(r2) / h, h);
+      });
+      P.rho_eval[i] = rho;
+    }
+  });
+}
+
+template <int D>
+void strain_rate(PrePassContext<D>& c) {
+  kernels::with_kernel<D>(c.kernel, [&](auto kernel) {
+    using K = decltype(kernel);
+    using M = Mat<D>;
+    ParticleSet<D>& P = *c.particles;
+    const auto& targets = *c.strained;
+    const double h = c.h, radius2 = std::pow(K::support() * h, 2);
+    const std::int64_t n = static_cast<std::int64_t>(targets.size());
+#pragma omp parallel for schedule(static)
+    for (std::int64_t k = 0; k < n; ++k) {
+      const std::uint32_t i = targets[k];
+      const Vec<D> vi = P.v_eval[i];
+      M grad = M::Zero();
+      c.grid->for_each_neighbour(P.x[i], radius2, P.x, [&](std::uint32_t j, const Vec<D>& xij, double r2) {
+        if (j == i) return;
+        const double r = std::sqrt(r2);
+        const Vec<D> gw = xij * (K::dw(r / h, h) / r);
+        grad.noalias() += (P.m[j] * (P.v_eval[j] - vi)) * gw.transpose();
+      });
+      grad /= P.rho_eval[i];
+      P.strain_rate[i] = grad + grad.transpose() - (2.0 / 3.0) * grad.trace() * M::Identity();
+    }
+  });
+}
+
+template void summation_density<2>(PrePassContext<2>&);
+template void summation_density<3>(PrePassContext<3>&);
+template void strain_rate<2>(PrePassContext<2>&);
+template void strain_rate<3>(PrePassContext<3>&);
+
+}  // namespace liqsph

@@ -1,0 +1,34 @@
+#pragma once
+// Per-particle quantities that the pair loop reads from both particles of a pair, and so
+// must be complete before it starts: the summation density (eq. 3.7) and the velocity
+// gradient, from which the deviatoric strain-rate tensor e^{ab} (eq. 3.16) follows.
+// Each is computed only when a module asks for it.
+#include <cstdint>
+#include <vector>
+
+#include "core/case_spec.hpp"
+#include "core/neighbours/cell_grid.hpp"
+#include "core/particles/particle_set.hpp"
+
+namespace liqsph {
+
+template <int D>
+struct PrePassContext {
+  ParticleSet<D>* particles = nullptr;
+  const CellGrid<D>* grid = nullptr;
+  const std::vector<std::uint32_t>* fluid = nullptr;     // summation density targets
+  const std::vector<std::uint32_t>* strained = nullptr;  // strain-rate targets (fluid + walls)
+  KernelKind kernel = KernelKind::Quintic;
+  double h = 0.0;
+};
+
+// rho_eval_i = sum_j m_j W_ij over all neighbours, self included (eq. 3.7).
+template <int D>
+void summation_density(PrePassContext<D>& c);
+
+// grad v_i = (1/rho_i) sum_j m_j (v_j - v_i) (x) grad_i W_ij  (eq. 3.18), then
+// e = grad v + grad v^T - (2/3) (div v) I  (eq. 3.16).
+template <int D>
+void strain_rate(PrePassContext<D>& c);
+
+}  // namespace liqsph

@@ -1,0 +1,60 @@
+#include "core/physics/walls.hpp"
+
+#include <cmath>
+
+namespace liqsph {
+
+namespace {
+double ipow(double x, int n) {
+  double r = 1.0;
+  for (; n > 0; --n) r *= x;
+  return r;
+}
+}  // namespace
+
+template <int D>
+WallCrossing wall_pass(WallPassContext<D>& c) {
+  ParticleSet<D>& P = *c.particles;
+  const WallSet<D>& W = *c.walls;
+  const auto& fluid = *c.fluid;
+  const bool has_lj = c.lj.has_value();
+  const double r0 = has_lj ? c.lj->cutoff : 0.0;
+  const double reach = std::max(r0, 1.5 * c.spacing);
+  const double reach2 = reach * reach, r02 = r0 * r0;
+  const double half2 = 0.25 * c.spacing * c.spacing;
+  long crossings = 0;
+  std::int32_t first = -1;
+  const std::int64_t n = static_cast<std::int64_t>(fluid.size());
+
+#pragma omp parallel for schedule(static) reduction(+ : crossings)
+  for (std::int64_t k = 0; k < n; ++k) {
+    const std::uint32_t i = fluid[k];
+    Vec<D> f = Vec<D>::Zero();
+    double nearest2 = reach2;
+    std::int64_t nearest = -1;
+    W.grid.for_each_neighbour(P.x[i], reach2, W.x, [&](std::uint32_t j, const Vec<D>& xij, double r2) {
+      if (r2 < nearest2) { nearest2 = r2; nearest = j; }
+      if (has_lj && r2 <= r02 && r2 > 0.0) {
+        const double s = r0 / std::sqrt(r2);
+        f += (c.lj->strength * (ipow(s, c.lj->n1) - ipow(s, c.lj->n2)) / r2) * xij;
+      }
+    });
+    if (has_lj) P.a[i] += f;
+    if (nearest >= 0) {
+      const Vec<D> d = P.x[i] - W.x[nearest];
+      const double along = d.dot(W.normal[nearest]);
+      const double across2 = d.squaredNorm() - along * along;
+      if (along < 0.0 && across2 < half2) {
+        ++crossings;
+#pragma omp critical(liqsph_wall_crossing)
+        if (first < 0) first = P.id[i];
+      }
+    }
+  }
+  return {first, crossings};
+}
+
+template WallCrossing wall_pass<2>(WallPassContext<2>&);
+template WallCrossing wall_pass<3>(WallPassContext<3>&);
+
+}  // namespace liqsph

@@ -1,0 +1,46 @@
+#pragma once
+// Wall particles seen from the fluid: the Lennard-Jones repulsion of eq. 3.27 and the
+// wall-crossing monitor. Walls do not move, so their cell grid is built once; the pass
+// visits, for each fluid particle, only the wall particles within reach.
+//
+// Eq. 3.27 (Monaghan 1994), a force per unit mass on the fluid particle i:
+//   f = D [ (r0/r)^n1 - (r0/r)^n2 ] x_ij / r^2   for r <= r0, 0 beyond.
+// A fluid particle has crossed a wall when it lies behind its nearest wall particle B
+// (x_iB . n_B < 0) and within half a spacing of B's normal line, so a particle running off
+// the end of a floor is not mistaken for one that went through it.
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "core/case_spec.hpp"
+#include "core/neighbours/cell_grid.hpp"
+#include "core/particles/particle_set.hpp"
+
+namespace liqsph {
+
+template <int D>
+struct WallSet {
+  std::vector<Vec<D>> x, normal;
+  std::vector<double> depth;
+  CellGrid<D> grid;
+};
+
+struct WallCrossing {
+  std::int32_t particle_id = -1;  // original id of the first particle found
+  long count = 0;
+};
+
+template <int D>
+struct WallPassContext {
+  ParticleSet<D>* particles = nullptr;
+  const std::vector<std::uint32_t>* fluid = nullptr;
+  const WallSet<D>* walls = nullptr;
+  std::optional<LennardJonesSpec> lj;  // with r0 resolved; absent = monitor only
+  double spacing = 0.0;
+};
+
+// Adds the LJ force to P.a (when configured) and returns the wall crossings found.
+template <int D>
+WallCrossing wall_pass(WallPassContext<D>& c);
+
+}  // namespace liqsph

@@ -1,0 +1,83 @@
+#pragma once
+// What a run hands to its observers (HDF5 writer, progress printer, later the service's
+// streams): plain views over the solver's arrays, no knowledge of files or sockets.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace liqsph {
+
+// One per-particle field of a snapshot: `count` rows of `components` doubles, row-major.
+struct FieldView {
+  std::string name;
+  std::string unit;
+  int components = 1;
+  std::size_t count = 0;
+  const double* data = nullptr;
+};
+
+struct SnapshotView {
+  double time = 0.0;  // s
+  long step = 0;
+  std::vector<FieldView> fields;  // always holds "position" as N x 3 (z = 0 in 2D)
+};
+
+// A probe records the same quantities at every sample; a quantity may be a vector
+// (a velocity: width = dimension) or a profile (a line probe: width = samples).
+struct ProbeQuantity {
+  std::string name;
+  std::string unit;
+  int width = 1;
+};
+struct ProbeLayout {
+  std::string name;
+  std::string kind;  // "particle", "line", "surge_front", "column_height"
+  std::vector<ProbeQuantity> quantities;
+  std::vector<double> coordinates;  // line probe: sample points, samples x 3; else empty
+};
+struct ProbeSample {
+  std::size_t probe = 0;       // index into RunHeader::probes
+  double time = 0.0;           // s
+  std::vector<double> values;  // quantities concatenated, in layout order
+};
+
+struct RunHeader {
+  std::string case_name;
+  std::string case_json;  // the case exactly as submitted
+  int dimension = 2;
+  std::size_t fluid_particles = 0, wall_particles = 0;
+  double spacing = 0.0, smoothing_length = 0.0;
+  std::vector<std::string> modules;  // the pipeline as compiled, in execution order
+  std::vector<ProbeLayout> probes;
+};
+
+struct ModuleTiming {
+  std::string name;
+  double seconds = 0.0;
+  long calls = 0;
+};
+
+enum class RunOutcome { Completed, Unstable, Cancelled };
+
+struct RunSummary {
+  RunOutcome outcome = RunOutcome::Completed;
+  std::string reason;    // human-readable stop reason ("" when completed)
+  std::string monitor;   // e.g. "density_deviation" when unstable
+  double value = 0.0, limit = 0.0;  // the monitored value and the limit it crossed
+  double time = 0.0;     // simulated time reached, s
+  long steps = 0;
+  double wall_seconds = 0.0;
+  double particle_steps_per_second = 0.0;
+  std::vector<ModuleTiming> modules;
+};
+
+class ResultSink {
+ public:
+  virtual ~ResultSink() = default;
+  virtual void begin(const RunHeader& header) = 0;
+  virtual void snapshot(const SnapshotView& snap) = 0;
+  virtual void probe_samples(const std::vector<ProbeSample>& samples) = 0;
+  virtual void finish(const RunSummary& summary) = 0;
+};
+
+}  // namespace liqsph

@@ -1,0 +1,164 @@
+#include "core/sim/run.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+
+#include "core/error.hpp"
+#include "core/fields.hpp"
+#include "core/sim/probes.hpp"
+#include "core/sim/simulation.hpp"
+
+namespace liqsph {
+
+namespace {
+
+// Snapshot buffers in original-id order, so a particle keeps its row in every snapshot.
+template <int D>
+class SnapshotBuilder {
+ public:
+  explicit SnapshotBuilder(const CaseSpec& spec) {
+    fields_ = spec.output.snapshot_fields;
+    if (fields_.empty())
+      for (const auto& f : available_fields()) fields_.emplace_back(f.name);
+    fields_.erase(std::remove(fields_.begin(), fields_.end(), "position"), fields_.end());
+    fields_.insert(fields_.begin(), "position");
+  }
+  SnapshotView build(const Simulation<D>& sim) {
+    const auto& P = sim.particles();
+    const std::size_t n = P.size();
+    buffers_.resize(fields_.size());
+    SnapshotView snap{sim.time(), sim.steps(), {}};
+    std::vector<double> value;
+    for (std::size_t f = 0; f < fields_.size(); ++f) {
+      const FieldInfo* info = find_field(fields_[f]);
+      const int comps = info->vector ? 3 : 1;
+      auto& buf = buffers_[f];
+      buf.assign(n * comps, 0.0);
+      for (std::size_t id = 0; id < n; ++id) {
+        value.clear();
+        particle_field_value(P, sim.slot_of(static_cast<std::int32_t>(id)), fields_[f], value);
+        std::copy(value.begin(), value.end(), buf.begin() + static_cast<long>(id * comps));
+      }
+      snap.fields.push_back({fields_[f], std::string(info->unit), comps, n, buf.data()});
+    }
+    return snap;
+  }
+
+ private:
+  std::vector<std::string> fields_;
+  std::vector<std::vector<double>> buffers_;
+};
+
+template <int D>
+RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& progress, double period) {
+  using clock = std::chrono::steady_clock;
+  const auto t_start = clock::now();
+  if (spec.threads > 0) omp_set_num_threads(spec.threads);
+
+  Simulation<D> sim(spec);
+  ProbeRecorder<D> probes(spec, sim);
+  SnapshotBuilder<D> snapshots(spec);
+
+  RunHeader header;
+  header.case_name = spec.name;
+  header.case_json = spec.source_json;
+  header.dimension = D;
+  header.fluid_particles = sim.fluid_count();
+  header.wall_particles = sim.wall_count();
+  header.spacing = spec.spacing;
+  header.smoothing_length = sim.smoothing_length();
+  header.modules = sim.module_names();
+  header.probes = probes.layouts();
+  sink.begin(header);
+
+  std::vector<double> snap_times = spec.output.snapshot_times;
+  std::sort(snap_times.begin(), snap_times.end());
+  std::size_t next_snap = 0;
+  double next_probe = 0.0;
+  std::vector<ProbeSample> pending;
+  auto flush_probes = [&] {
+    if (!pending.empty()) sink.probe_samples(pending);
+    pending.clear();
+  };
+  auto take_outputs = [&](bool force_snapshot) {
+    const double t = sim.time();
+    const double tol = 0.5 * std::max(sim.last_dt(), 1e-12);
+    if (t >= next_probe - tol) {
+      probes.sample(sim, pending);
+      next_probe = spec.output.probe_interval > 0 ? next_probe + spec.output.probe_interval : t;
+      while (spec.output.probe_interval > 0 && next_probe <= t - tol) next_probe += spec.output.probe_interval;
+      if (pending.size() >= 256) flush_probes();
+    }
+    bool snapped = false;
+    while (next_snap < snap_times.size() && t >= snap_times[next_snap] - tol) {
+      ++next_snap;
+      snapped = true;
+    }
+    if (snapped || force_snapshot) {
+      flush_probes();
+      sink.snapshot(snapshots.build(sim));
+    }
+  };
+  take_outputs(false);
+
+  RunSummary summary;
+  auto last_report = clock::now();
+  const double end = spec.end_time;
+  while (sim.time() < end - 1e-12 * std::max(1.0, end) && sim.steps() < spec.max_steps) {
+    if (spec.time_step.adaptive) {
+      double target = end;
+      if (next_snap < snap_times.size()) target = std::min(target, snap_times[next_snap]);
+      sim.clamp_next_dt(target - sim.time());
+    }
+    auto stop = sim.step();
+    if (stop) {
+      summary.outcome = RunOutcome::Unstable;
+      summary.reason = stop->message;
+      summary.monitor = stop->monitor;
+      summary.value = stop->value;
+      summary.limit = stop->limit;
+      take_outputs(true);
+      break;
+    }
+    take_outputs(false);
+    if (progress && std::chrono::duration<double>(clock::now() - last_report).count() >= period) {
+      last_report = clock::now();
+      Progress p;
+      p.time = sim.time();
+      p.end_time = end;
+      p.dt = sim.last_dt();
+      p.step = sim.steps();
+      p.elapsed_s = std::chrono::duration<double>(last_report - t_start).count();
+      p.eta_s = p.time > 0 ? p.elapsed_s * (end - p.time) / p.time : 0.0;
+      p.particle_steps_per_second = p.elapsed_s > 0 ? double(sim.fluid_count()) * p.step / p.elapsed_s : 0.0;
+      p.monitors = sim.monitors();
+      if (!progress(p)) {
+        summary.outcome = RunOutcome::Cancelled;
+        summary.reason = "cancelled at t = " + std::to_string(sim.time()) + " s";
+        take_outputs(true);
+        break;
+      }
+    }
+  }
+  flush_probes();
+  summary.time = sim.time();
+  summary.steps = sim.steps();
+  summary.wall_seconds = std::chrono::duration<double>(clock::now() - t_start).count();
+  summary.particle_steps_per_second =
+      summary.wall_seconds > 0 ? double(sim.fluid_count()) * summary.steps / summary.wall_seconds : 0.0;
+  summary.modules = sim.module_timings();
+  sink.finish(summary);
+  return summary;
+}
+
+}  // namespace
+
+RunSummary run_case(const CaseSpec& spec, ResultSink& sink, const ProgressFn& progress, double period) {
+  if (spec.dimension == 2) return run_dim<2>(spec, sink, progress, period);
+  if (spec.dimension == 3) return run_dim<3>(spec, sink, progress, period);
+  throw CaseError("/dimension", "dimension must be 2 or 3");
+}
+
+}  // namespace liqsph

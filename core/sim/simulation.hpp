@@ -1,0 +1,120 @@
+#pragma once
+// Simulation<D>: a case compiled into particles and a pipeline of the modules it names.
+//
+// One step is velocity Verlet (kick-drift-kick), second order like the leapfrog of Liu &
+// Liu's code that the thesis extended, with one force evaluation per step:
+//   v^{n+1/2} = v^n + dt/2 a^n,  rho^{n+1/2} = rho^n + dt/2 drho^n          (kick)
+//   x^{n+1}   = x^n + dt (v^{n+1/2} + xsph^n)                               (drift, eq. 4.1)
+//   forces at x^{n+1} with the predicted v* = v^{n+1/2} + dt/2 a^n (and rho* likewise),
+//   v^{n+1}   = v^{n+1/2} + dt/2 a^{n+1}, rho^{n+1} likewise                 (kick)
+// Wall particles never move; they carry their prescribed velocity and rho0.
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/case_spec.hpp"
+#include "core/neighbours/cell_grid.hpp"
+#include "core/particles/particle_set.hpp"
+#include "core/physics/pair_terms.hpp"
+#include "core/physics/pre_pass.hpp"
+#include "core/physics/walls.hpp"
+#include "core/results.hpp"
+#include "core/sim/monitors.hpp"
+
+namespace liqsph {
+
+// Wall-clock seconds and call count of one pipeline module.
+class ModuleClock {
+ public:
+  explicit ModuleClock(std::string name) : timing_{std::move(name), 0.0, 0} {}
+  template <class F>
+  void run(F&& f) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    timing_.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ++timing_.calls;
+  }
+  const ModuleTiming& timing() const { return timing_; }
+
+ private:
+  ModuleTiming timing_;
+};
+
+template <int D>
+class Simulation {
+ public:
+  // Builds particles and the pipeline; throws CaseError for a case the engine refuses.
+  explicit Simulation(const CaseSpec& spec);
+
+  // Advances one step; returns the stop reason when a monitor tripped (the step is kept).
+  std::optional<StopReason> step();
+  double next_dt() const;  // the time step the next step() will take (before clamping)
+  void clamp_next_dt(double dt_max_here) { dt_clamp_ = dt_max_here; }
+
+  double time() const { return time_; }
+  long steps() const { return steps_; }
+  double last_dt() const { return last_dt_; }
+  const MonitorValues& monitors() const { return monitors_; }
+
+  const CaseSpec& spec() const { return spec_; }
+  const ParticleSet<D>& particles() const { return P_; }
+  const CellGrid<D>& grid() const { return grid_; }
+  const std::vector<std::uint32_t>& fluid_slots() const { return fluid_; }
+  std::size_t fluid_count() const { return fluid_.size(); }
+  std::size_t wall_count() const { return wall_count_; }
+  double smoothing_length() const { return h_; }
+
+  // Module names in execution order; pair_forces carries the terms its loop was built with.
+  std::vector<std::string> module_names() const;
+  std::vector<ModuleTiming> module_timings() const;
+  // The term mask of the pair loop that actually ran last (set by the loop itself).
+  unsigned executed_pair_mask() const { return pair_ctx_.executed_mask; }
+  unsigned compiled_pair_mask() const { return pair_mask_; }
+
+  // Current slot of the particle with original id `id`.
+  std::uint32_t slot_of(std::int32_t id) const { return slot_of_id_[static_cast<std::size_t>(id)]; }
+
+ private:
+  void build_particles();
+  void compile_pipeline();
+  void evaluate_forces();  // neighbour search .. walls, at the current x, v_eval, rho_eval
+  void reorder_by_cell();
+  double stable_dt() const;
+
+  CaseSpec spec_;
+  double dx_ = 0.0, h_ = 0.0, support_ = 3.0;
+  ParticleSet<D> P_;
+  CellGrid<D> grid_;
+  std::vector<std::uint32_t> fluid_, strained_, slot_of_id_;
+  std::size_t wall_count_ = 0;
+  std::optional<WallSet<D>> walls_;
+  std::optional<LennardJonesSpec> lj_;
+  Vec<D> lo_, hi_;
+
+  unsigned pair_mask_ = 0;
+  PairForcesFn<D> pair_fn_ = nullptr;
+  PairContext<D> pair_ctx_;
+  PrePassContext<D> pre_ctx_;
+  bool need_strain_ = false;
+
+  // pipeline modules (std::optional: absent modules do not exist at all)
+  ModuleClock kick_drift_{"integrator.kick_drift"};
+  ModuleClock neighbours_{"neighbour_search"};
+  std::optional<ModuleClock> summation_, strain_;
+  ModuleClock eos_{"eos.tait"};
+  ModuleClock pair_{"pair_forces"};
+  std::optional<ModuleClock> wall_clock_;
+  ModuleClock kick_{"integrator.kick"};
+  ModuleClock monitor_clock_{"monitors"};
+
+  double time_ = 0.0, last_dt_ = 0.0, dt_clamp_ = 0.0;
+  long steps_ = 0;
+  MonitorValues monitors_;
+  WallCrossing last_crossing_;
+};
+
+}  // namespace liqsph

@@ -1,0 +1,226 @@
+// Simulation<D>: building particles from the case and compiling the pipeline.
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+#include "core/error.hpp"
+#include "core/kernels/kernels.hpp"
+#include "core/scene/fill.hpp"
+#include "core/sim/simulation.hpp"
+
+namespace liqsph {
+
+namespace {
+template <int D>
+Vec<D> to_vec(const Point& p) {
+  Vec<D> v;
+  for (int d = 0; d < D; ++d) v[d] = p[d];
+  return v;
+}
+}  // namespace
+
+template <int D>
+Simulation<D>::Simulation(const CaseSpec& spec) : spec_(spec) {
+  if (spec_.dimension != D) throw CaseError("/dimension", "dimension does not match the engine");
+  if (!(spec_.spacing > 0)) throw CaseError("/spacing", "spacing must be positive");
+  dx_ = spec_.spacing;
+  h_ = spec_.smoothing_ratio * dx_;
+  support_ = kernels::kernel_support(spec_.kernel);
+  lo_ = to_vec<D>(spec_.domain_min);
+  hi_ = to_vec<D>(spec_.domain_max);
+  build_particles();
+  compile_pipeline();
+}
+
+template <int D>
+void Simulation<D>::build_particles() {
+  std::map<std::string, int> material_index;
+  for (std::size_t k = 0; k < spec_.materials.size(); ++k)
+    material_index[spec_.materials[k].name] = static_cast<int>(k);
+  std::string default_material;
+  for (const auto& b : spec_.bodies)
+    if (b.kind == BodyKind::Fluid) { default_material = b.material; break; }
+  if (default_material.empty()) throw CaseError("/bodies", "the case has no fluid body");
+
+  struct Pending {
+    FilledParticle p;
+    int material;
+    ParticleKind kind;
+    Point velocity;
+  };
+  std::vector<BoxShape> fluid_boxes;
+  for (const auto& b : spec_.bodies)
+    if (b.kind == BodyKind::Fluid) fluid_boxes.push_back(bounding_box(b.shape, D));
+  std::vector<Pending> main_set;
+  WallSet<D> walls;
+  for (const auto& body : spec_.bodies) {
+    const std::string& mname = body.material.empty() ? default_material : body.material;
+    auto it = material_index.find(mname);
+    if (it == material_index.end())
+      throw CaseError(body.json_pointer + "/material", "unknown material '" + mname + "'");
+    const auto filled = fill_body(body, D, dx_, spec_.periodic, fluid_boxes);
+    const bool wall = body.kind == BodyKind::Wall;
+    for (const auto& fp : filled) {
+      if (wall) {
+        walls.x.push_back(to_vec<D>(fp.x));
+        walls.normal.push_back(to_vec<D>(fp.normal));
+        walls.depth.push_back(fp.depth);
+      }
+      if (!wall || spec_.walls.sph_interaction)
+        main_set.push_back({fp, it->second, wall ? ParticleKind::Wall : ParticleKind::Fluid, body.velocity});
+    }
+  }
+  const std::size_t total = main_set.size() + (spec_.walls.sph_interaction ? 0 : walls.x.size());
+  if (static_cast<long>(total) > spec_.max_particles)
+    throw CaseError("/numerics/max_particles", "the case makes " + std::to_string(total) +
+                                                   " particles, more than the cap of " +
+                                                   std::to_string(spec_.max_particles));
+
+  P_.resize(main_set.size());
+  const double volume = std::pow(dx_, D);
+  for (std::size_t i = 0; i < main_set.size(); ++i) {
+    const auto& s = main_set[i];
+    const MaterialSpec& mat = spec_.materials[static_cast<std::size_t>(s.material)];
+    P_.x[i] = to_vec<D>(s.p.x);
+    P_.v[i] = P_.v_eval[i] = to_vec<D>(s.velocity);
+    P_.rho[i] = P_.rho_eval[i] = mat.density;
+    P_.rho0[i] = mat.density;
+    P_.m[i] = mat.density * volume;
+    P_.gamma[i] = mat.gamma;
+    P_.c0[i] = mat.sound_speed;
+    P_.B[i] = mat.density * mat.sound_speed * mat.sound_speed / mat.gamma;  // eq. 3.23
+    P_.mu[i] = mat.dynamic_viscosity;
+    P_.kind[i] = s.kind;
+    P_.wall_normal[i] = to_vec<D>(s.p.normal);
+    P_.wall_depth[i] = s.p.depth;
+    P_.material[i] = s.material;
+    if (s.kind == ParticleKind::Wall) ++wall_count_;
+  }
+  if (!spec_.walls.sph_interaction) wall_count_ = walls.x.size();
+
+  try {
+    grid_.configure(lo_, hi_, support_ * h_, spec_.periodic);
+    if (!walls.x.empty()) {
+      const double r0 = spec_.walls.lennard_jones && spec_.walls.lennard_jones->cutoff > 0
+                            ? spec_.walls.lennard_jones->cutoff
+                            : dx_;
+      walls.grid.configure(lo_, hi_, std::max(r0, 1.5 * dx_), spec_.periodic);
+      walls.grid.build(walls.x);
+      walls_ = std::move(walls);
+    }
+  } catch (const std::invalid_argument& e) {
+    throw CaseError("/domain/periodic", e.what());
+  }
+  reorder_by_cell();
+}
+
+template <int D>
+void Simulation<D>::reorder_by_cell() {
+  grid_.build(P_.x);
+  P_.reorder(grid_.sorted());
+  fluid_.clear();
+  strained_.clear();
+  slot_of_id_.resize(P_.size());
+  for (std::uint32_t i = 0; i < P_.size(); ++i) {
+    if (P_.kind[i] == ParticleKind::Fluid) fluid_.push_back(i);
+    if (need_strain_) strained_.push_back(i);
+    slot_of_id_[static_cast<std::size_t>(P_.id[i])] = i;
+  }
+}
+
+template <int D>
+void Simulation<D>::compile_pipeline() {
+  bool viscous = false;
+  for (const auto& m : spec_.materials) viscous = viscous || m.dynamic_viscosity > 0;
+  const ViscosityForm form = spec_.viscosity.value_or(ViscosityForm::Morris);
+
+  pair_mask_ = 0;
+  if (spec_.density == DensityMethod::Continuity) pair_mask_ |= kContinuity;
+  if (viscous) pair_mask_ |= form == ViscosityForm::Morris ? kViscMorris : kViscStress;
+  if ((pair_mask_ & kViscMorris) && wall_count_ > 0 && spec_.walls.sph_interaction &&
+      spec_.walls.no_slip == NoSlip::MorrisExtrapolation)
+    pair_mask_ |= kMorrisNoSlip;
+  if (spec_.artificial_viscosity) pair_mask_ |= kArtificialViscosity;
+  if (spec_.xsph && spec_.xsph->epsilon > 0) pair_mask_ |= kXsph;
+  pair_fn_ = find_pair_forces<D>(spec_.kernel, pair_mask_);
+
+  need_strain_ = (pair_mask_ & kViscStress) != 0;
+  if (need_strain_) {
+    P_.strain_rate.assign(P_.size(), Mat<D>::Zero());
+    strain_.emplace("strain_rate");
+    reorder_by_cell();  // fills strained_
+  }
+  if (spec_.density == DensityMethod::Summation) summation_.emplace("density.summation");
+
+  pair_ctx_.particles = &P_;
+  pair_ctx_.grid = &grid_;
+  pair_ctx_.fluid = &fluid_;
+  pair_ctx_.h = h_;
+  pair_ctx_.support = support_;
+  pair_ctx_.gravity = to_vec<D>(spec_.gravity);
+  if (spec_.artificial_viscosity) {
+    pair_ctx_.av_alpha = spec_.artificial_viscosity->alpha;
+    pair_ctx_.av_beta = spec_.artificial_viscosity->beta;
+    const double phi = spec_.artificial_viscosity->phi_factor * h_;
+    pair_ctx_.av_phi2 = phi * phi;
+  }
+  if (spec_.xsph) pair_ctx_.xsph_epsilon = spec_.xsph->epsilon;
+  pair_ctx_.beta_max = spec_.walls.morris_beta_max;
+  pair_ctx_.eta2 = std::pow(spec_.viscosity_eta_factor * h_, 2);
+
+  pre_ctx_.particles = &P_;
+  pre_ctx_.grid = &grid_;
+  pre_ctx_.fluid = &fluid_;
+  pre_ctx_.strained = &strained_;
+  pre_ctx_.kernel = spec_.kernel;
+  pre_ctx_.h = h_;
+
+  if (walls_) {
+    if (spec_.walls.lennard_jones) {
+      lj_ = spec_.walls.lennard_jones;
+      if (!(lj_->cutoff > 0)) lj_->cutoff = dx_;
+      wall_clock_.emplace("walls.lennard_jones");
+    } else {
+      wall_clock_.emplace("walls.crossing_monitor");
+    }
+  }
+
+  evaluate_forces();  // a^0, drho^0 for the first kick
+  // monitors at t = 0 feed the first adaptive time step
+  for (auto i : fluid_) {
+    monitors_.max_sound_speed = std::max(monitors_.max_sound_speed, P_.c0[i]);
+    monitors_.max_kinematic_viscosity = std::max(monitors_.max_kinematic_viscosity, P_.mu[i] / P_.rho0[i]);
+    monitors_.max_acceleration = std::max(monitors_.max_acceleration, P_.a[i].norm());
+    monitors_.max_speed = std::max(monitors_.max_speed, P_.v[i].norm());
+  }
+}
+
+template <int D>
+std::vector<std::string> Simulation<D>::module_names() const {
+  std::vector<std::string> names;
+  for (const auto& t : module_timings()) names.push_back(t.name);
+  return names;
+}
+
+template <int D>
+std::vector<ModuleTiming> Simulation<D>::module_timings() const {
+  std::vector<ModuleTiming> out{kick_drift_.timing(), neighbours_.timing()};
+  if (summation_) out.push_back(summation_->timing());
+  if (strain_) out.push_back(strain_->timing());
+  out.push_back(eos_.timing());
+  ModuleTiming pair = pair_.timing();
+  std::string terms;
+  for (const auto& t : pair_term_names(pair_mask_)) terms += (terms.empty() ? "" : ",") + t;
+  if (to_vec<D>(spec_.gravity).squaredNorm() > 0) terms += ",body_force";
+  pair.name += "[" + terms + "]";
+  out.push_back(pair);
+  if (wall_clock_) out.push_back(wall_clock_->timing());
+  out.push_back(kick_.timing());
+  out.push_back(monitor_clock_.timing());
+  return out;
+}
+
+template class Simulation<2>;
+template class Simulation<3>;
+
+}  // namespace liqsph

@@ -1,0 +1,152 @@
+// Simulation<D>: one time step (see simulation.hpp for the scheme) and its time-step control.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/sim/simulation.hpp"
+
+namespace liqsph {
+
+namespace {
+// Tait EOS, eq. 3.23: p = B ((rho/rho0)^gamma - 1). gamma = 7 avoids std::pow.
+inline double tait(double rho, double rho0, double B, double gamma) {
+  const double s = rho / rho0;
+  if (gamma == 7.0) {
+    const double s2 = s * s, s3 = s2 * s;
+    return B * (s3 * s3 * s - 1.0);
+  }
+  return B * (std::pow(s, gamma) - 1.0);
+}
+constexpr int kReorderInterval = 16;  // steps between memory reorders by cell
+}  // namespace
+
+template <int D>
+void Simulation<D>::evaluate_forces() {
+  neighbours_.run([&] { grid_.build(P_.x); });
+  if (summation_) summation_->run([&] { summation_density<D>(pre_ctx_); });
+  if (strain_) strain_->run([&] { strain_rate<D>(pre_ctx_); });
+  eos_.run([&] {
+    const std::int64_t n = static_cast<std::int64_t>(fluid_.size());
+#pragma omp parallel for schedule(static)
+    for (std::int64_t k = 0; k < n; ++k) {
+      const auto i = fluid_[k];
+      P_.p[i] = tait(P_.rho_eval[i], P_.rho0[i], P_.B[i], P_.gamma[i]);
+    }
+  });
+  pair_.run([&] { pair_fn_(pair_ctx_); });
+  if (wall_clock_) {
+    wall_clock_->run([&] {
+      WallPassContext<D> wc{&P_, &fluid_, &*walls_, lj_, dx_};
+      last_crossing_ = wall_pass<D>(wc);
+    });
+  }
+}
+
+template <int D>
+double Simulation<D>::stable_dt() const {
+  const TimeStepSpec& ts = spec_.time_step;
+  if (!ts.adaptive) return ts.fixed_dt;
+  // Morris et al. 1997 (eqs. 9-11): CFL on c (+ the flow speed, for safety in fast
+  // free-surface flows), the force condition and the viscous diffusion condition.
+  double dt = ts.dt_max;
+  const MonitorValues& m = monitors_;
+  if (m.max_sound_speed + m.max_speed > 0) dt = std::min(dt, ts.cfl * h_ / (m.max_sound_speed + m.max_speed));
+  if (m.max_acceleration > 0) dt = std::min(dt, ts.force * std::sqrt(h_ / m.max_acceleration));
+  if (m.max_kinematic_viscosity > 0) dt = std::min(dt, ts.viscous * h_ * h_ / m.max_kinematic_viscosity);
+  return dt;
+}
+
+template <int D>
+double Simulation<D>::next_dt() const {
+  return stable_dt();
+}
+
+template <int D>
+std::optional<StopReason> Simulation<D>::step() {
+  double dt = stable_dt();
+  if (dt_clamp_ > 0 && dt_clamp_ < dt) dt = dt_clamp_;
+  dt_clamp_ = 0.0;
+  if (spec_.time_step.adaptive && dt < spec_.time_step.dt_min) {
+    StopReason r{"time_step", dt, spec_.time_step.dt_min, time_, steps_, {}};
+    r.message = "the stable time step " + std::to_string(dt) + " s fell below dt_min at t = " +
+                std::to_string(time_) + " s (step " + std::to_string(steps_) + ")";
+    return r;
+  }
+  const bool continuity = (pair_mask_ & kContinuity) != 0;
+  const std::int64_t n = static_cast<std::int64_t>(fluid_.size());
+  const double half = 0.5 * dt;
+
+  kick_drift_.run([&] {
+#pragma omp parallel for schedule(static)
+    for (std::int64_t k = 0; k < n; ++k) {
+      const auto i = fluid_[k];
+      P_.v[i] += half * P_.a[i];
+      const Vec<D> move = dt * (P_.v[i] + P_.xsph[i]);
+      P_.x[i] += move;
+      P_.disp[i] += move;
+      for (int d = 0; d < D; ++d) {
+        if (!spec_.periodic[d]) continue;
+        const double L = hi_[d] - lo_[d];
+        if (P_.x[i][d] < lo_[d]) P_.x[i][d] += L;
+        else if (P_.x[i][d] >= hi_[d]) P_.x[i][d] -= L;
+      }
+      P_.v_eval[i] = P_.v[i] + half * P_.a[i];
+      if (continuity) {
+        P_.rho[i] += half * P_.drho[i];
+        P_.rho_eval[i] = P_.rho[i] + half * P_.drho[i];
+      }
+    }
+  });
+  if ((steps_ + 1) % kReorderInterval == 0) neighbours_.run([&] { reorder_by_cell(); });
+
+  evaluate_forces();
+
+  kick_.run([&] {
+#pragma omp parallel for schedule(static)
+    for (std::int64_t k = 0; k < n; ++k) {
+      const auto i = fluid_[k];
+      P_.v[i] += half * P_.a[i];
+      if (continuity) P_.rho[i] += half * P_.drho[i];
+      else P_.rho[i] = P_.rho_eval[i];
+      P_.v_eval[i] = P_.v[i];
+      P_.rho_eval[i] = P_.rho[i];
+    }
+  });
+
+  time_ += dt;
+  ++steps_;
+  last_dt_ = dt;
+
+  monitor_clock_.run([&] {
+    double dev = 0, speed2 = 0, acc2 = 0, cmax = 0, numax = 0;
+    long bad = 0, outside = 0;
+#pragma omp parallel for schedule(static) reduction(max : dev, speed2, acc2, cmax, numax) reduction(+ : bad, outside)
+    for (std::int64_t k = 0; k < n; ++k) {
+      const auto i = fluid_[k];
+      const double r = P_.rho[i];
+      if (!std::isfinite(r) || !P_.x[i].allFinite() || !P_.v[i].allFinite()) { ++bad; continue; }
+      dev = std::max(dev, std::abs(r / P_.rho0[i] - 1.0));
+      speed2 = std::max(speed2, P_.v[i].squaredNorm());
+      acc2 = std::max(acc2, P_.a[i].squaredNorm());
+      cmax = std::max(cmax, P_.c0[i]);
+      numax = std::max(numax, P_.mu[i] / r);
+      for (int d = 0; d < D; ++d)
+        if (!spec_.periodic[d] && (P_.x[i][d] < lo_[d] || P_.x[i][d] > hi_[d])) { ++outside; break; }
+    }
+    monitors_ = {dev, std::sqrt(speed2), std::sqrt(acc2), cmax, numax, bad, outside,
+                 last_crossing_.count};
+  });
+  return check_limits(monitors_, spec_.limits, time_, steps_);
+}
+
+// The class is instantiated in simulation_setup.cpp; these are the members defined here.
+#define LIQSPH_STEP_MEMBERS(D)                                  \
+  template void Simulation<D>::evaluate_forces();               \
+  template double Simulation<D>::stable_dt() const;             \
+  template double Simulation<D>::next_dt() const;               \
+  template std::optional<StopReason> Simulation<D>::step();
+LIQSPH_STEP_MEMBERS(2)
+LIQSPH_STEP_MEMBERS(3)
+#undef LIQSPH_STEP_MEMBERS
+
+}  // namespace liqsph

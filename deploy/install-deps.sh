@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package that liqsph's build, tests and examples need.
+# Idempotent: packages already present are left alone. Run as root (or with sudo).
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config git
+  libeigen3-dev nlohmann-json3-dev libvalijson-dev
+  libhdf5-dev hdf5-tools
+  libboost-dev libboost-system-dev
+  libsqlite3-dev
+  libgtest-dev libgmock-dev
+  python3 python3-h5py python3-numpy
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  SUDO=""
+  [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+echo "liqsph dependencies installed"

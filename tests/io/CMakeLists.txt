@@ -1,0 +1,32 @@
+liqsph_test(io_tests LABEL unit
+  SOURCES hdf5_content_test.cpp writer_lifecycle_test.cpp
+  LIBS liqsph_io)
+
+# End to end with h5py: a tiny writer program fills a directory (fixture), then the system
+# interpreter's h5py reads it back. Skipped (77) when h5py is not importable.
+add_executable(io_write_sample write_sample_run.cpp)
+target_link_libraries(io_write_sample PRIVATE liqsph_io)
+
+set(LIQSPH_H5PY_PYTHON "/usr/bin/python3" CACHE FILEPATH
+    "Interpreter with h5py for the io_h5py_check test")
+set(_sample_dir ${CMAKE_CURRENT_BINARY_DIR}/h5py_sample)
+add_test(NAME io_write_sample COMMAND io_write_sample ${_sample_dir})
+set_tests_properties(io_write_sample PROPERTIES
+  LABELS unit FIXTURES_SETUP io_h5py_sample TIMEOUT 60)
+if(EXISTS ${LIQSPH_H5PY_PYTHON})
+  add_test(NAME io_h5py_check
+    COMMAND ${LIQSPH_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_h5py.py
+            ${_sample_dir}/results.h5 --expect-snapshots 4)
+  set_tests_properties(io_h5py_check PROPERTIES
+    LABELS unit FIXTURES_REQUIRED io_h5py_sample SKIP_RETURN_CODE 77 TIMEOUT 60)
+endif()
+
+# Optional: the same sample through ParaView's own XDMF reader, where pvpython is installed.
+find_program(LIQSPH_PVPYTHON pvpython)
+if(LIQSPH_PVPYTHON)
+  add_test(NAME io_paraview_check
+    COMMAND ${LIQSPH_PVPYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_paraview.py
+            ${_sample_dir}/results.xdmf 4 50)
+  set_tests_properties(io_paraview_check PROPERTIES
+    LABELS unit FIXTURES_REQUIRED io_h5py_sample SKIP_RETURN_CODE 77 TIMEOUT 120)
+endif()
