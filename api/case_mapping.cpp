@@ -91,6 +91,7 @@ Point slope_gravity(const json& slope) {
 void map_physics(const json& physics, CaseSpec& spec) {
   if (physics.contains("gravity")) spec.gravity = to_point(physics["gravity"]);
   if (physics.contains("slope")) spec.gravity = slope_gravity(physics["slope"]);
+  spec.hydrostatic_start = value_or<std::string>(physics, "initial_pressure", "hydrostatic") == "hydrostatic";
   spec.density = value_or<std::string>(physics, "density", "continuity") == "summation"
                      ? DensityMethod::Summation
                      : DensityMethod::Continuity;
@@ -125,6 +126,7 @@ void map_physics(const json& physics, CaseSpec& spec) {
     spec.walls.lennard_jones = out;
   }
   spec.walls.sph_interaction = value_or(walls, "sph_interaction", true);
+  spec.walls.extrapolated_pressure = value_or<std::string>(walls, "pressure", "extrapolated") == "extrapolated";
   spec.walls.no_slip = value_or<std::string>(walls, "no_slip", "zero_velocity") ==
                                "morris_extrapolation"
                            ? NoSlip::MorrisExtrapolation

@@ -60,6 +60,7 @@ struct LennardJonesSpec {  // eq. 3.27
 struct WallSpec {
   std::optional<LennardJonesSpec> lennard_jones;
   bool sph_interaction = true;  // walls enter density, pressure and viscous sums (Liu & Liu)
+  bool extrapolated_pressure = true;  // Adami et al. 2012 wall pressure; false: p = 0
   NoSlip no_slip = NoSlip::ZeroVelocity;
   double morris_beta_max = 1.5;  // Morris et al. 1997 cap on the extrapolation factor
 };
@@ -118,6 +119,9 @@ struct CaseSpec {
   // physics
   Point gravity{};                 // m/s^2, after any slope rotation
   DensityMethod density = DensityMethod::Continuity;
+  // Start each fluid body in hydrostatic balance (rho from the Tait EOS at its depth below
+  // the body's top) rather than at rho0 everywhere (the thesis's code).
+  bool hydrostatic_start = true;
   std::optional<ViscosityForm> viscosity;  // set when any material has mu > 0
   // eta = eta_factor h in the Morris term. Morris et al. 1997 use 0.1; on a lattice at
   // h = 1.05 dx that weakens the viscous term by ~0.7 % (the Poiseuille case shows it),

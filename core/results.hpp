@@ -68,6 +68,8 @@ struct RunSummary {
   long steps = 0;
   double wall_seconds = 0.0;
   double particle_steps_per_second = 0.0;
+  double peak_density_deviation = 0.0;  // max |rho/rho0 - 1| over the whole run
+  double peak_speed = 0.0;              // max |v| over the whole run, m/s
   std::vector<ModuleTiming> modules;
 };
 

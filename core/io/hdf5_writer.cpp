@@ -219,6 +219,9 @@ void Hdf5ResultWriter::finish(const RunSummary& summary) {
     h5::write_attr_double(file_, g, "wall_seconds", summary.wall_seconds);
     h5::write_attr_double(file_, g, "particle_steps_per_second",
                           summary.particle_steps_per_second);
+    h5::write_attr_double(file_, g, "peak_density_deviation", summary.peak_density_deviation);
+    h5::write_attr_double(file_, g, "peak_speed", summary.peak_speed);
+    h5::write_attr_string(file_, g, "peak_speed_unit", "m/s");
 
     std::vector<std::string> names;
     std::vector<double> seconds;

@@ -52,6 +52,33 @@ void strain_rate(PrePassContext<D>& c) {
   });
 }
 
+template <int D>
+void wall_pressure(PrePassContext<D>& c, const std::vector<std::uint32_t>& walls, const Vec<D>& gravity) {
+  kernels::with_kernel<D>(c.kernel, [&](auto kernel) {
+    using K = decltype(kernel);
+    ParticleSet<D>& P = *c.particles;
+    const double h = c.h, radius2 = std::pow(K::support() * h, 2);
+    const std::int64_t n = static_cast<std::int64_t>(walls.size());
+#pragma omp parallel for schedule(static)
+    for (std::int64_t k = 0; k < n; ++k) {
+      const std::uint32_t w = walls[k];
+      double sum_w = 0.0, sum_p = 0.0, sum_g = 0.0;
+      c.grid->for_each_neighbour(P.x[w], radius2, P.x, [&](std::uint32_t j, const Vec<D>& xwj, double r2) {
+        if (P.kind[j] != ParticleKind::Fluid) return;
+        const double W = K::w(std::sqrt(r2) / h, h);
+        sum_w += W;
+        sum_p += P.p[j] * W;
+        sum_g += P.rho_eval[j] * gravity.dot(xwj) * W;
+      });
+      const double p = sum_w > 0.0 ? std::max(0.0, (sum_p + sum_g) / sum_w) : 0.0;
+      P.p[w] = p;
+      P.rho_eval[w] = P.rho0[w] * std::pow(1.0 + p / P.B[w], 1.0 / P.gamma[w]);
+    }
+  });
+}
+
+template void wall_pressure<2>(PrePassContext<2>&, const std::vector<std::uint32_t>&, const Vec<2>&);
+template void wall_pressure<3>(PrePassContext<3>&, const std::vector<std::uint32_t>&, const Vec<3>&);
 template void summation_density<2>(PrePassContext<2>&);
 template void summation_density<3>(PrePassContext<3>&);
 template void strain_rate<2>(PrePassContext<2>&);

@@ -32,3 +32,15 @@ template <int D>
 void strain_rate(PrePassContext<D>& c);
 
 }  // namespace liqsph
+
+namespace liqsph {
+
+// Wall pressure extrapolated from the fluid (Adami, Hu & Adams 2012, eq. 27, fixed walls):
+//   p_w = ( sum_f p_f W_wf + g . sum_f rho_f (x_w - x_f) W_wf ) / sum_f W_wf,
+// clamped at 0 so that walls do not pull on a free surface; rho_w follows from the Tait
+// EOS so that the p_w/rho_w^2 of the pressure term is consistent. Walls with no fluid
+// within reach keep p = 0, rho = rho0.
+template <int D>
+void wall_pressure(PrePassContext<D>& c, const std::vector<std::uint32_t>& walls, const Vec<D>& gravity);
+
+}  // namespace liqsph

@@ -113,13 +113,17 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
       sim.clamp_next_dt(target - sim.time());
     }
     auto stop = sim.step();
+    summary.peak_density_deviation = std::max(summary.peak_density_deviation, sim.monitors().max_density_deviation);
+    summary.peak_speed = std::max(summary.peak_speed, sim.monitors().max_speed);
     if (stop) {
       summary.outcome = RunOutcome::Unstable;
       summary.reason = stop->message;
       summary.monitor = stop->monitor;
       summary.value = stop->value;
       summary.limit = stop->limit;
-      take_outputs(true);
+      // Keep the state that failed for inspection, unless it holds NaNs: a result file
+      // never carries non-finite numbers.
+      if (stop->monitor != "non_finite") take_outputs(true);
       break;
     }
     take_outputs(false);

@@ -89,7 +89,7 @@ class Simulation {
   double dx_ = 0.0, h_ = 0.0, support_ = 3.0;
   ParticleSet<D> P_;
   CellGrid<D> grid_;
-  std::vector<std::uint32_t> fluid_, strained_, slot_of_id_;
+  std::vector<std::uint32_t> fluid_, strained_, wall_slots_, slot_of_id_;
   std::size_t wall_count_ = 0;
   std::optional<WallSet<D>> walls_;
   std::optional<LennardJonesSpec> lj_;
@@ -107,7 +107,7 @@ class Simulation {
   std::optional<ModuleClock> summation_, strain_;
   ModuleClock eos_{"eos.tait"};
   ModuleClock pair_{"pair_forces"};
-  std::optional<ModuleClock> wall_clock_;
+  std::optional<ModuleClock> wall_clock_, wall_pressure_;
   ModuleClock kick_{"integrator.kick"};
   ModuleClock monitor_clock_{"monitors"};
 

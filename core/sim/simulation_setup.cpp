@@ -47,7 +47,14 @@ void Simulation<D>::build_particles() {
     int material;
     ParticleKind kind;
     Point velocity;
+    double depth = 0.0;  // fluid: depth below the body's top along gravity, m
   };
+  // Hydrostatic depth is measured along the gravity component that is not periodic: a
+  // body force along a periodic axis (Poiseuille, an infinite slope) builds no pressure.
+  Vec<D> g = to_vec<D>(spec_.gravity);
+  for (int d = 0; d < D; ++d)
+    if (spec_.periodic[d]) g[d] = 0.0;
+  const double g_norm = g.norm();
   std::vector<BoxShape> fluid_boxes;
   for (const auto& b : spec_.bodies)
     if (b.kind == BodyKind::Fluid) fluid_boxes.push_back(bounding_box(b.shape, D));
@@ -60,6 +67,10 @@ void Simulation<D>::build_particles() {
       throw CaseError(body.json_pointer + "/material", "unknown material '" + mname + "'");
     const auto filled = fill_body(body, D, dx_, spec_.periodic, fluid_boxes);
     const bool wall = body.kind == BodyKind::Wall;
+    // height of a point against gravity; the body's top is its highest particle plus dx/2
+    auto height = [&](const FilledParticle& fp) { return g_norm > 0 ? -to_vec<D>(fp.x).dot(g) / g_norm : 0.0; };
+    double top = -1e300;
+    for (const auto& fp : filled) top = std::max(top, height(fp) + 0.5 * dx_);
     for (const auto& fp : filled) {
       if (wall) {
         walls.x.push_back(to_vec<D>(fp.x));
@@ -67,7 +78,8 @@ void Simulation<D>::build_particles() {
         walls.depth.push_back(fp.depth);
       }
       if (!wall || spec_.walls.sph_interaction)
-        main_set.push_back({fp, it->second, wall ? ParticleKind::Wall : ParticleKind::Fluid, body.velocity});
+        main_set.push_back({fp, it->second, wall ? ParticleKind::Wall : ParticleKind::Fluid, body.velocity,
+                            wall ? 0.0 : top - height(fp)});
     }
   }
   const std::size_t total = main_set.size() + (spec_.walls.sph_interaction ? 0 : walls.x.size());
@@ -83,12 +95,14 @@ void Simulation<D>::build_particles() {
     const MaterialSpec& mat = spec_.materials[static_cast<std::size_t>(s.material)];
     P_.x[i] = to_vec<D>(s.p.x);
     P_.v[i] = P_.v_eval[i] = to_vec<D>(s.velocity);
-    P_.rho[i] = P_.rho_eval[i] = mat.density;
+    P_.B[i] = mat.density * mat.sound_speed * mat.sound_speed / mat.gamma;  // eq. 3.23
+    // Hydrostatic start: invert the Tait EOS for p = rho0 |g| depth.
+    const double p0 = spec_.hydrostatic_start ? mat.density * g_norm * s.depth : 0.0;
+    P_.rho[i] = P_.rho_eval[i] = mat.density * std::pow(1.0 + p0 / P_.B[i], 1.0 / mat.gamma);
     P_.rho0[i] = mat.density;
     P_.m[i] = mat.density * volume;
     P_.gamma[i] = mat.gamma;
     P_.c0[i] = mat.sound_speed;
-    P_.B[i] = mat.density * mat.sound_speed * mat.sound_speed / mat.gamma;  // eq. 3.23
     P_.mu[i] = mat.dynamic_viscosity;
     P_.kind[i] = s.kind;
     P_.wall_normal[i] = to_vec<D>(s.p.normal);
@@ -120,9 +134,11 @@ void Simulation<D>::reorder_by_cell() {
   P_.reorder(grid_.sorted());
   fluid_.clear();
   strained_.clear();
+  wall_slots_.clear();
   slot_of_id_.resize(P_.size());
   for (std::uint32_t i = 0; i < P_.size(); ++i) {
     if (P_.kind[i] == ParticleKind::Fluid) fluid_.push_back(i);
+    else wall_slots_.push_back(i);
     if (need_strain_) strained_.push_back(i);
     slot_of_id_[static_cast<std::size_t>(P_.id[i])] = i;
   }
@@ -151,6 +167,7 @@ void Simulation<D>::compile_pipeline() {
     reorder_by_cell();  // fills strained_
   }
   if (spec_.density == DensityMethod::Summation) summation_.emplace("density.summation");
+  if (!wall_slots_.empty() && spec_.walls.extrapolated_pressure) wall_pressure_.emplace("walls.pressure");
 
   pair_ctx_.particles = &P_;
   pair_ctx_.grid = &grid_;
@@ -208,6 +225,7 @@ std::vector<ModuleTiming> Simulation<D>::module_timings() const {
   if (summation_) out.push_back(summation_->timing());
   if (strain_) out.push_back(strain_->timing());
   out.push_back(eos_.timing());
+  if (wall_pressure_) out.push_back(wall_pressure_->timing());
   ModuleTiming pair = pair_.timing();
   std::string terms;
   for (const auto& t : pair_term_names(pair_mask_)) terms += (terms.empty() ? "" : ",") + t;

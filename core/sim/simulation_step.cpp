@@ -33,6 +33,7 @@ void Simulation<D>::evaluate_forces() {
       P_.p[i] = tait(P_.rho_eval[i], P_.rho0[i], P_.B[i], P_.gamma[i]);
     }
   });
+  if (wall_pressure_) wall_pressure_->run([&] { wall_pressure<D>(pre_ctx_, wall_slots_, pair_ctx_.gravity); });
   pair_.run([&] { pair_fn_(pair_ctx_); });
   if (wall_clock_) {
     wall_clock_->run([&] {

@@ -1,0 +1,8 @@
+liqsph_test(validation_poiseuille LABEL validation
+  SOURCES poiseuille_test.cpp LIBS liqsph_core liqsph_api)
+liqsph_test(validation_dam_break LABEL validation
+  SOURCES dam_break_test.cpp LIBS liqsph_core liqsph_api)
+liqsph_test(validation_3d LABEL validation
+  SOURCES three_d_test.cpp LIBS liqsph_core liqsph_api)
+liqsph_test(unit_pipeline LABEL unit
+  SOURCES pipeline_test.cpp LIBS liqsph_core liqsph_api)

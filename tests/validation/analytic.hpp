@@ -1,0 +1,34 @@
+#pragma once
+// Reference solutions used by the validation tests and benchmarks.
+#include <cmath>
+#include <numbers>
+
+namespace liqsph::reference {
+
+// Start-up Poiseuille flow between plates at y = 0 and y = L driven by a body force F
+// (Morris et al. 1997 eq. 22; thesis eq. 3.29 with the sign of its steady term corrected:
+// the steady profile is F/(2 nu) y (L - y), and the series decays it from 0 at t = 0).
+inline double poiseuille_velocity(double y, double t, double F, double nu, double L, int terms = 200) {
+  constexpr double pi = std::numbers::pi;
+  double v = F / (2.0 * nu) * y * (L - y);
+  for (int n = 0; n < terms; ++n) {
+    const double k = 2.0 * n + 1.0;
+    v -= 4.0 * F * L * L / (nu * pi * pi * pi * k * k * k) * std::sin(pi * y * k / L) *
+         std::exp(-k * k * pi * pi * nu * t / (L * L));
+  }
+  return v;
+}
+
+// Martin & Moyce (1952) as tabulated in the thesis, Tables 3.3-3.4, with the thesis's own
+// SPH results for beta = 1 (alpha = 0).
+struct DamBreakRow {
+  double T, X_exp, h_exp, X_thesis, h_thesis;
+};
+inline constexpr DamBreakRow kMartinMoyce[] = {
+    {0.71, 1.33, 0.90, 1.43, 0.901},
+    {1.39, 2.25, 0.76, 2.29, 0.759},
+    {2.10, 3.22, 0.57, 3.25, 0.605},
+    {3.20, 4.80, 0.32, 4.52, 0.392},
+};
+
+}  // namespace liqsph::reference

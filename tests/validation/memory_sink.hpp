@@ -1,0 +1,59 @@
+#pragma once
+// A ResultSink that keeps everything in memory, for tests that inspect a whole run.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/results.hpp"
+
+namespace liqsph::testing {
+
+class MemorySink : public ResultSink {
+ public:
+  RunHeader header;
+  RunSummary summary;
+  std::vector<double> snapshot_times;
+  std::vector<std::vector<double>> snapshot_positions;  // N x 3 per snapshot
+  std::vector<ProbeSample> samples;
+  bool finished = false;
+
+  void begin(const RunHeader& h) override { header = h; }
+  void snapshot(const SnapshotView& s) override {
+    snapshot_times.push_back(s.time);
+    for (const auto& f : s.fields)
+      if (f.name == "position") snapshot_positions.emplace_back(f.data, f.data + f.count * 3);
+  }
+  void probe_samples(const std::vector<ProbeSample>& s) override {
+    samples.insert(samples.end(), s.begin(), s.end());
+  }
+  void finish(const RunSummary& s) override {
+    summary = s;
+    finished = true;
+  }
+
+  std::size_t probe_index(const std::string& name) const {
+    for (std::size_t k = 0; k < header.probes.size(); ++k)
+      if (header.probes[k].name == name) return k;
+    return header.probes.size();
+  }
+  // (time, first value) of a probe's samples.
+  std::vector<std::pair<double, double>> series(const std::string& name, std::size_t value = 0) const {
+    std::vector<std::pair<double, double>> out;
+    const std::size_t k = probe_index(name);
+    for (const auto& s : samples)
+      if (s.probe == k) out.emplace_back(s.time, s.values.at(value));
+    return out;
+  }
+};
+
+// Linear interpolation of a (time, value) series at time t.
+inline double at_time(const std::vector<std::pair<double, double>>& s, double t) {
+  for (std::size_t i = 1; i < s.size(); ++i)
+    if (s[i].first >= t) {
+      const double w = (t - s[i - 1].first) / (s[i].first - s[i - 1].first);
+      return s[i - 1].second + w * (s[i].second - s[i - 1].second);
+    }
+  return s.empty() ? 0.0 : s.back().second;
+}
+
+}  // namespace liqsph::testing

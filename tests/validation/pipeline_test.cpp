@@ -1,0 +1,82 @@
+// "Only what a scene calls for": the compiled pipeline holds exactly the modules a case
+// names, and the pair loop that runs was compiled with exactly its terms. The loop writes
+// its own compile-time mask into the context when it runs, so these tests see which code
+// executed, not what the configuration meant to select.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "core/sim/simulation.hpp"
+#include "tests/validation/scenes.hpp"
+
+namespace liqsph {
+namespace {
+
+CaseSpec inviscid_box() {
+  CaseSpec c;
+  c.name = "box";
+  c.spacing = 0.01;
+  c.domain_min = {-0.1, -0.1, 0};
+  c.domain_max = {0.3, 0.3, 0};
+  c.materials.push_back({"water", 1000.0, 10.0, 7.0, 0.0});
+  c.bodies.push_back(testing::box_body("column", BodyKind::Fluid, {0, 0, 0}, {0.1, 0.1, 0}));
+  c.end_time = 0.01;
+  return c;
+}
+
+bool has(const std::vector<std::string>& names, const std::string& prefix) {
+  return std::any_of(names.begin(), names.end(), [&](const std::string& n) { return n.rfind(prefix, 0) == 0; });
+}
+
+TEST(Pipeline, InviscidSceneRunsPressureAndContinuityOnly) {
+  Simulation<2> sim(inviscid_box());
+  for (int k = 0; k < 5; ++k) ASSERT_FALSE(sim.step().has_value());
+  EXPECT_EQ(sim.executed_pair_mask(), unsigned(kContinuity));
+  const std::vector<std::string> expected = {"integrator.kick_drift", "neighbour_search", "eos.tait",
+                                             "pair_forces[pressure,continuity]", "integrator.kick", "monitors"};
+  EXPECT_EQ(sim.module_names(), expected);
+  for (const auto& m : sim.module_timings()) EXPECT_GE(m.calls, 5) << m.name;
+}
+
+TEST(Pipeline, EachRequestedEffectAddsItsModuleAndNothingElse) {
+  CaseSpec c = inviscid_box();
+  c.materials[0].dynamic_viscosity = 1e-3;
+  c.viscosity = ViscosityForm::Stress;
+  c.xsph = XsphSpec{0.5};
+  c.artificial_viscosity = ArtificialViscositySpec{};
+  c.density = DensityMethod::Summation;
+  c.gravity = {0, -9.81, 0};
+  c.bodies.push_back(testing::box_body("floor", BodyKind::Wall, {-0.03, -0.03, 0}, {0.2, 0, 0}));
+  c.walls.lennard_jones = LennardJonesSpec{1.0, 0.0, 12, 6};
+  c.limits.max_density_deviation = 0.5;  // summation density is deficient at a free surface
+  Simulation<2> sim(c);
+  for (int k = 0; k < 3; ++k) ASSERT_FALSE(sim.step().has_value());
+  EXPECT_EQ(sim.executed_pair_mask(), unsigned(kViscStress | kArtificialViscosity | kXsph));
+  const auto names = sim.module_names();
+  EXPECT_TRUE(has(names, "density.summation"));
+  EXPECT_TRUE(has(names, "strain_rate"));
+  EXPECT_TRUE(has(names, "walls.lennard_jones"));
+  EXPECT_TRUE(has(names, "pair_forces[pressure,viscosity.stress,artificial_viscosity,xsph,body_force]"));
+}
+
+TEST(Pipeline, ZeroEffectsAreNotCompiledIn) {
+  // A viscosity of 0 and an XSPH epsilon of 0 are absent effects, not zero-valued terms.
+  CaseSpec c = inviscid_box();
+  c.viscosity = ViscosityForm::Morris;
+  c.xsph = XsphSpec{0.0};
+  Simulation<2> sim(c);
+  ASSERT_FALSE(sim.step().has_value());
+  EXPECT_EQ(sim.executed_pair_mask(), unsigned(kContinuity));
+  EXPECT_FALSE(has(sim.module_names(), "strain_rate"));
+}
+
+TEST(Pipeline, WallsWithoutLennardJonesStillMonitorCrossing) {
+  CaseSpec c = inviscid_box();
+  c.bodies.push_back(testing::box_body("floor", BodyKind::Wall, {-0.03, -0.03, 0}, {0.2, 0, 0}));
+  Simulation<2> sim(c);
+  EXPECT_TRUE(has(sim.module_names(), "walls.crossing_monitor"));
+  EXPECT_FALSE(has(sim.module_names(), "walls.lennard_jones"));
+}
+
+}  // namespace
+}  // namespace liqsph
