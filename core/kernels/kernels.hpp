@@ -19,14 +19,14 @@ namespace liqsph::kernels {
 inline constexpr double pi = std::numbers::pi;
 
 // Quintic spline of Morris et al. (1997), thesis eq. 3.11. Support 3h.
-// alpha_D = 1/(120 h), 7/(478 pi h^2), 3/(359 pi h^3) in 1, 2, 3 D.
+// alpha_D = 1/(120 h), 7/(478 pi h^2), 1/(120 pi h^3) in 1, 2, 3 D.
 template <int D>
 struct Quintic {
   static constexpr double support() { return 3.0; }
   static constexpr double sigma() {
     if constexpr (D == 1) return 1.0 / 120.0;
     else if constexpr (D == 2) return 7.0 / (478.0 * pi);
-    else return 3.0 / (359.0 * pi);
+    else return 1.0 / (120.0 * pi);
   }
   static double norm(double h) { return sigma() / std::pow(h, D); }
   static double w(double q, double h) {

@@ -4,6 +4,7 @@
 // its own cell and the 3^D cells around it. Along a periodic axis the cells wrap, and the
 // image shift (+-L) is applied per visited cell, not per pair: a non-periodic case pays
 // nothing for the feature, and a periodic one no branch in the pair loop.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -76,17 +77,31 @@ class CellGrid {
   const std::vector<std::uint32_t>& sorted() const { return sorted_; }
 
   // Calls f(j, x_ij, r2) for every particle j with |x_i - x_j|^2 < radius2 (self included),
-  // where x_ij = x_i - x_j is the minimum-image separation.
+  // where x_ij = x_i - x_j is the minimum-image separation. The cells of one row along x
+  // are consecutive in the sorted order, so each row of the 3^D block is one contiguous
+  // run of particles (plus one wrapped cell at a periodic x boundary).
   template <class F>
   void for_each_neighbour(const V& xi, double radius2, const std::vector<V>& x, F&& f) const {
     const auto ci = cell_of(xi);
+    auto scan = [&](std::uint32_t first_cell, std::uint32_t last_cell, const V& shift) {
+      const std::uint32_t end = cell_start_[last_cell + 1];
+      for (std::uint32_t k = cell_start_[first_cell]; k < end; ++k) {
+        const std::uint32_t j = sorted_[k];
+        const V xij = xi - (x[j] + shift);
+        const double r2 = xij.squaredNorm();
+        if (r2 < radius2) f(j, xij, r2);
+      }
+    };
+    // offsets along the outer axes 1..D-1
     std::array<int, D> off{};
-    for (int d = 0; d < D; ++d) off[d] = -1;
+    for (int d = 1; d < D; ++d) off[d] = -1;
+    const int x_lo = std::max(ci[0] - 1, 0), x_hi = std::min(ci[0] + 1, n_[0] - 1);
+    const bool wrap_lo = periodic_[0] && ci[0] - 1 < 0, wrap_hi = periodic_[0] && ci[0] + 1 >= n_[0];
     while (true) {
       std::array<int, D> c{};
       V shift = V::Zero();
       bool inside = true;
-      for (int d = 0; d < D && inside; ++d) {
+      for (int d = 1; d < D; ++d) {
         int k = ci[d] + off[d];
         if (k < 0 || k >= n_[d]) {
           if (!periodic_[d]) { inside = false; break; }
@@ -97,17 +112,25 @@ class CellGrid {
         c[d] = k;
       }
       if (inside) {
-        const std::uint32_t cell = linear(c);
-        for (std::uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
-          const std::uint32_t j = sorted_[k];
-          const V xij = xi - (x[j] + shift);
-          const double r2 = xij.squaredNorm();
-          if (r2 < radius2) f(j, xij, r2);
+        c[0] = x_lo;
+        const std::uint32_t row = linear(c);
+        scan(row, row + static_cast<std::uint32_t>(x_hi - x_lo), shift);
+        if (wrap_lo) {
+          V s = shift;
+          s[0] = -length_[0];
+          const std::uint32_t cell = row + static_cast<std::uint32_t>(n_[0] - 1 - x_lo);
+          scan(cell, cell, s);
+        }
+        if (wrap_hi) {
+          V s = shift;
+          s[0] = length_[0];
+          const std::uint32_t cell = row - static_cast<std::uint32_t>(x_lo);
+          scan(cell, cell, s);
         }
       }
-      int d = 0;
+      int d = 1;
       while (d < D && ++off[d] > 1) off[d++] = -1;
-      if (d == D) break;
+      if (d >= D) break;
     }
   }
 

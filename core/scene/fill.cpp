@@ -109,9 +109,11 @@ void fill_polyline(const PolylineShape& pl, int layers, double dx, std::vector<F
       }
     // Corner at the end of this segment: when the path turns left, the right-hand rows of
     // the two segments leave a wedge open; fill it with the rows' intersections.
-    const bool has_next = s + 1 < segs;
+    // (On a closed path the last segment's end is the first vertex, followed by segment 0.)
+    const bool closed = pl.closed && pl.points.size() > 2;
+    const bool has_next = s + 1 < segs || closed;
     if (!has_next) continue;
-    const auto [ux, uy, len2] = dir(s + 1);
+    const auto [ux, uy, len2] = dir((s + 1) % segs);
     if (!(len2 > 0) || tx * uy - ty * ux <= 1e-9) continue;
     const double sx = uy, sy = -ux;
     for (int a = 0; a < layers; ++a)

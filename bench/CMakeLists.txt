@@ -1,0 +1,8 @@
+# Benchmarks: not tests. Run them by hand (see bench/RESULTS.md for the commands).
+add_executable(bench_dam_break_throughput dam_break_throughput.cpp)
+target_link_libraries(bench_dam_break_throughput PRIVATE liqsph_core liqsph_api)
+target_compile_definitions(bench_dam_break_throughput PRIVATE LIQSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(bench_poiseuille_convergence poiseuille_convergence.cpp)
+target_link_libraries(bench_poiseuille_convergence PRIVATE liqsph_core liqsph_api)
+target_compile_definitions(bench_poiseuille_convergence PRIVATE LIQSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Installs, builds and runs every test (unit and validation), two at a time, one OpenMP
+# thread each so that concurrent tests do not fight over the cores.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash deploy/build.sh
+cd build
+OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive ctest -j "$(nproc)" --output-on-failure --timeout 900

@@ -1,0 +1,16 @@
+# Unit tests of the SPH core: one executable per concept.
+liqsph_test(core_kernels_test LABEL unit
+  SOURCES kernels_test.cpp
+  LIBS liqsph_core)
+
+liqsph_test(core_neighbour_search_test LABEL unit
+  SOURCES neighbour_search_test.cpp
+  LIBS liqsph_core)
+
+liqsph_test(core_fill_test LABEL unit
+  SOURCES fill_test.cpp
+  LIBS liqsph_core)
+
+liqsph_test(core_monitors_test LABEL unit
+  SOURCES monitors_test.cpp
+  LIBS liqsph_core)
