@@ -1,7 +1,9 @@
 #pragma once
 // Cell-linked list over a fixed box (the case's domain), rebuilt every step by a counting
-// sort. Cells are at least one kernel support wide, so the neighbours of a point lie in
-// its own cell and the 3^D cells around it. Along a periodic axis the cells wrap, and the
+// sort. Cells are half a kernel support wide (kSub = 2 cells per support), so the
+// neighbours of a point lie in the 5^D block of cells around its own: 5 x 5 x 1.65 dx rows
+// hold ~30 % fewer candidates than 3 x 3 cells of a full support, for the same number of
+// contiguous runs per row. Along a periodic axis the cells wrap, and the
 // image shift (+-L) is applied per visited cell, not per pair: a non-periodic case pays
 // nothing for the feature, and a periodic one no branch in the pair loop.
 #include <algorithm>
@@ -21,18 +23,21 @@ class CellGrid {
  public:
   using V = Vec<D>;
 
-  // Throws std::invalid_argument when a periodic axis holds fewer than 3 cells (the
-  // minimum-image convention would then see a neighbour twice).
-  void configure(const V& lo, const V& hi, double min_cell_size, std::array<bool, 3> periodic) {
+  static constexpr int kSub = 2;  // cells per search radius
+
+  // `radius` is the search radius (the kernel support). Throws std::invalid_argument when a
+  // periodic axis is shorter than 2.5 radii (the block of cells would then wrap onto itself
+  // and see a neighbour twice).
+  void configure(const V& lo, const V& hi, double radius, std::array<bool, 3> periodic) {
     lo_ = lo;
     length_ = hi - lo;
     std::size_t total = 1;
     for (int d = 0; d < D; ++d) {
       periodic_[d] = periodic[d];
-      n_[d] = std::max(1, static_cast<int>(std::floor(length_[d] / min_cell_size)));
-      if (periodic_[d] && n_[d] < 3)
+      n_[d] = std::max(1, static_cast<int>(std::floor(length_[d] * kSub / radius)));
+      if (periodic_[d] && n_[d] < 2 * kSub + 1)
         throw std::invalid_argument("periodic axis " + std::to_string(d) +
-                                    " is shorter than 3 kernel supports");
+                                    " is shorter than 2.5 kernel supports");
       inv_cell_[d] = n_[d] / length_[d];
       stride_[d] = static_cast<int>(total);
       total *= static_cast<std::size_t>(n_[d]);
@@ -76,27 +81,24 @@ class CellGrid {
   // Particle indices in cell order: the permutation that reorders storage by cell.
   const std::vector<std::uint32_t>& sorted() const { return sorted_; }
 
-  // Calls f(j, x_ij, r2) for every particle j with |x_i - x_j|^2 < radius2 (self included),
-  // where x_ij = x_i - x_j is the minimum-image separation. The cells of one row along x
-  // are consecutive in the sorted order, so each row of the 3^D block is one contiguous
-  // run of particles (plus one wrapped cell at a periodic x boundary).
-  template <class F>
-  void for_each_neighbour(const V& xi, double radius2, const std::vector<V>& x, F&& f) const {
+  // A contiguous run [begin, end) of sorted() whose particles are seen shifted by `shift`.
+  struct Range {
+    std::uint32_t begin, end;
+    V shift;
+  };
+  // rows of the (2 kSub + 1)^D block, up to 3 runs each (the row, and its wrapped ends)
+  static constexpr int kMaxRanges = 3 * (D == 2 ? 2 * kSub + 1 : (2 * kSub + 1) * (2 * kSub + 1));
+
+  // The runs of sorted() that hold the candidate neighbours of xi, for hot loops that want
+  // plain indices rather than a callback. Returns the number of ranges written.
+  int neighbour_ranges(const V& xi, Range* out) const {
     const auto ci = cell_of(xi);
-    auto scan = [&](std::uint32_t first_cell, std::uint32_t last_cell, const V& shift) {
-      const std::uint32_t end = cell_start_[last_cell + 1];
-      for (std::uint32_t k = cell_start_[first_cell]; k < end; ++k) {
-        const std::uint32_t j = sorted_[k];
-        const V xij = xi - (x[j] + shift);
-        const double r2 = xij.squaredNorm();
-        if (r2 < radius2) f(j, xij, r2);
-      }
-    };
-    // offsets along the outer axes 1..D-1
+    int count = 0;
     std::array<int, D> off{};
-    for (int d = 1; d < D; ++d) off[d] = -1;
-    const int x_lo = std::max(ci[0] - 1, 0), x_hi = std::min(ci[0] + 1, n_[0] - 1);
-    const bool wrap_lo = periodic_[0] && ci[0] - 1 < 0, wrap_hi = periodic_[0] && ci[0] + 1 >= n_[0];
+    for (int d = 1; d < D; ++d) off[d] = -kSub;
+    const int x_lo = std::max(ci[0] - kSub, 0), x_hi = std::min(ci[0] + kSub, n_[0] - 1);
+    const int below = periodic_[0] ? std::max(0, kSub - ci[0]) : 0;               // wrapped cells
+    const int above = periodic_[0] ? std::max(0, ci[0] + kSub - (n_[0] - 1)) : 0;  // at each end
     while (true) {
       std::array<int, D> c{};
       V shift = V::Zero();
@@ -105,7 +107,6 @@ class CellGrid {
         int k = ci[d] + off[d];
         if (k < 0 || k >= n_[d]) {
           if (!periodic_[d]) { inside = false; break; }
-          // x_j seen through the boundary: its image sits one period beyond.
           shift[d] = k < 0 ? -length_[d] : length_[d];
           k = k < 0 ? k + n_[d] : k - n_[d];
         }
@@ -114,23 +115,43 @@ class CellGrid {
       if (inside) {
         c[0] = x_lo;
         const std::uint32_t row = linear(c);
-        scan(row, row + static_cast<std::uint32_t>(x_hi - x_lo), shift);
-        if (wrap_lo) {
+        out[count++] = {cell_start_[row], cell_start_[row + static_cast<std::uint32_t>(x_hi - x_lo) + 1], shift};
+        const std::uint32_t row0 = row - static_cast<std::uint32_t>(x_lo);  // cell x = 0
+        if (below > 0) {  // cells n-below .. n-1, seen one period to the left
           V s = shift;
           s[0] = -length_[0];
-          const std::uint32_t cell = row + static_cast<std::uint32_t>(n_[0] - 1 - x_lo);
-          scan(cell, cell, s);
+          out[count++] = {cell_start_[row0 + static_cast<std::uint32_t>(n_[0] - below)],
+                          cell_start_[row0 + static_cast<std::uint32_t>(n_[0])], s};
         }
-        if (wrap_hi) {
+        if (above > 0) {  // cells 0 .. above-1, seen one period to the right
           V s = shift;
           s[0] = length_[0];
-          const std::uint32_t cell = row - static_cast<std::uint32_t>(x_lo);
-          scan(cell, cell, s);
+          out[count++] = {cell_start_[row0], cell_start_[row0 + static_cast<std::uint32_t>(above)], s};
         }
       }
       int d = 1;
-      while (d < D && ++off[d] > 1) off[d++] = -1;
+      while (d < D && ++off[d] > kSub) off[d++] = -kSub;
       if (d >= D) break;
+    }
+    return count;
+  }
+
+  // Calls f(j, x_ij, r2) for every particle j with |x_i - x_j|^2 < radius2 (self included),
+  // where x_ij = x_i - x_j is the minimum-image separation. The cells of one row along x
+  // are consecutive in the sorted order, so each row of the 3^D block is one contiguous
+  // run of particles (plus one wrapped cell at a periodic x boundary).
+  template <class F>
+  void for_each_neighbour(const V& xi, double radius2, const std::vector<V>& x, F&& f) const {
+    Range ranges[kMaxRanges];
+    const int n = neighbour_ranges(xi, ranges);
+    for (int r = 0; r < n; ++r) {
+      const V origin = xi - ranges[r].shift;
+      for (std::uint32_t k = ranges[r].begin; k < ranges[r].end; ++k) {
+        const std::uint32_t j = sorted_[k];
+        const V xij = origin - x[j];
+        const double r2 = xij.squaredNorm();
+        if (r2 < radius2) f(j, xij, r2);
+      }
     }
   }
 

@@ -69,60 +69,85 @@ template <int D, class K, unsigned Mask>
 void pair_forces(PairContext<D>& c) {
   using V = Vec<D>;
   using M = Mat<D>;
+  using Range = typename CellGrid<D>::Range;
   ParticleSet<D>& P = *c.particles;
   const auto& fluid = *c.fluid;
   const double h = c.h, radius2 = (c.support * h) * (c.support * h);
   const double eta2 = c.eta2;
+  const double inv_h = 1.0 / h;
+  const double wn = K::norm(h), gn = wn * inv_h;  // W = wn shape(q), dW/dr = gn dshape(q)
+  // Raw pointers: the accumulators below stay in registers when the compiler can see
+  // that nothing in the loop writes through these arrays.
+  const V* __restrict X = P.x.data();
+  const V* __restrict Vel = P.v_eval.data();
+  const double* __restrict Rho = P.rho_eval.data();
+  const double* __restrict Prs = P.p.data();
+  const double* __restrict Mass = P.m.data();
+  [[maybe_unused]] const double* __restrict Mu = P.mu.data();
+  [[maybe_unused]] const double* __restrict C0 = P.c0.data();
+  [[maybe_unused]] const M* __restrict E = P.strain_rate.data();
+  [[maybe_unused]] const ParticleKind* __restrict Kind = P.kind.data();
+  [[maybe_unused]] const V* __restrict WallN = P.wall_normal.data();
+  [[maybe_unused]] const double* __restrict WallD = P.wall_depth.data();
+  const std::uint32_t* __restrict sorted = c.grid->sorted().data();
   const std::int64_t n = static_cast<std::int64_t>(fluid.size());
 
 #pragma omp parallel for schedule(static)
   for (std::int64_t k = 0; k < n; ++k) {
     const std::uint32_t i = fluid[k];
-    const V xi = P.x[i], vi = P.v_eval[i];
-    const double rhoi = P.rho_eval[i];
-    const double pi_r2 = P.p[i] / (rhoi * rhoi);
-    [[maybe_unused]] const double mui = P.mu[i], ci = P.c0[i];
+    const V xi = X[i], vi = Vel[i];
+    const double rhoi = Rho[i];
+    const double pi_r2 = Prs[i] / (rhoi * rhoi);
+    [[maybe_unused]] const double mui = Mu[i], ci = C0[i];
     [[maybe_unused]] M si = M::Zero();
-    if constexpr ((Mask & kViscStress) != 0) si = P.strain_rate[i] * (mui / (rhoi * rhoi));
+    if constexpr ((Mask & kViscStress) != 0) si = E[i] * (mui / (rhoi * rhoi));
     V acc = c.gravity;
     [[maybe_unused]] double drho = 0.0;
     [[maybe_unused]] V xs = V::Zero();
 
-    c.grid->for_each_neighbour(xi, radius2, P.x, [&](std::uint32_t j, const V& xij, double r2) {
-      if (j == i) return;
-      const double r = std::sqrt(r2);
-      const V gw = xij * (K::dw(r / h, h) / r);
-      const double mj = P.m[j], rhoj = P.rho_eval[j];
-      acc -= (mj * (pi_r2 + P.p[j] / (rhoj * rhoj))) * gw;
-      if constexpr ((Mask & (kContinuity | kViscMorris | kArtificialViscosity | kXsph)) != 0) {
-        const V vij = vi - P.v_eval[j];
-        if constexpr ((Mask & kContinuity) != 0) drho += mj * vij.dot(gw);
-        if constexpr ((Mask & kViscMorris) != 0) {
-          double beta = 1.0;
-          if constexpr ((Mask & kMorrisNoSlip) != 0) {
-            if (P.kind[j] == ParticleKind::Wall) {
-              const double dA = P.wall_normal[j].dot(xij) - P.wall_depth[j];
-              beta = dA * (c.beta_max - 1.0) > P.wall_depth[j] ? 1.0 + P.wall_depth[j] / dA : c.beta_max;
+    Range ranges[CellGrid<D>::kMaxRanges];
+    const int nr = c.grid->neighbour_ranges(xi, ranges);
+    for (int rr = 0; rr < nr; ++rr) {
+      const V origin = xi - ranges[rr].shift;
+      for (std::uint32_t kk = ranges[rr].begin; kk < ranges[rr].end; ++kk) {
+        const std::uint32_t j = sorted[kk];
+        const V xij = origin - X[j];
+        const double r2 = xij.squaredNorm();
+        if (r2 >= radius2 || j == i) continue;
+        const double r = std::sqrt(r2), q = r * inv_h;
+        const V gw = xij * (gn * K::dshape(q) / r);
+        const double mj = Mass[j], rhoj = Rho[j];
+        acc -= (mj * (pi_r2 + Prs[j] / (rhoj * rhoj))) * gw;
+        if constexpr ((Mask & (kContinuity | kViscMorris | kArtificialViscosity | kXsph)) != 0) {
+          const V vij = vi - Vel[j];
+          if constexpr ((Mask & kContinuity) != 0) drho += mj * vij.dot(gw);
+          if constexpr ((Mask & kViscMorris) != 0) {
+            double beta = 1.0;
+            if constexpr ((Mask & kMorrisNoSlip) != 0) {
+              if (Kind[j] == ParticleKind::Wall) {
+                const double dA = WallN[j].dot(xij) - WallD[j];
+                beta = dA * (c.beta_max - 1.0) > WallD[j] ? 1.0 + WallD[j] / dA : c.beta_max;
+              }
+            }
+            acc += (beta * mj * (mui + Mu[j]) * xij.dot(gw) / (rhoi * rhoj * (r2 + eta2))) * vij;
+          }
+          if constexpr ((Mask & kArtificialViscosity) != 0) {
+            const double vx = vij.dot(xij);
+            if (vx < 0.0) {
+              const double phi = h * vx / (r2 + c.av_phi2);
+              const double pi_ij = (-c.av_alpha * 0.5 * (ci + C0[j]) * phi + c.av_beta * phi * phi) /
+                                   (0.5 * (rhoi + rhoj));
+              acc -= (mj * pi_ij) * gw;
             }
           }
-          acc += (beta * mj * (mui + P.mu[j]) * xij.dot(gw) / (rhoi * rhoj * (r2 + eta2))) * vij;
+          if constexpr ((Mask & kXsph) != 0) xs -= (mj * wn * K::shape(q) / (0.5 * (rhoi + rhoj))) * vij;
         }
-        if constexpr ((Mask & kArtificialViscosity) != 0) {
-          const double vx = vij.dot(xij);
-          if (vx < 0.0) {
-            const double phi = h * vx / (r2 + c.av_phi2);
-            const double pi_ij = (-c.av_alpha * 0.5 * (ci + P.c0[j]) * phi + c.av_beta * phi * phi) /
-                                 (0.5 * (rhoi + rhoj));
-            acc -= (mj * pi_ij) * gw;
-          }
+        if constexpr ((Mask & kViscStress) != 0) {
+          const M sj = E[j] * (Mu[j] / (rhoj * rhoj));
+          acc += mj * ((si + sj) * gw);
         }
-        if constexpr ((Mask & kXsph) != 0) xs -= (mj * K::w(r / h, h) / (0.5 * (rhoi + rhoj))) * vij;
       }
-      if constexpr ((Mask & kViscStress) != 0) {
-        const M sj = P.strain_rate[j] * (P.mu[j] / (rhoj * rhoj));
-        acc += mj * ((si + sj) * gw);
-      }
-    });
+    }
 
     P.a[i] = acc;
     if constexpr ((Mask & kContinuity) != 0) P.drho[i] = drho;

@@ -13,13 +13,15 @@ void summation_density(PrePassContext<D>& c) {
     ParticleSet<D>& P = *c.particles;
     const auto& targets = *c.fluid;
     const double h = c.h, radius2 = std::pow(K::support() * h, 2);
+    const double inv_h = 1.0 / h, wn = K::norm(h);
+    [[maybe_unused]] const double gn = wn * inv_h;
     const std::int64_t n = static_cast<std::int64_t>(targets.size());
 #pragma omp parallel for schedule(static)
     for (std::int64_t k = 0; k < n; ++k) {
       const std::uint32_t i = targets[k];
       double rho = 0.0;
       c.grid->for_each_neighbour(P.x[i], radius2, P.x, [&](std::uint32_t j, const Vec<D>&, double r2) {
-        rho += P.m[j] * K::w(std::sqrt(r2) / h, h);
+        rho += P.m[j] * wn * K::shape(std::sqrt(r2) * inv_h);
       });
       P.rho_eval[i] = rho;
     }
@@ -34,6 +36,8 @@ void strain_rate(PrePassContext<D>& c) {
     ParticleSet<D>& P = *c.particles;
     const auto& targets = *c.strained;
     const double h = c.h, radius2 = std::pow(K::support() * h, 2);
+    const double inv_h = 1.0 / h, wn = K::norm(h);
+    [[maybe_unused]] const double gn = wn * inv_h;
     const std::int64_t n = static_cast<std::int64_t>(targets.size());
 #pragma omp parallel for schedule(static)
     for (std::int64_t k = 0; k < n; ++k) {
@@ -43,7 +47,7 @@ void strain_rate(PrePassContext<D>& c) {
       c.grid->for_each_neighbour(P.x[i], radius2, P.x, [&](std::uint32_t j, const Vec<D>& xij, double r2) {
         if (j == i) return;
         const double r = std::sqrt(r2);
-        const Vec<D> gw = xij * (K::dw(r / h, h) / r);
+        const Vec<D> gw = xij * (gn * K::dshape(r * inv_h) / r);
         grad.noalias() += (P.m[j] * (P.v_eval[j] - vi)) * gw.transpose();
       });
       grad /= P.rho_eval[i];
@@ -58,6 +62,8 @@ void wall_pressure(PrePassContext<D>& c, const std::vector<std::uint32_t>& walls
     using K = decltype(kernel);
     ParticleSet<D>& P = *c.particles;
     const double h = c.h, radius2 = std::pow(K::support() * h, 2);
+    const double inv_h = 1.0 / h, wn = K::norm(h);
+    [[maybe_unused]] const double gn = wn * inv_h;
     const std::int64_t n = static_cast<std::int64_t>(walls.size());
 #pragma omp parallel for schedule(static)
     for (std::int64_t k = 0; k < n; ++k) {
@@ -65,7 +71,7 @@ void wall_pressure(PrePassContext<D>& c, const std::vector<std::uint32_t>& walls
       double sum_w = 0.0, sum_p = 0.0, sum_g = 0.0;
       c.grid->for_each_neighbour(P.x[w], radius2, P.x, [&](std::uint32_t j, const Vec<D>& xwj, double r2) {
         if (P.kind[j] != ParticleKind::Fluid) return;
-        const double W = K::w(std::sqrt(r2) / h, h);
+        const double W = wn * K::shape(std::sqrt(r2) * inv_h);
         sum_w += W;
         sum_p += P.p[j] * W;
         sum_g += P.rho_eval[j] * gravity.dot(xwj) * W;

@@ -126,7 +126,7 @@ void sort_by_j(std::vector<Found<D>>& v) {
 struct Config {
   std::string name;
   std::array<bool, 3> periodic;
-  double cell;                   // min_cell_size given to configure()
+  double cell;                   // search radius given to configure()
   std::vector<double> radii;     // query radii, each <= cell
 };
 
@@ -161,8 +161,10 @@ void check_against_brute_force(const Vec<D>& lo, const Vec<D>& hi, const Config&
           << cfg.name << ": i = " << i << ", radius = " << radius;
       for (std::size_t k = 0; k < got.size(); ++k) {
         ASSERT_EQ(got[k].j, expect[k].j) << cfg.name << ": i = " << i << ", radius = " << radius;
-        ASSERT_EQ(got[k].r2, expect[k].r2) << cfg.name << ": i = " << i << ", j = " << got[k].j;
-        ASSERT_TRUE(got[k].xij == expect[k].xij) << cfg.name << ": i = " << i;
+        // the grid subtracts the image shift from x_i, the brute force adds it to x_j:
+        // equal up to rounding
+        ASSERT_NEAR(got[k].r2, expect[k].r2, 1e-12 * L.squaredNorm()) << cfg.name << ": i = " << i << ", j = " << got[k].j;
+        ASSERT_LE((got[k].xij - expect[k].xij).cwiseAbs().maxCoeff(), 1e-12 * L.maxCoeff()) << cfg.name << ": i = " << i;
         // x_ij is the minimum-image separation: the nearest image along periodic axes.
         Vec<D> mi = x[i] - x[got[k].j];
         for (int d = 0; d < D; ++d)
@@ -225,7 +227,7 @@ TEST(NeighbourSearch, AxisShorterThanOneCell) {
   Config cfg{"thin", {true, false, false}, 0.1, {0.1, 0.04}};
   CellGrid<2> grid;
   grid.configure(lo, hi, cfg.cell, cfg.periodic);
-  EXPECT_EQ(grid.cells_along(0), 10);
+  EXPECT_EQ(grid.cells_along(0), 20);  // two cells per radius
   EXPECT_EQ(grid.cells_along(1), 1);
   long pairs = 0, points = 0;
   check_against_brute_force<2>(lo, hi, cfg, 800, 99, &pairs, &points);
@@ -279,10 +281,10 @@ TEST(NeighbourSearch, MinimumImageAcrossThePeriodicBoundary) {
 
 // The cell permutation is a permutation, ordered by cell.
 TEST(NeighbourSearch, SortedIsAPermutationInCellOrder) {
-  const Vec<3> lo(0.0, 0.0, 0.0), hi(1.0, 0.85, 0.65);  // 10 x 8 x 6 cells
+  const Vec<3> lo(0.0, 0.0, 0.0), hi(1.0, 0.85, 0.65);  // 20 x 17 x 13 half-radius cells
   CellGrid<3> grid;
   grid.configure(lo, hi, 0.1, {true, false, true});
-  EXPECT_EQ(grid.cell_count(), 10u * 8u * 6u);
+  EXPECT_EQ(grid.cell_count(), 20u * 17u * 13u);
   const auto x = make_cloud<3>(lo, hi, 500, 7);
   grid.build(x);
   const auto& s = grid.sorted();
@@ -294,26 +296,27 @@ TEST(NeighbourSearch, SortedIsAPermutationInCellOrder) {
     ASSERT_LE(grid.linear(grid.cell_of(x[s[k - 1]])), grid.linear(grid.cell_of(x[s[k]])));
 }
 
-TEST(NeighbourSearch, PeriodicAxisShorterThanThreeCellsThrows) {
+TEST(NeighbourSearch, PeriodicAxisShorterThanTwoAndAHalfRadiiThrows) {
   CellGrid<2> g2;
-  // 0.29 / 0.1 -> 2 cells.
-  EXPECT_THROW(g2.configure(Vec<2>(0.0, 0.0), Vec<2>(0.29, 1.0), 0.1, {true, false, false}),
+  // radius 0.1, two cells per radius: 0.24 -> 4 cells, fewer than the 5 the block needs.
+  EXPECT_THROW(g2.configure(Vec<2>(0.0, 0.0), Vec<2>(0.24, 1.0), 0.1, {true, false, false}),
                std::invalid_argument);
-  EXPECT_THROW(g2.configure(Vec<2>(0.0, 0.0), Vec<2>(1.0, 0.29), 0.1, {false, true, false}),
+  EXPECT_THROW(g2.configure(Vec<2>(0.0, 0.0), Vec<2>(1.0, 0.24), 0.1, {false, true, false}),
                std::invalid_argument);
+  EXPECT_NO_THROW(g2.configure(Vec<2>(0.0, 0.0), Vec<2>(1.0, 0.26), 0.1, {false, true, false}));
   // A periodic axis shorter than one cell.
   EXPECT_THROW(g2.configure(Vec<2>(0.0, 0.0), Vec<2>(1.0, 0.05), 0.1, {false, true, false}),
                std::invalid_argument);
-  // Three cells are enough; a short non-periodic axis is fine; 2D ignores periodic[2].
-  EXPECT_NO_THROW(g2.configure(Vec<2>(0.0, 0.0), Vec<2>(0.31, 1.0), 0.1, {true, false, false}));
-  EXPECT_EQ(g2.cells_along(0), 3);
+  // Five half-radius cells are enough; a short non-periodic axis is fine; 2D ignores periodic[2].
+  EXPECT_NO_THROW(g2.configure(Vec<2>(0.0, 0.0), Vec<2>(0.26, 1.0), 0.1, {true, false, false}));
+  EXPECT_EQ(g2.cells_along(0), 5);
   EXPECT_NO_THROW(g2.configure(Vec<2>(0.0, 0.0), Vec<2>(0.29, 1.0), 0.1, {false, false, false}));
   EXPECT_NO_THROW(g2.configure(Vec<2>(0.0, 0.0), Vec<2>(1.0, 1.0), 0.1, {false, false, true}));
   CellGrid<3> g3;
-  EXPECT_THROW(g3.configure(Vec<3>(0.0, 0.0, 0.0), Vec<3>(1.0, 1.0, 0.25), 0.1,
+  EXPECT_THROW(g3.configure(Vec<3>(0.0, 0.0, 0.0), Vec<3>(1.0, 1.0, 0.24), 0.1,
                             {false, false, true}),
                std::invalid_argument);
-  EXPECT_NO_THROW(g3.configure(Vec<3>(0.0, 0.0, 0.0), Vec<3>(1.0, 1.0, 0.25), 0.1,
+  EXPECT_NO_THROW(g3.configure(Vec<3>(0.0, 0.0, 0.0), Vec<3>(1.0, 1.0, 0.24), 0.1,
                                {true, true, false}));
 }
 
