@@ -14,6 +14,10 @@
 //       beta = min(beta_max, 1 + d_B/d_A), d = distance to the wall surface: Morris et al.
 //       1997's extrapolated boundary velocity, which puts the no-slip plane on the surface
 //   viscosity.stress  a_i += m_j (mu_i e_i/rho_i^2 + mu_j e_j/rho_j^2) . grad W   eq. 3.22
+//     +no_slip: e_i is computed with the extrapolated wall velocities, and a wall
+//       neighbour carries the fluid particle's own e_i (the shear stress is continuous
+//       across the no-slip surface), since a wall particle's own gradient sees fluid on
+//       one side only
 //   artificial_viscosity  a_i -= m_j Pi_ij grad W, Pi_ij from eqs. 3.30-3.32
 //   xsph            dx_i/dt correction  -eps sum m_j v_ij W_ij / rho_bar_ij        eq. 4.1
 //   body_force      the accumulator starts at g
@@ -34,18 +38,18 @@ enum PairTerm : unsigned {
   kViscStress = 1u << 2,
   kArtificialViscosity = 1u << 3,
   kXsph = 1u << 4,
-  kMorrisNoSlip = 1u << 5,  // with kViscMorris: extrapolated wall velocities
+  kMorrisNoSlip = 1u << 5,  // with a viscosity: no-slip by extrapolated wall velocities
 };
 inline constexpr unsigned kPairTermMaskCount = 1u << 6;
 inline constexpr bool valid_pair_mask(unsigned m) {
-  return !((m & kViscMorris) && (m & kViscStress)) && (!(m & kMorrisNoSlip) || (m & kViscMorris));
+  return !((m & kViscMorris) && (m & kViscStress)) && (!(m & kMorrisNoSlip) || (m & (kViscMorris | kViscStress)));
 }
 
 inline std::vector<std::string> pair_term_names(unsigned mask) {
   std::vector<std::string> names{"pressure"};
   if (mask & kContinuity) names.push_back("continuity");
   if (mask & kViscMorris) names.push_back(mask & kMorrisNoSlip ? "viscosity.morris+no_slip" : "viscosity.morris");
-  if (mask & kViscStress) names.push_back("viscosity.stress");
+  if (mask & kViscStress) names.push_back(mask & kMorrisNoSlip ? "viscosity.stress+no_slip" : "viscosity.stress");
   if (mask & kArtificialViscosity) names.push_back("artificial_viscosity");
   if (mask & kXsph) names.push_back("xsph");
   return names;
@@ -143,7 +147,9 @@ void pair_forces(PairContext<D>& c) {
           if constexpr ((Mask & kXsph) != 0) xs -= (mj * wn * K::shape(q) / (0.5 * (rhoi + rhoj))) * vij;
         }
         if constexpr ((Mask & kViscStress) != 0) {
-          const M sj = E[j] * (Mu[j] / (rhoj * rhoj));
+          M sj = E[j] * (Mu[j] / (rhoj * rhoj));
+          if constexpr ((Mask & kMorrisNoSlip) != 0)
+            if (Kind[j] == ParticleKind::Wall) sj = E[i] * (Mu[j] / (rhoj * rhoj));
           acc += mj * ((si + sj) * gw);
         }
       }

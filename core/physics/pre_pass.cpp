@@ -48,7 +48,12 @@ void strain_rate(PrePassContext<D>& c) {
         if (j == i) return;
         const double r = std::sqrt(r2);
         const Vec<D> gw = xij * (gn * K::dshape(r * inv_h) / r);
-        grad.noalias() += (P.m[j] * (P.v_eval[j] - vi)) * gw.transpose();
+        double beta = 1.0;
+        if (c.wall_extrapolation && P.kind[j] == ParticleKind::Wall) {
+          const double dA = P.wall_normal[j].dot(xij) - P.wall_depth[j];
+          beta = dA * (c.beta_max - 1.0) > P.wall_depth[j] ? 1.0 + P.wall_depth[j] / dA : c.beta_max;
+        }
+        grad.noalias() += (beta * P.m[j] * (P.v_eval[j] - vi)) * gw.transpose();
       });
       grad /= P.rho_eval[i];
       P.strain_rate[i] = grad + grad.transpose() - (2.0 / 3.0) * grad.trace() * M::Identity();

@@ -20,6 +20,9 @@ struct PrePassContext {
   const std::vector<std::uint32_t>* strained = nullptr;  // strain-rate targets (fluid + walls)
   KernelKind kernel = KernelKind::Quintic;
   double h = 0.0;
+  // no-slip by extrapolated wall velocity (Morris et al. 1997) in the velocity gradient
+  bool wall_extrapolation = false;
+  double beta_max = 1.5;
 };
 
 // rho_eval_i = sum_j m_j W_ij over all neighbours, self included (eq. 3.7).

@@ -139,7 +139,9 @@ void Simulation<D>::reorder_by_cell() {
   for (std::uint32_t i = 0; i < P_.size(); ++i) {
     if (P_.kind[i] == ParticleKind::Fluid) fluid_.push_back(i);
     else wall_slots_.push_back(i);
-    if (need_strain_) strained_.push_back(i);
+    // walls need their own e only when they do not borrow the fluid's (no_slip, above)
+    if (need_strain_ && (P_.kind[i] == ParticleKind::Fluid || !(pair_mask_ & kMorrisNoSlip)))
+      strained_.push_back(i);
     slot_of_id_[static_cast<std::size_t>(P_.id[i])] = i;
   }
 }
@@ -153,7 +155,7 @@ void Simulation<D>::compile_pipeline() {
   pair_mask_ = 0;
   if (spec_.density == DensityMethod::Continuity) pair_mask_ |= kContinuity;
   if (viscous) pair_mask_ |= form == ViscosityForm::Morris ? kViscMorris : kViscStress;
-  if ((pair_mask_ & kViscMorris) && wall_count_ > 0 && spec_.walls.sph_interaction &&
+  if ((pair_mask_ & (kViscMorris | kViscStress)) && wall_count_ > 0 && spec_.walls.sph_interaction &&
       spec_.walls.no_slip == NoSlip::MorrisExtrapolation)
     pair_mask_ |= kMorrisNoSlip;
   if (spec_.artificial_viscosity) pair_mask_ |= kArtificialViscosity;
@@ -191,6 +193,8 @@ void Simulation<D>::compile_pipeline() {
   pre_ctx_.strained = &strained_;
   pre_ctx_.kernel = spec_.kernel;
   pre_ctx_.h = h_;
+  pre_ctx_.wall_extrapolation = (pair_mask_ & kMorrisNoSlip) != 0;
+  pre_ctx_.beta_max = spec_.walls.morris_beta_max;
 
   if (walls_) {
     if (spec_.walls.lennard_jones) {

@@ -66,3 +66,27 @@ TEST(PoiseuilleValidation, ZeroVelocityWallsOverpredictThePeak) {
 
 }  // namespace
 }  // namespace liqsph
+
+namespace liqsph {
+namespace {
+
+// The stress-tensor form of eq. 3.22 with the same extrapolated walls: the centre-line
+// velocity follows the series within 3 %, but the two-step derivative (eq. 3.18, then the
+// divergence of mu e) is much less accurate next to the walls than the Morris Laplacian
+// (L_inf ~ 12 % there, bench/RESULTS.md); the Morris form is the validated one.
+TEST(PoiseuilleValidation, StressFormCentreLineWithinThreePercent) {
+  CaseSpec spec = testing::load_case("poiseuille.json");
+  spec.viscosity = ViscosityForm::Stress;
+  Simulation<2> sim(spec);
+  ASSERT_NE(sim.compiled_pair_mask() & kViscStress, 0u);
+  while (sim.time() < 1.0 - 0.5 * spec.time_step.fixed_dt) ASSERT_FALSE(sim.step().has_value());
+  const double nu = spec.materials[0].dynamic_viscosity / spec.materials[0].density;
+  double peak = 0;
+  for (auto i : sim.fluid_slots()) peak = std::max(peak, sim.particles().v[i][0]);
+  const double ref = reference::poiseuille_velocity(0.5e-3 - 1.25e-5, sim.time(), spec.gravity[0], nu, 1e-3);
+  std::printf("stress form: centre-line peak / series = %.4f\n", peak / ref);
+  EXPECT_NEAR(peak / ref, 1.0, 0.03);
+}
+
+}  // namespace
+}  // namespace liqsph
