@@ -16,6 +16,22 @@
 
 using namespace liqsph;
 
+struct Errors {
+  double linf, l2;  // %, L_inf relative to the steady peak, L2 relative to the reference RMS
+};
+
+Errors errors_against_series(const Simulation<2>& sim, double F, double nu, double L) {
+  double linf = 0, e2 = 0, r2 = 0;
+  for (auto i : sim.fluid_slots()) {
+    const double ref = reference::poiseuille_velocity(sim.particles().x[i][1], sim.time(), F, nu, L);
+    const double e = sim.particles().v[i][0] - ref;
+    linf = std::max(linf, std::abs(e));
+    e2 += e * e;
+    r2 += ref * ref;
+  }
+  return {100 * linf / (F * L * L / (8 * nu)), 100 * std::sqrt(e2 / r2)};
+}
+
 struct Variant {
   const char* name;
   NoSlip no_slip;
@@ -42,16 +58,8 @@ int run_variants() {
     Simulation<2> sim(spec);
     while (sim.time() < 1.0 - 0.5 * spec.time_step.fixed_dt) sim.step();
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    double linf = 0, e2 = 0, r2 = 0;
-    for (auto i : sim.fluid_slots()) {
-      const double ref = reference::poiseuille_velocity(sim.particles().x[i][1], sim.time(), F, nu, L);
-      const double e = sim.particles().v[i][0] - ref;
-      linf = std::max(linf, std::abs(e));
-      e2 += e * e;
-      r2 += ref * ref;
-    }
-    std::printf("%-55s %10.4f %10.4f %10.2f\n", v.name, 100 * linf / (F * L * L / (8 * nu)),
-                100 * std::sqrt(e2 / r2), wall);
+    const Errors e = errors_against_series(sim, F, nu, L);
+    std::printf("%-55s %10.4f %10.4f %10.2f\n", v.name, e.linf, e.l2, wall);
   }
   return 0;
 }
@@ -81,15 +89,8 @@ int main(int argc, char** argv) {
     while (sim.time() < 1.0 - 0.5 * spec.time_step.fixed_dt)
       if (auto stop = sim.step()) { std::printf("n = %d stopped: %s\n", n, stop->message.c_str()); return 1; }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    double linf = 0, e2 = 0, r2 = 0;
-    for (auto i : sim.fluid_slots()) {
-      const double ref = reference::poiseuille_velocity(sim.particles().x[i][1], sim.time(), F, nu, L);
-      const double e = sim.particles().v[i][0] - ref;
-      linf = std::max(linf, std::abs(e));
-      e2 += e * e;
-      r2 += ref * ref;
-    }
+    const Errors e = errors_against_series(sim, F, nu, L);
     std::printf("%6d %9zu %10.2e %10.4f %10.4f %10.2f\n", n, sim.fluid_count(), spec.time_step.fixed_dt,
-                100 * linf / (F * L * L / (8 * nu)), 100 * std::sqrt(e2 / r2), wall);
+                e.linf, e.l2, wall);
   }
 }

@@ -29,6 +29,7 @@
 #include "core/case_spec.hpp"
 #include "core/neighbours/cell_grid.hpp"
 #include "core/particles/particle_set.hpp"
+#include "core/physics/no_slip.hpp"
 
 namespace liqsph {
 
@@ -128,10 +129,7 @@ void pair_forces(PairContext<D>& c) {
           if constexpr ((Mask & kViscMorris) != 0) {
             double beta = 1.0;
             if constexpr ((Mask & kMorrisNoSlip) != 0) {
-              if (Kind[j] == ParticleKind::Wall) {
-                const double dA = WallN[j].dot(xij) - WallD[j];
-                beta = dA * (c.beta_max - 1.0) > WallD[j] ? 1.0 + WallD[j] / dA : c.beta_max;
-              }
+              if (Kind[j] == ParticleKind::Wall) beta = no_slip_beta<D>(WallN[j], WallD[j], xij, c.beta_max);
             }
             acc += (beta * mj * (mui + Mu[j]) * xij.dot(gw) / (rhoi * rhoj * (r2 + eta2))) * vij;
           }

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/kernels/kernels.hpp"
+#include "core/physics/no_slip.hpp"
 
 namespace liqsph {
 
@@ -49,10 +50,8 @@ void strain_rate(PrePassContext<D>& c) {
         const double r = std::sqrt(r2);
         const Vec<D> gw = xij * (gn * K::dshape(r * inv_h) / r);
         double beta = 1.0;
-        if (c.wall_extrapolation && P.kind[j] == ParticleKind::Wall) {
-          const double dA = P.wall_normal[j].dot(xij) - P.wall_depth[j];
-          beta = dA * (c.beta_max - 1.0) > P.wall_depth[j] ? 1.0 + P.wall_depth[j] / dA : c.beta_max;
-        }
+        if (c.wall_extrapolation && P.kind[j] == ParticleKind::Wall)
+          beta = no_slip_beta<D>(P.wall_normal[j], P.wall_depth[j], xij, c.beta_max);
         grad.noalias() += (beta * P.m[j] * (P.v_eval[j] - vi)) * gw.transpose();
       });
       grad /= P.rho_eval[i];
