@@ -27,8 +27,12 @@ struct ParticleSet {
   std::vector<V> a, xsph;         // acceleration, XSPH velocity correction (eq. 4.1)
   std::vector<double> drho, p;    // density rate, pressure
   std::vector<M> strain_rate;     // e^{ab} (eq. 3.16); sized only when a module needs it
+  std::vector<double> shear_rate; // gamma-dot = sqrt(1/2 e:e) (eq. 3.26); sized with strain_rate
+  // history carried by each particle (sized only when the recovery-of-rigidity module runs)
+  std::vector<M> strain;          // accumulated strain tensor eps^{ab} = integral of e^{ab} dt (eq. 4.3)
   // constants per particle
-  std::vector<double> m, rho0, B, gamma, c0, mu;  // mass, EOS (eq. 3.23), viscosity
+  std::vector<double> m, rho0, B, gamma, c0;  // mass, EOS (eq. 3.23)
+  std::vector<double> mu;         // dynamic viscosity; the rheology module updates it every step
   std::vector<V> wall_normal;     // walls: unit surface normal into the fluid
   std::vector<double> wall_depth; // walls: distance behind the surface, m
   std::vector<ParticleKind> kind;
@@ -45,16 +49,25 @@ struct ParticleSet {
     material.assign(n, 0);
   }
 
+  // Visits every per-particle array as f(name, array), in a fixed order. Everything that
+  // must follow a particle (reorder) or survive a restart (checkpoints) goes through here,
+  // so a new array is added in one place. Arrays a case does not use are empty.
+  template <class F>
+  void for_each_array(F&& f) {
+    f("x", x); f("v", v); f("disp", disp); f("rho", rho); f("v_eval", v_eval);
+    f("rho_eval", rho_eval); f("a", a); f("xsph", xsph); f("drho", drho); f("p", p);
+    f("strain_rate", strain_rate); f("shear_rate", shear_rate); f("strain", strain);
+    f("m", m); f("rho0", rho0); f("B", B); f("gamma", gamma); f("c0", c0); f("mu", mu);
+    f("wall_normal", wall_normal); f("wall_depth", wall_depth); f("kind", kind); f("id", id);
+    f("material", material);
+  }
+
   // Applies new[i] = old[order[i]] to every array, through one scratch buffer per
   // element type, so that the step loop stops allocating once the buffers have grown.
   void reorder(const std::vector<std::uint32_t>& order) {
-    permute(x, order); permute(v, order); permute(disp, order); permute(v_eval, order);
-    permute(a, order); permute(xsph, order); permute(wall_normal, order); permute(wall_depth, order);
-    permute(rho, order); permute(rho_eval, order); permute(drho, order); permute(p, order);
-    permute(m, order); permute(rho0, order); permute(B, order); permute(gamma, order);
-    permute(c0, order); permute(mu, order);
-    permute(kind, order); permute(id, order); permute(material, order);
-    if (!strain_rate.empty()) permute(strain_rate, order);
+    for_each_array([&](const char*, auto& f) {
+      if (!f.empty()) permute(f, order);
+    });
   }
 
  private:
