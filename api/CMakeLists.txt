@@ -1,5 +1,5 @@
 # liqsph_api: case file (JSON) -> validated liqsph::CaseSpec.
-# Needs only headers from core/ (case_spec.hpp, fields.hpp); valijson is header-only.
+# Uses core/'s types and its rheology registry (to check model parameters); valijson is header-only.
 find_package(nlohmann_json 3.10 REQUIRED)
 find_path(VALIJSON_INCLUDE_DIR valijson/validator.hpp REQUIRED)
 
@@ -32,7 +32,8 @@ add_library(liqsph_api STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/case_schema_text.cpp)
 target_include_directories(liqsph_api PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(liqsph_api SYSTEM PRIVATE ${VALIJSON_INCLUDE_DIR})
-target_link_libraries(liqsph_api PUBLIC nlohmann_json::nlohmann_json)
+# liqsph_core for the rheology registry, which checks a model's parameters
+target_link_libraries(liqsph_api PUBLIC nlohmann_json::nlohmann_json liqsph_core)
 target_compile_definitions(liqsph_api PRIVATE
   LIQSPH_SCHEMA_DIR="${PROJECT_SOURCE_DIR}/schemas")
 target_compile_features(liqsph_api PUBLIC cxx_std_20)

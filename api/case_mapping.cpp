@@ -35,6 +35,54 @@ std::vector<std::string> string_list(const json& obj, const char* key,
   return it == obj.end() ? fallback : it->get<std::vector<std::string>>();
 }
 
+// tau_min = constant + ratio * max(p, 0); eqs. 4.1-4.2 from the slope when asked.
+YieldStressSpec map_yield_stress(const json& y) {
+  YieldStressSpec out;
+  if (y.is_number()) {
+    out.constant = y.get<double>();
+    return out;
+  }
+  out.constant = value_or(y, "constant", 0.0);
+  out.ratio = value_or(y, "ratio", 0.0);
+  if (y.contains("slope_gradient")) {
+    const double theta = std::atan(y["slope_gradient"].get<double>());
+    const double cos_sin = std::cos(theta) * std::sin(theta);
+    if (y.contains("unit_weight"))  // eq. 4.1: tau_min = gamma h cos(theta) sin(theta)
+      out.constant += y["unit_weight"].get<double>() * y.at("thickness").get<double>() * cos_sin;
+    else  // eq. 4.2: R = cos(theta) sin(theta)
+      out.ratio += cos_sin;
+  }
+  return out;
+}
+
+RheologySpec map_rheology(const json& r, const std::string& pointer) {
+  RheologySpec out;
+  out.json_pointer = pointer;
+  out.model = r.at("model").get<std::string>();
+  out.plastic_viscosity = value_or(r, "plastic_viscosity", 0.0);
+  if (r.contains("yield_stress")) out.yield_stress = map_yield_stress(r["yield_stress"]);
+  const json& reg = section(r, "regularisation");
+  const std::string kind = value_or<std::string>(reg, "kind", "bilinear");
+  out.regularisation = kind == "papanastasiou" ? Regularisation::Papanastasiou
+                       : kind == "none"        ? Regularisation::None
+                                               : Regularisation::Bilinear;
+  out.max_viscosity = value_or(reg, "max_viscosity", 0.0);
+  out.papanastasiou_exponent = value_or(reg, "exponent", 0.0);
+  if (r.contains("recovery")) {
+    const json& rc = r["recovery"];
+    RecoverySpec rec;
+    rec.critical_strain = value_or(rc, "critical_strain", rec.critical_strain);
+    rec.A = rc.at("A").get<double>();
+    rec.B = rc.at("B").get<double>();
+    rec.C = rc.at("C").get<double>();
+    rec.continuous = value_or<std::string>(rc, "law", "thesis") == "continuous";
+    out.recovery = rec;
+  }
+  out.initial_viscosity = value_or(r, "initial_viscosity", 0.0);
+  out.reference_shear_rate = value_or(r, "reference_shear_rate", 0.0);
+  return out;
+}
+
 MaterialSpec map_material(const std::string& name, const json& m) {
   MaterialSpec out;
   out.name = name;
@@ -45,6 +93,12 @@ MaterialSpec map_material(const std::string& name, const json& m) {
     out.dynamic_viscosity = m["kinematic_viscosity"].get<double>() * out.density;
   else
     out.dynamic_viscosity = value_or(m, "dynamic_viscosity", 0.0);
+  if (m.contains("rheology")) {
+    out.rheology = map_rheology(m["rheology"], "/materials/" + escape_pointer_token(name) + "/rheology");
+    // the viscosity particles start with, before the first rheology update
+    if (out.rheology->model == "bingham") out.dynamic_viscosity = out.rheology->plastic_viscosity;
+    if (out.rheology->model == "pseudo_plastic") out.dynamic_viscosity = out.rheology->initial_viscosity;
+  }
   return out;
 }
 
@@ -96,7 +150,7 @@ void map_physics(const json& physics, CaseSpec& spec) {
                      ? DensityMethod::Summation
                      : DensityMethod::Continuity;
   const bool viscous = std::any_of(spec.materials.begin(), spec.materials.end(),
-                                   [](const MaterialSpec& m) { return m.dynamic_viscosity > 0; });
+                                   [](const MaterialSpec& m) { return m.viscous(); });
   if (viscous) {
     const auto form = value_or<std::string>(section(physics, "viscosity"), "form", "morris");
     spec.viscosity = form == "stress" ? ViscosityForm::Stress : ViscosityForm::Morris;
@@ -240,6 +294,7 @@ CaseSpec map_case(const json& doc, const std::vector<std::string>& material_orde
   spec.limits.max_density_deviation = value_or(stability, "max_density_deviation", 0.1);
   spec.limits.max_speed = value_or(stability, "max_speed", 1e3);
   spec.limits.stop_on_wall_crossing = value_or(stability, "stop_on_wall_crossing", true);
+  spec.limits.max_viscous_dt_ratio = value_or(stability, "max_viscous_dt_ratio", spec.limits.max_viscous_dt_ratio);
 
   if (doc.contains("probes")) {
     const json& probes = doc["probes"];

@@ -9,7 +9,9 @@
 #include <string>
 
 #include "api/json_pointer.hpp"
+#include "core/error.hpp"
 #include "core/fields.hpp"
+#include "core/rheology/rheology.hpp"
 
 namespace liqsph::api::detail {
 
@@ -185,6 +187,15 @@ class Checker {
 
   void physics() {
     if (has("/physics/gravity")) vec_ok("/physics/gravity");
+    // the rheology registry is the one judge of a model's parameters
+    for (const auto& m : spec_.materials) {
+      if (!m.rheology) continue;
+      try {
+        rheology::make_model(m);
+      } catch (const CaseError& e) {
+        add(e.where(), "rheology", e.what());
+      }
+    }
     if (const auto& lj = spec_.walls.lennard_jones; lj && lj->n1 <= lj->n2)
       add("/physics/walls/lennard_jones", "bounds",
           "n1 = " + std::to_string(lj->n1) + " must be greater than n2 = " + std::to_string(lj->n2));

@@ -8,6 +8,11 @@ add_library(liqsph_core STATIC
   physics/pair_forces_registry.cpp
   physics/pre_pass.cpp
   physics/walls.cpp
+  rheology/registry.cpp
+  rheology/newtonian.cpp
+  rheology/bingham.cpp
+  rheology/pseudo_plastic.cpp
+  rheology/rheology_pass.cpp
   sim/simulation_setup.cpp
   sim/simulation_step.cpp
   sim/probes.cpp

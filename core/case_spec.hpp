@@ -19,12 +19,63 @@ enum class ViscosityForm { Morris, Stress };             // Morris et al. 1997 o
 enum class BodyKind { Fluid, Wall };
 enum class NoSlip { ZeroVelocity, MorrisExtrapolation };  // wall velocity in the viscous term
 
+// Yield stress of a viscoplastic material: tau_min = constant + ratio * max(p, 0).
+// Cases 1-2 of the thesis use a constant (eq. 4.1: gamma h cos(theta) sin(theta)); Case 3
+// makes it proportional to each particle's confining pressure, R = cos(theta) sin(theta)
+// (eq. 4.2). p is the particle's own SPH pressure (Tait, eq. 3.23), floored at 0.
+struct YieldStressSpec {
+  double constant = 0.0;  // Pa
+  double ratio = 0.0;     // R, 1
+};
+
+// How the Bingham effective viscosity mu_B + tau/gamma-dot (eq. 3.25) is kept finite as
+// the shear rate goes to 0 (it is infinite at rest, the start of every run).
+enum class Regularisation {
+  Bilinear,       // thesis §3.4: mu_eff = min(mu_max, mu_B + tau/gamma-dot), i.e. the
+                  // bi-viscosity model of O'Donovan & Tanner 1984 (rigid branch mu_max)
+  Papanastasiou,  // Papanastasiou 1987: mu_B + tau (1 - exp(-m gamma-dot)) / gamma-dot
+  None,           // eq. 3.25 as written; gamma-dot is floored at 1e-12 1/s. For studies of
+                  // the start-up blow-up the thesis describes: runs stop on the viscous
+                  // time-step condition rather than produce NaNs.
+};
+
+// Recovery of rigidity (thesis eq. 4.4): the plastic ("yield") viscosity eta_y becomes a
+// function of the accumulated strain invariant gamma = sqrt(1/2 eps:eps) (eq. 4.3):
+//   eta_y = A if gamma <= gamma_c, B gamma + C otherwise.
+// With Table 4.4's values B gamma_c + C = 0 < A, so just above gamma_c eta_y drops to ~0
+// before it rises: `continuous` uses max(A, B gamma + C) instead, which never dips.
+struct RecoverySpec {
+  double critical_strain = 0.1;  // gamma_c, 1
+  double A = 0.1;                // Pa s
+  double B = 0.0;                // Pa s (per unit strain)
+  double C = 0.0;                // Pa s
+  bool continuous = false;
+};
+
+// A material's constitutive law, selected by name from core/rheology's registry.
+struct RheologySpec {
+  std::string model = "newtonian";  // "newtonian", "bingham", "pseudo_plastic"
+  // bingham (eq. 3.24): tau = tau_min + mu_B gamma-dot
+  double plastic_viscosity = 0.0;   // mu_B (the thesis's "yield viscosity" eta_y), Pa s
+  YieldStressSpec yield_stress;
+  Regularisation regularisation = Regularisation::Bilinear;
+  double max_viscosity = 0.0;       // bilinear cap mu_max, Pa s; 0 = 1000 mu_B
+  double papanastasiou_exponent = 0.0;  // m, s
+  std::optional<RecoverySpec> recovery;
+  // pseudo_plastic (Hamada & Wakamatsu 1998, eq. 2.4): tau = eta0 gd / (1 + gd / gd_r)
+  double initial_viscosity = 0.0;       // eta0, Pa s
+  double reference_shear_rate = 0.0;    // gd_r, 1/s
+  std::string json_pointer;             // where the rheology sits in the case
+};
+
 struct MaterialSpec {
   std::string name;
   double density = 1000.0;        // rho0, kg/m^3
   double sound_speed = 20.0;      // c0, m/s (Tait EOS, eq. 3.23: B = rho0 c0^2 / gamma)
   double gamma = 7.0;             // Tait exponent
-  double dynamic_viscosity = 0.0; // mu, Pa s; 0 means inviscid
+  double dynamic_viscosity = 0.0; // mu, Pa s; 0 means inviscid (Newtonian materials)
+  std::optional<RheologySpec> rheology;  // absent: Newtonian with dynamic_viscosity
+  bool viscous() const { return dynamic_viscosity > 0 || (rheology && rheology->model != "newtonian"); }
 };
 
 struct BoxShape {
@@ -85,6 +136,11 @@ struct StabilityLimits {
   double max_density_deviation = 0.1;  // max |rho/rho0 - 1|
   double max_speed = 1e3;              // m/s
   bool stop_on_wall_crossing = true;
+  // Fixed time steps only: stop when dt exceeds this multiple of h^2 / nu_max, the explicit
+  // viscous diffusion limit (Morris et al. 1997 advise 0.125 h^2/nu). A capped Bingham
+  // viscosity or a steep recovery law can push nu far past what a fixed dt can carry; the
+  // run then stops with this reason instead of blowing up. 0 turns the check off.
+  double max_viscous_dt_ratio = 0.5;
 };
 
 enum class ProbeKind { Particle, Line, SurgeFront, ColumnHeight };

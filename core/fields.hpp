@@ -8,10 +8,14 @@
 
 namespace liqsph {
 
+// What a field needs computed; asking for it (probe or snapshot) switches the module on.
+enum class FieldNeeds { Nothing, StrainRate, StrainHistory };
+
 struct FieldInfo {
   std::string_view name;
   std::string_view unit;
   bool vector;  // one component per dimension (snapshots store positions-like N x 3)
+  FieldNeeds needs = FieldNeeds::Nothing;
 };
 
 inline const std::vector<FieldInfo>& available_fields() {
@@ -25,6 +29,18 @@ inline const std::vector<FieldInfo>& available_fields() {
       {"mass", "kg", false},
       {"kind", "1 (0 fluid, 1 wall)", false},
       {"id", "1", false},
+      // rheology (thesis §3.3.2 and §4.3): gamma-dot (eq. 3.26), mu_eff (eq. 3.25), the
+      // shear stress mu_eff gamma-dot, tau_min (eqs. 4.1-4.2) and whether tau >= tau_min
+      {"effective_viscosity", "Pa s", false},
+      {"shear_rate", "1/s", false, FieldNeeds::StrainRate},
+      {"shear_stress", "Pa", false, FieldNeeds::StrainRate},
+      {"yield_stress", "Pa", false},
+      {"yielded", "1 (1 where shear_stress >= yield_stress)", false, FieldNeeds::StrainRate},
+      // accumulated strain tensor components and its invariant gamma (eq. 4.3)
+      {"strain_xx", "1", false, FieldNeeds::StrainHistory},
+      {"strain_yy", "1", false, FieldNeeds::StrainHistory},
+      {"strain_xy", "1", false, FieldNeeds::StrainHistory},
+      {"strain_invariant", "1", false, FieldNeeds::StrainHistory},
   };
   return fields;
 }

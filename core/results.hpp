@@ -59,6 +59,20 @@ struct ModuleTiming {
 
 enum class RunOutcome { Completed, Unstable, Cancelled };
 
+// What the viscosity (a rheology's mu_eff, or a constant mu) did to the run: its range,
+// and how far its viscous time-step bound (viscous h^2/nu_max, Morris et al. 1997) sat
+// below the other bounds (CFL, force): the time the regularisation cap costs.
+struct ViscosityReport {
+  bool rheology = false;              // a non-Newtonian law ran
+  double min = 0.0, max = 0.0;        // fluid mu_eff over the whole run, Pa s
+  double cap = 0.0;                   // the largest mu_eff the laws allow, Pa s (inf: none)
+  long max_capped = 0;                // most particles on the capped (rigid) branch at once
+  double viscous_dt_min = 0.0;        // smallest viscous bound seen, s
+  double other_dt_min = 0.0;          // smallest CFL/force bound seen, s
+  long viscous_limited_steps = 0;     // adaptive: steps the viscous bound set;
+                                      // fixed dt: steps whose dt exceeded it
+};
+
 struct RunSummary {
   RunOutcome outcome = RunOutcome::Completed;
   std::string reason;    // human-readable stop reason ("" when completed)
@@ -70,6 +84,7 @@ struct RunSummary {
   double particle_steps_per_second = 0.0;
   double peak_density_deviation = 0.0;  // max |rho/rho0 - 1| over the whole run
   double peak_speed = 0.0;              // max |v| over the whole run, m/s
+  ViscosityReport viscosity;
   std::vector<ModuleTiming> modules;
 };
 

@@ -33,6 +33,7 @@ struct ParticleSet {
   // constants per particle
   std::vector<double> m, rho0, B, gamma, c0;  // mass, EOS (eq. 3.23)
   std::vector<double> mu;         // dynamic viscosity; the rheology module updates it every step
+  std::vector<double> yield_stress;  // tau_min, Pa; sized only for models with a yield stress
   std::vector<V> wall_normal;     // walls: unit surface normal into the fluid
   std::vector<double> wall_depth; // walls: distance behind the surface, m
   std::vector<ParticleKind> kind;
@@ -58,6 +59,7 @@ struct ParticleSet {
     f("rho_eval", rho_eval); f("a", a); f("xsph", xsph); f("drho", drho); f("p", p);
     f("strain_rate", strain_rate); f("shear_rate", shear_rate); f("strain", strain);
     f("m", m); f("rho0", rho0); f("B", B); f("gamma", gamma); f("c0", c0); f("mu", mu);
+    f("yield_stress", yield_stress);
     f("wall_normal", wall_normal); f("wall_depth", wall_depth); f("kind", kind); f("id", id);
     f("material", material);
   }

@@ -8,7 +8,7 @@
 // x_ij = x_i - x_j, v_ij = v_i - v_j and grad W = x_ij/r dW/dr:
 //   pressure        a_i -= m_j (p_i/rho_i^2 + p_j/rho_j^2) grad W                 eq. 3.22
 //   continuity      drho_i += m_j v_ij . grad W                                    eq. 3.20
-//   viscosity.morris  a_i += m_j (mu_i + mu_j) (x_ij . grad W) v_ij
+//   viscosity.morris  a_i += m_j (mu_i + mu_j) (x_ij . grad W) v_ij   (walls: mu_j = mu_i)
 //                          / (rho_i rho_j (r^2 + eta^2))              Morris et al. 1997 eq. 8
 //     +no_slip: for a wall neighbour B, v_AB = beta (v_A - v_B) with
 //       beta = min(beta_max, 1 + d_B/d_A), d = distance to the wall surface: Morris et al.
@@ -131,7 +131,10 @@ void pair_forces(PairContext<D>& c) {
             if constexpr ((Mask & kMorrisNoSlip) != 0) {
               if (Kind[j] == ParticleKind::Wall) beta = no_slip_beta<D>(WallN[j], WallD[j], xij, c.beta_max);
             }
-            acc += (beta * mj * (mui + Mu[j]) * xij.dot(gw) / (rhoi * rhoj * (r2 + eta2))) * vij;
+            // a wall carries the fluid particle's own viscosity: with a rheology, mu_i is
+            // the local effective viscosity, and the wall's material value means nothing
+            const double muj = Kind[j] == ParticleKind::Wall ? mui : Mu[j];
+            acc += (beta * mj * (mui + muj) * xij.dot(gw) / (rhoi * rhoj * (r2 + eta2))) * vij;
           }
           if constexpr ((Mask & kArtificialViscosity) != 0) {
             const double vx = vij.dot(xij);
@@ -145,9 +148,11 @@ void pair_forces(PairContext<D>& c) {
           if constexpr ((Mask & kXsph) != 0) xs -= (mj * wn * K::shape(q) / (0.5 * (rhoi + rhoj))) * vij;
         }
         if constexpr ((Mask & kViscStress) != 0) {
-          M sj = E[j] * (Mu[j] / (rhoj * rhoj));
+          const bool wall = Kind[j] == ParticleKind::Wall;
+          const double muj = wall ? mui : Mu[j];  // walls carry mu_i, as in the Morris term
+          M sj = E[j] * (muj / (rhoj * rhoj));
           if constexpr ((Mask & kMorrisNoSlip) != 0)
-            if (Kind[j] == ParticleKind::Wall) sj = E[i] * (Mu[j] / (rhoj * rhoj));
+            if (wall) sj = E[i] * (muj / (rhoj * rhoj));
           acc += mj * ((si + sj) * gw);
         }
       }

@@ -56,6 +56,7 @@ void strain_rate(PrePassContext<D>& c) {
       });
       grad /= P.rho_eval[i];
       P.strain_rate[i] = grad + grad.transpose() - (2.0 / 3.0) * grad.trace() * M::Identity();
+      if (!P.shear_rate.empty()) P.shear_rate[i] = std::sqrt(0.5 * P.strain_rate[i].squaredNorm());  // eq. 3.26
     }
   });
 }

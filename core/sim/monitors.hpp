@@ -16,10 +16,12 @@ struct MonitorValues {
   long non_finite = 0;                 // particles with NaN/Inf in x, v or rho
   long left_domain = 0;                // fluid particles outside the domain box
   long wall_crossings = 0;             // fluid particles found behind a wall
+  double viscous_dt_ratio = 0.0;       // fixed dt only: dt nu_max / h^2 (0 when adaptive)
 };
 
 struct StopReason {
-  std::string monitor;  // "non_finite", "density_deviation", "speed", "left_domain", "wall_crossing", "time_step"
+  std::string monitor;  // "non_finite", "density_deviation", "speed", "left_domain", "wall_crossing",
+                        // "viscous_time_step", "time_step"
   double value = 0.0, limit = 0.0;
   double time = 0.0;
   long step = 0;
@@ -43,6 +45,13 @@ inline std::optional<StopReason> check_limits(const MonitorValues& m, const Stab
   if (lim.stop_on_wall_crossing && m.wall_crossings > 0)
     return stop("wall_crossing", static_cast<double>(m.wall_crossings), 0.0,
                 std::to_string(m.wall_crossings) + " fluid particle(s) crossed a wall");
+  if (lim.max_viscous_dt_ratio > 0 && m.viscous_dt_ratio > lim.max_viscous_dt_ratio)
+    return stop("viscous_time_step", m.viscous_dt_ratio, lim.max_viscous_dt_ratio,
+                "the fixed time step is " + std::to_string(m.viscous_dt_ratio) +
+                    " h^2/nu_max (nu_max = " + std::to_string(m.max_kinematic_viscosity) +
+                    " m^2/s), past the explicit viscous stability limit " +
+                    std::to_string(lim.max_viscous_dt_ratio) +
+                    " h^2/nu: lower the time step, lower the viscosity cap, or use an adaptive time step");
   if (m.max_density_deviation > lim.max_density_deviation)
     return stop("density_deviation", m.max_density_deviation, lim.max_density_deviation,
                 "max |rho/rho0 - 1| = " + std::to_string(m.max_density_deviation) +

@@ -22,6 +22,20 @@ void particle_field_value(const ParticleSet<D>& P, std::uint32_t i, const std::s
   else if (name == "mass") out.push_back(P.m[i]);
   else if (name == "kind") out.push_back(static_cast<double>(P.kind[i]));
   else if (name == "id") out.push_back(static_cast<double>(P.id[i]));
+  else if (name == "effective_viscosity") out.push_back(P.mu[i]);
+  else if (name == "yield_stress") out.push_back(P.yield_stress.empty() ? 0.0 : P.yield_stress[i]);
+  else if (name == "shear_rate" || name == "shear_stress" || name == "yielded") {
+    const double gd = P.shear_rate.empty() ? 0.0 : P.shear_rate[i];
+    const double tau = P.mu[i] * gd;
+    const double tau_y = P.yield_stress.empty() ? 0.0 : P.yield_stress[i];
+    out.push_back(name == "shear_rate" ? gd : name == "shear_stress" ? tau : (tau >= tau_y ? 1.0 : 0.0));
+  } else if (name.rfind("strain_", 0) == 0 && !P.strain.empty()) {
+    const auto& e = P.strain[i];
+    if (name == "strain_xx") out.push_back(e(0, 0));
+    else if (name == "strain_yy") out.push_back(e(1, 1));
+    else if (name == "strain_xy") out.push_back(e(0, 1));
+    else out.push_back(std::sqrt(0.5 * e.squaredNorm()));
+  }
   else throw CaseError("", "field '" + name + "' is not computed by this engine");
 }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 
 #include "core/error.hpp"
 #include "core/fields.hpp"
@@ -18,10 +19,9 @@ namespace {
 template <int D>
 class SnapshotBuilder {
  public:
-  explicit SnapshotBuilder(const CaseSpec& spec) {
+  SnapshotBuilder(const CaseSpec& spec, const Simulation<D>& sim) {
     fields_ = spec.output.snapshot_fields;
-    if (fields_.empty())
-      for (const auto& f : available_fields()) fields_.emplace_back(f.name);
+    if (fields_.empty()) fields_ = sim.default_snapshot_fields();
     fields_.erase(std::remove(fields_.begin(), fields_.end(), "position"), fields_.end());
     fields_.insert(fields_.begin(), "position");
   }
@@ -59,7 +59,7 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
 
   Simulation<D> sim(spec);
   ProbeRecorder<D> probes(spec, sim);
-  SnapshotBuilder<D> snapshots(spec);
+  SnapshotBuilder<D> snapshots(spec, sim);
 
   RunHeader header;
   header.case_name = spec.name;
@@ -104,6 +104,12 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
   take_outputs(false);
 
   RunSummary summary;
+  ViscosityReport& vr = summary.viscosity;
+  vr.rheology = sim.has_rheology();
+  vr.cap = sim.viscosity_cap();
+  vr.min = sim.viscosity_range().min;
+  vr.max = sim.viscosity_range().max;
+  vr.viscous_dt_min = vr.other_dt_min = std::numeric_limits<double>::infinity();
   auto last_report = clock::now();
   const double end = spec.end_time;
   while (sim.time() < end - 1e-12 * std::max(1.0, end) && sim.steps() < spec.max_steps) {
@@ -115,6 +121,18 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
     auto stop = sim.step();
     summary.peak_density_deviation = std::max(summary.peak_density_deviation, sim.monitors().max_density_deviation);
     summary.peak_speed = std::max(summary.peak_speed, sim.monitors().max_speed);
+    {
+      const auto& range = sim.viscosity_range();
+      if (vr.rheology) {
+        vr.min = std::min(vr.min, range.min);
+        vr.max = std::max(vr.max, range.max);
+        vr.max_capped = std::max(vr.max_capped, range.capped);
+      }
+      const double dv = sim.last_viscous_dt_bound(), other = sim.last_other_dt_bound();
+      vr.viscous_dt_min = std::min(vr.viscous_dt_min, dv);
+      vr.other_dt_min = std::min(vr.other_dt_min, other);
+      if (spec.time_step.adaptive ? dv < other : sim.last_dt() > dv) ++vr.viscous_limited_steps;
+    }
     if (stop) {
       summary.outcome = RunOutcome::Unstable;
       summary.reason = stop->message;

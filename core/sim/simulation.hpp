@@ -22,6 +22,8 @@
 #include "core/physics/pair_terms.hpp"
 #include "core/physics/pre_pass.hpp"
 #include "core/physics/walls.hpp"
+#include "core/rheology/rheology.hpp"
+#include "core/rheology/rheology_pass.hpp"
 #include "core/results.hpp"
 #include "core/sim/monitors.hpp"
 
@@ -75,6 +77,22 @@ class Simulation {
   unsigned executed_pair_mask() const { return pair_ctx_.executed_mask; }
   unsigned compiled_pair_mask() const { return pair_mask_; }
 
+  // True when the compiled pipeline computes this field (a rheology field needs the
+  // strain-rate or strain-history module); unknown names are false.
+  bool computes_field(const std::string& name) const;
+  // Fields a snapshot holds when the case lists none: every field this pipeline computes.
+  std::vector<std::string> default_snapshot_fields() const;
+  bool has_rheology() const { return rheology_.has_value(); }
+  // Fluid viscosity range after the last force evaluation (mu_eff with a rheology).
+  const rheology::ViscosityRange& viscosity_range() const { return visc_range_; }
+  // The largest viscosity any material's law can return (infinity when unbounded).
+  double viscosity_cap() const { return viscosity_cap_; }
+  // Time-step bounds at the last step: the viscous one (viscous h^2 / nu_max, Morris et al.
+  // 1997) and the smallest of the others (CFL, force, dt_max); with a fixed dt both are
+  // what the adaptive scheme would have used.
+  double last_viscous_dt_bound() const { return dt_viscous_; }
+  double last_other_dt_bound() const { return dt_other_; }
+
   // Current slot of the particle with original id `id`.
   std::uint32_t slot_of(std::int32_t id) const { return slot_of_id_[static_cast<std::size_t>(id)]; }
 
@@ -84,6 +102,8 @@ class Simulation {
   void evaluate_forces();  // neighbour search .. walls, at the current x, v_eval, rho_eval
   void reorder_by_cell();
   double stable_dt() const;
+  void dt_bounds(double& viscous, double& other) const;
+  void compile_rheology();
 
   CaseSpec spec_;
   double dx_ = 0.0, h_ = 0.0, support_ = 3.0;
@@ -99,12 +119,18 @@ class Simulation {
   PairForcesFn<D> pair_fn_ = nullptr;
   PairContext<D> pair_ctx_;
   PrePassContext<D> pre_ctx_;
-  bool need_strain_ = false;
+  bool need_strain_ = false;    // strain-rate tensor pass (stress form, rheology, outputs)
+  bool need_history_ = false;   // accumulated strain (recovery of rigidity, outputs)
+  std::vector<std::unique_ptr<rheology::RheologyModel>> models_;
+  rheology::RheologyPassContext<D> rheo_ctx_;
+  rheology::ViscosityRange visc_range_;
+  double viscosity_cap_ = 0.0;
+  double dt_viscous_ = 0.0, dt_other_ = 0.0;
 
   // pipeline modules (std::optional: absent modules do not exist at all)
   ModuleClock kick_drift_{"integrator.kick_drift"};
   ModuleClock neighbours_{"neighbour_search"};
-  std::optional<ModuleClock> summation_, strain_;
+  std::optional<ModuleClock> summation_, strain_, rheology_, strain_history_;
   ModuleClock eos_{"eos.tait"};
   ModuleClock pair_{"pair_forces"};
   std::optional<ModuleClock> wall_clock_, wall_pressure_;

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "core/fields.hpp"
 #include "core/kernels/kernels.hpp"
 #include "core/scene/fill.hpp"
 #include "core/sim/simulation.hpp"
@@ -149,7 +150,7 @@ void Simulation<D>::reorder_by_cell() {
 template <int D>
 void Simulation<D>::compile_pipeline() {
   bool viscous = false;
-  for (const auto& m : spec_.materials) viscous = viscous || m.dynamic_viscosity > 0;
+  for (const auto& m : spec_.materials) viscous = viscous || m.viscous();
   const ViscosityForm form = spec_.viscosity.value_or(ViscosityForm::Morris);
 
   pair_mask_ = 0;
@@ -163,10 +164,16 @@ void Simulation<D>::compile_pipeline() {
   pair_fn_ = find_pair_forces<D>(spec_.kernel, pair_mask_);
 
   need_strain_ = (pair_mask_ & kViscStress) != 0;
+  compile_rheology();
   if (need_strain_) {
     P_.strain_rate.assign(P_.size(), Mat<D>::Zero());
+    P_.shear_rate.assign(P_.size(), 0.0);
     strain_.emplace("strain_rate");
     reorder_by_cell();  // fills strained_
+  }
+  if (need_history_) {
+    P_.strain.assign(P_.size(), Mat<D>::Zero());
+    strain_history_.emplace("rheology.strain_history");
   }
   if (spec_.density == DensityMethod::Summation) summation_.emplace("density.summation");
   if (!wall_slots_.empty() && spec_.walls.extrapolated_pressure) wall_pressure_.emplace("walls.pressure");
@@ -206,7 +213,10 @@ void Simulation<D>::compile_pipeline() {
     }
   }
 
-  evaluate_forces();  // a^0, drho^0 for the first kick
+  rheo_ctx_.particles = &P_;
+  rheo_ctx_.fluid = &fluid_;
+
+  evaluate_forces();  // a^0, drho^0 for the first kick (and mu_eff at rest)
   // monitors at t = 0 feed the first adaptive time step
   for (auto i : fluid_) {
     monitors_.max_sound_speed = std::max(monitors_.max_sound_speed, P_.c0[i]);
@@ -214,6 +224,71 @@ void Simulation<D>::compile_pipeline() {
     monitors_.max_acceleration = std::max(monitors_.max_acceleration, P_.a[i].norm());
     monitors_.max_speed = std::max(monitors_.max_speed, P_.v[i].norm());
   }
+  if (!rheology_ && !fluid_.empty()) {  // constant viscosities: report their range once
+    visc_range_.min = visc_range_.max = P_.mu[fluid_[0]];
+    for (auto i : fluid_) {
+      visc_range_.min = std::min(visc_range_.min, P_.mu[i]);
+      visc_range_.max = std::max(visc_range_.max, P_.mu[i]);
+    }
+  }
+}
+
+// The rheology layer: a model per material that names a non-Newtonian law, and the
+// strain-rate / strain-history modules that the laws or the requested outputs need.
+template <int D>
+void Simulation<D>::compile_rheology() {
+  std::string names;
+  bool yield = false;
+  viscosity_cap_ = 0.0;
+  for (const auto& m : spec_.materials) {
+    const bool active = m.rheology && m.rheology->model != "newtonian";
+    models_.push_back(active ? rheology::make_model(m) : nullptr);
+    rheo_ctx_.by_material.push_back(models_.back().get());
+    viscosity_cap_ = std::max(viscosity_cap_, active ? models_.back()->viscosity_cap() : m.dynamic_viscosity);
+    if (!active) continue;
+    need_strain_ = true;
+    need_history_ = need_history_ || models_.back()->needs_strain();
+    yield = yield || models_.back()->has_yield_stress();
+    const std::string d = models_.back()->describe();
+    if (names.find(d) == std::string::npos) names += (names.empty() ? "" : "+") + d;
+  }
+  if (!names.empty()) rheology_.emplace("rheology." + names);
+  if (yield) P_.yield_stress.assign(P_.size(), 0.0);
+
+  // Outputs that ask for gamma-dot or strain switch their module on (and only then).
+  std::vector<std::string> requested = spec_.output.snapshot_fields;
+  for (const auto& probe : spec_.probes) requested.insert(requested.end(), probe.fields.begin(), probe.fields.end());
+  for (const auto& name : requested) {
+    const FieldInfo* info = find_field(name);
+    if (!info) continue;
+    if (info->needs == FieldNeeds::StrainRate) need_strain_ = true;
+    if (info->needs == FieldNeeds::StrainHistory) need_strain_ = need_history_ = true;
+  }
+}
+
+template <int D>
+bool Simulation<D>::computes_field(const std::string& name) const {
+  const FieldInfo* info = find_field(name);
+  if (!info) return false;
+  switch (info->needs) {
+    case FieldNeeds::Nothing: return true;
+    case FieldNeeds::StrainRate: return need_strain_;
+    case FieldNeeds::StrainHistory: return need_history_;
+  }
+  return false;
+}
+
+template <int D>
+std::vector<std::string> Simulation<D>::default_snapshot_fields() const {
+  std::vector<std::string> out;
+  for (const auto& f : available_fields()) {
+    const std::string name(f.name);
+    if (!computes_field(name)) continue;
+    // rheology outputs are noise in a Newtonian run's snapshots
+    if (!rheology_ && (name == "yield_stress" || name == "yielded" || name == "effective_viscosity")) continue;
+    out.push_back(name);
+  }
+  return out;
 }
 
 template <int D>
@@ -229,6 +304,7 @@ std::vector<ModuleTiming> Simulation<D>::module_timings() const {
   if (summation_) out.push_back(summation_->timing());
   if (strain_) out.push_back(strain_->timing());
   out.push_back(eos_.timing());
+  if (rheology_) out.push_back(rheology_->timing());
   if (wall_pressure_) out.push_back(wall_pressure_->timing());
   ModuleTiming pair = pair_.timing();
   std::string terms;
@@ -238,6 +314,7 @@ std::vector<ModuleTiming> Simulation<D>::module_timings() const {
   out.push_back(pair);
   if (wall_clock_) out.push_back(wall_clock_->timing());
   out.push_back(kick_.timing());
+  if (strain_history_) out.push_back(strain_history_->timing());
   out.push_back(monitor_clock_.timing());
   return out;
 }

@@ -33,6 +33,7 @@ void Simulation<D>::evaluate_forces() {
       P_.p[i] = tait(P_.rho_eval[i], P_.rho0[i], P_.B[i], P_.gamma[i]);
     }
   });
+  if (rheology_) rheology_->run([&] { visc_range_ = rheology::update_viscosity<D>(rheo_ctx_); });
   if (wall_pressure_) wall_pressure_->run([&] { wall_pressure<D>(pre_ctx_, wall_slots_, pair_ctx_.gravity); });
   pair_.run([&] { pair_fn_(pair_ctx_); });
   if (wall_clock_) {
@@ -44,17 +45,25 @@ void Simulation<D>::evaluate_forces() {
 }
 
 template <int D>
-double Simulation<D>::stable_dt() const {
+void Simulation<D>::dt_bounds(double& viscous, double& other) const {
   const TimeStepSpec& ts = spec_.time_step;
-  if (!ts.adaptive) return ts.fixed_dt;
   // Morris et al. 1997 (eqs. 9-11): CFL on c (+ the flow speed, for safety in fast
-  // free-surface flows), the force condition and the viscous diffusion condition.
-  double dt = ts.dt_max;
+  // free-surface flows), the force condition and the viscous diffusion condition. With a
+  // rheology nu_max is the largest mu_eff / rho: the regularisation cap sets it.
   const MonitorValues& m = monitors_;
-  if (m.max_sound_speed + m.max_speed > 0) dt = std::min(dt, ts.cfl * h_ / (m.max_sound_speed + m.max_speed));
-  if (m.max_acceleration > 0) dt = std::min(dt, ts.force * std::sqrt(h_ / m.max_acceleration));
-  if (m.max_kinematic_viscosity > 0) dt = std::min(dt, ts.viscous * h_ * h_ / m.max_kinematic_viscosity);
-  return dt;
+  other = ts.dt_max;
+  if (m.max_sound_speed + m.max_speed > 0) other = std::min(other, ts.cfl * h_ / (m.max_sound_speed + m.max_speed));
+  if (m.max_acceleration > 0) other = std::min(other, ts.force * std::sqrt(h_ / m.max_acceleration));
+  viscous = m.max_kinematic_viscosity > 0 ? ts.viscous * h_ * h_ / m.max_kinematic_viscosity
+                                          : std::numeric_limits<double>::infinity();
+}
+
+template <int D>
+double Simulation<D>::stable_dt() const {
+  if (!spec_.time_step.adaptive) return spec_.time_step.fixed_dt;
+  double viscous = 0.0, other = 0.0;
+  dt_bounds(viscous, other);
+  return std::min(viscous, other);
 }
 
 template <int D>
@@ -64,6 +73,7 @@ double Simulation<D>::next_dt() const {
 
 template <int D>
 std::optional<StopReason> Simulation<D>::step() {
+  dt_bounds(dt_viscous_, dt_other_);
   double dt = stable_dt();
   if (dt_clamp_ > 0 && dt_clamp_ < dt) dt = dt_clamp_;
   dt_clamp_ = 0.0;
@@ -114,6 +124,8 @@ std::optional<StopReason> Simulation<D>::step() {
     }
   });
 
+  if (strain_history_) strain_history_->run([&] { rheology::accumulate_strain<D>(rheo_ctx_, dt); });
+
   time_ += dt;
   ++steps_;
   last_dt_ = dt;
@@ -136,6 +148,8 @@ std::optional<StopReason> Simulation<D>::step() {
     }
     monitors_ = {dev, std::sqrt(speed2), std::sqrt(acc2), cmax, numax, bad, outside,
                  last_crossing_.count};
+    // A fixed dt against the explicit viscous limit h^2 / nu_max (adaptive steps obey it).
+    if (!spec_.time_step.adaptive) monitors_.viscous_dt_ratio = dt * numax / (h_ * h_);
   });
   return check_limits(monitors_, spec_.limits, time_, steps_);
 }

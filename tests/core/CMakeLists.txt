@@ -14,3 +14,7 @@ liqsph_test(core_fill_test LABEL unit
 liqsph_test(core_monitors_test LABEL unit
   SOURCES monitors_test.cpp
   LIBS liqsph_core)
+
+liqsph_test(core_rheology_test LABEL unit
+  SOURCES rheology_test.cpp
+  LIBS liqsph_core)

@@ -18,7 +18,7 @@ CaseSpec inviscid_box() {
   c.spacing = 0.01;
   c.domain_min = {-0.1, -0.1, 0};
   c.domain_max = {0.3, 0.3, 0};
-  c.materials.push_back({"water", 1000.0, 10.0, 7.0, 0.0});
+  c.materials.push_back({"water", 1000.0, 10.0, 7.0, 0.0, {}});
   c.bodies.push_back(testing::box_body("column", BodyKind::Fluid, {0, 0, 0}, {0.1, 0.1, 0}));
   c.end_time = 0.01;
   return c;

@@ -27,7 +27,7 @@ inline CaseSpec column_3d(double a, double H, double dx, double tank_length, boo
   c.domain_min = {-t - dx, 0, -t - dx};
   c.domain_max = {tank_length + t + dx, w, 2.5 * H};
   c.periodic = {false, true, false};
-  c.materials.push_back({"water", 1000.0, 10.0 * std::sqrt(9.81 * H), 7.0, 1e-3});
+  c.materials.push_back({"water", 1000.0, 10.0 * std::sqrt(9.81 * H), 7.0, 1e-3, {}});
   c.bodies.push_back(box_body("column", BodyKind::Fluid, {0, 0, 0}, {a, w, H}));
   c.bodies.push_back(box_body("floor", BodyKind::Wall, {-t, 0, -t}, {tank_length + t, w, 0}));
   c.bodies.push_back(box_body("left", BodyKind::Wall, {-t, 0, 0}, {0, w, 2 * H}));

@@ -1,0 +1,197 @@
+// Rheology models against hand-computed values (thesis eqs. 2.4, 3.24-3.26, 4.1-4.4),
+// including the gamma-dot -> 0 limit every run starts from.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "core/error.hpp"
+#include "core/rheology/recovery_law.hpp"
+#include "core/rheology/rheology.hpp"
+#include "core/rheology/rheology_pass.hpp"
+#include "core/rheology/yield_stress.hpp"
+
+namespace liqsph::rheology {
+namespace {
+
+MaterialSpec bingham(double mu_b, double tau, Regularisation reg = Regularisation::Bilinear, double cap = 0,
+                     double m = 0) {
+  MaterialSpec mat;
+  mat.name = "mud";
+  mat.density = 1452;
+  RheologySpec r;
+  r.model = "bingham";
+  r.plastic_viscosity = mu_b;
+  r.yield_stress.constant = tau;
+  r.regularisation = reg;
+  r.max_viscosity = cap;
+  r.papanastasiou_exponent = m;
+  r.json_pointer = "/materials/mud/rheology";
+  mat.rheology = r;
+  return mat;
+}
+
+double mu(const RheologyModel& model, double gd, double p = 0, double strain = 0) {
+  return model.viscosity({gd, p, strain});
+}
+
+TEST(Rheology, NewtonianIsConstant) {
+  MaterialSpec mat;
+  mat.dynamic_viscosity = 5.0;  // Table 3.5
+  auto model = make_model(mat);
+  EXPECT_DOUBLE_EQ(mu(*model, 0.0), 5.0);
+  EXPECT_DOUBLE_EQ(mu(*model, 123.0), 5.0);
+  EXPECT_FALSE(model->has_yield_stress());
+}
+
+// Water-clay mixture of Table 3.6: mu_B = 0.07 Pa s, tau_B = 15 Pa, cap 70 Pa s.
+TEST(Rheology, BilinearBinghamFollowsEq325AboveTheKneeAndIsCappedBelow) {
+  auto model = make_model(bingham(0.07, 15.0, Regularisation::Bilinear, 70.0));
+  EXPECT_DOUBLE_EQ(mu(*model, 1.0), 0.07 + 15.0);       // eq. 3.25
+  EXPECT_DOUBLE_EQ(mu(*model, 10.0), 0.07 + 1.5);
+  EXPECT_DOUBLE_EQ(mu(*model, 0.1), 70.0);              // below the knee 15 / 69.93
+  EXPECT_DOUBLE_EQ(mu(*model, 0.0), 70.0);              // at rest: finite, the cap
+  const double knee = 15.0 / (70.0 - 0.07);
+  EXPECT_DOUBLE_EQ(mu(*model, knee * 1.001), 0.07 + 15.0 / (knee * 1.001));
+  EXPECT_DOUBLE_EQ(model->viscosity_cap(), 70.0);
+  // shear stress mu gd is continuous across the knee and equals tau + mu_B gd above it
+  EXPECT_NEAR(mu(*model, knee) * knee, 15.0 + 0.07 * knee, 1e-12);
+}
+
+TEST(Rheology, BilinearDefaultCapIsAThousandPlasticViscosities) {
+  auto model = make_model(bingham(0.07, 15.0));
+  EXPECT_DOUBLE_EQ(model->viscosity_cap(), 70.0);
+  EXPECT_DOUBLE_EQ(mu(*model, 0.0), 70.0);
+}
+
+TEST(Rheology, PapanastasiouTendsToMuPlusMTauAtRest) {
+  auto model = make_model(bingham(0.07, 15.0, Regularisation::Papanastasiou, 0, 100.0));
+  EXPECT_NEAR(mu(*model, 0.0), 0.07 + 100.0 * 15.0, 1e-9);
+  EXPECT_NEAR(mu(*model, 1e-12), 0.07 + 100.0 * 15.0, 1e-6);
+  EXPECT_NEAR(mu(*model, 0.01), 0.07 + 15.0 * (1.0 - std::exp(-1.0)) / 0.01, 1e-9);
+  EXPECT_NEAR(mu(*model, 1.0), 0.07 + 15.0, 1e-9);  // exp(-100) is nothing
+  EXPECT_NEAR(model->viscosity_cap(), 1500.07, 1e-9);
+}
+
+TEST(Rheology, UnregularisedBinghamIsEq325WithAFlooredShearRate) {
+  auto model = make_model(bingham(0.07, 15.0, Regularisation::None));
+  EXPECT_DOUBLE_EQ(mu(*model, 2.0), 0.07 + 7.5);
+  EXPECT_DOUBLE_EQ(mu(*model, 0.0), 0.07 + 15.0 / 1e-12);
+  EXPECT_TRUE(std::isinf(model->viscosity_cap()));
+}
+
+TEST(Rheology, PressureProportionalYieldStress) {
+  MaterialSpec mat = bingham(0.1, 0.0, Regularisation::Bilinear, 1000.0);
+  mat.rheology->yield_stress = {0.0, 0.02};  // Case 3, Table 4.2
+  auto model = make_model(mat);
+  EXPECT_DOUBLE_EQ(model->yield_stress(5000.0), 100.0);
+  EXPECT_DOUBLE_EQ(model->yield_stress(-300.0), 0.0);    // tension carries no strength
+  EXPECT_DOUBLE_EQ(mu(*model, 1.0, 5000.0), 0.1 + 100.0);
+  EXPECT_DOUBLE_EQ(mu(*model, 0.0, -300.0), 0.1);         // no yield stress: just mu_B
+  EXPECT_DOUBLE_EQ(mu(*model, 0.0, 5000.0), 1000.0);
+  EXPECT_DOUBLE_EQ(yield_stress_at({54.0, 0.02}, 1000.0), 74.0);
+}
+
+// Table 4.4: Model 1 (B = 1.1e4, C = -1.1e3) and Model 2 (B = 1.1e5, C = -1.1e4), A = 0.1.
+TEST(Rheology, RecoveryLawOfEq44AndItsContinuousVariant) {
+  RecoverySpec m1{0.1, 0.1, 1.1e4, -1.1e3, false};
+  RecoverySpec m2{0.1, 0.1, 1.1e5, -1.1e4, false};
+  EXPECT_DOUBLE_EQ(recovered_viscosity(m1, 0.0), 0.1);
+  EXPECT_DOUBLE_EQ(recovered_viscosity(m1, 0.1), 0.1);  // gamma <= gamma_c
+  EXPECT_NEAR(recovered_viscosity(m1, 0.2), 1100.0, 1e-9);
+  EXPECT_NEAR(recovered_viscosity(m2, 0.2), 11000.0, 1e-8);
+  // B gamma_c + C = 0: the thesis law dips below A just past gamma_c ...
+  EXPECT_NEAR(recovered_viscosity(m1, 0.100001), 0.011, 1e-9);
+  EXPECT_NEAR(recovered_viscosity(m1, 0.10001), 0.11, 1e-9);
+  // ... the continuous variant never goes below A
+  RecoverySpec m1c = m1;
+  m1c.continuous = true;
+  EXPECT_DOUBLE_EQ(recovered_viscosity(m1c, 0.100001), 0.1);
+  EXPECT_NEAR(recovered_viscosity(m1c, 0.2), 1100.0, 1e-9);
+  // a line that would go negative is floored at 0
+  RecoverySpec neg{0.1, 0.1, 1.0, -1.0, false};
+  EXPECT_DOUBLE_EQ(recovered_viscosity(neg, 0.5), 0.0);
+}
+
+TEST(Rheology, BinghamWithRecoveryUsesTheRecoveredPlasticViscosity) {
+  MaterialSpec mat = bingham(0.1, 10.0, Regularisation::Bilinear, 1e5);  // the pile, §4.5
+  mat.rheology->recovery = RecoverySpec{0.1, 0.1, 1.1e5, -1.1e4, false};
+  auto model = make_model(mat);
+  EXPECT_TRUE(model->needs_strain());
+  EXPECT_DOUBLE_EQ(mu(*model, 1.0, 0.0, 0.05), 0.1 + 10.0);
+  EXPECT_NEAR(mu(*model, 1.0, 0.0, 0.15), 1.1e5 * 0.15 - 1.1e4 + 10.0, 1e-7);
+  EXPECT_NEAR(mu(*model, 1.0, 0.0, 0.5), 1.1e5 * 0.5 - 1.1e4 + 10.0, 1e-7);
+  EXPECT_DOUBLE_EQ(mu(*model, 1.0, 0.0, 2.0), 1e5);  // recovered past the cap: the cap
+}
+
+// Hamada & Wakamatsu's pseudo-plastic law, eq. 2.4.
+TEST(Rheology, PseudoPlasticHalvesAtTheReferenceRate) {
+  MaterialSpec mat;
+  RheologySpec r;
+  r.model = "pseudo_plastic";
+  r.initial_viscosity = 10.0;
+  r.reference_shear_rate = 0.5;
+  mat.rheology = r;
+  auto model = make_model(mat);
+  EXPECT_DOUBLE_EQ(mu(*model, 0.0), 10.0);
+  EXPECT_DOUBLE_EQ(mu(*model, 0.5), 5.0);
+  EXPECT_DOUBLE_EQ(mu(*model, 1.5) * 1.5, 10.0 * 1.5 / (1.0 + 3.0));  // tau of eq. 2.4
+}
+
+TEST(Rheology, BadParametersNameTheirPointer) {
+  MaterialSpec unknown = bingham(0.1, 1.0);
+  unknown.rheology->model = "herschel_bulkley";
+  try {
+    make_model(unknown);
+    FAIL() << "unknown model accepted";
+  } catch (const CaseError& e) {
+    EXPECT_EQ(e.where(), "/materials/mud/rheology/model");
+    EXPECT_NE(std::string(e.what()).find("bingham"), std::string::npos);  // lists the known ones
+  }
+  MaterialSpec papa = bingham(0.1, 1.0, Regularisation::Papanastasiou, 0, 0);
+  try {
+    make_model(papa);
+    FAIL() << "papanastasiou without exponent accepted";
+  } catch (const CaseError& e) {
+    EXPECT_EQ(e.where(), "/materials/mud/rheology/regularisation/exponent");
+  }
+  MaterialSpec low_cap = bingham(1.0, 1.0, Regularisation::Bilinear, 0.5);
+  EXPECT_THROW(make_model(low_cap), CaseError);
+}
+
+TEST(Rheology, TensorInvariantOfSimpleShearIsTheShearRate) {
+  Mat<2> e;
+  e << 0.0, 0.3, 0.3, 0.0;  // v_x = 0.3 y: e = grad v + grad v^T (eq. 3.16)
+  EXPECT_NEAR(tensor_invariant(e), 0.3, 1e-15);
+  Mat<3> e3 = Mat<3>::Zero();
+  e3(0, 2) = e3(2, 0) = 2.0;
+  EXPECT_NEAR(tensor_invariant(e3), 2.0, 1e-15);
+}
+
+TEST(Rheology, PassesUpdateViscosityAndIntegrateStrain) {
+  ParticleSet<2> P;
+  P.resize(2);
+  P.material = {0, 0};
+  P.strain_rate.assign(2, Mat<2>::Zero());
+  P.shear_rate = {0.0, 2.0};
+  P.strain.assign(2, Mat<2>::Zero());
+  P.yield_stress.assign(2, 0.0);
+  P.strain_rate[1] << 0.0, 2.0, 2.0, 0.0;
+  std::vector<std::uint32_t> fluid{0, 1};
+  auto model = make_model(bingham(0.07, 15.0, Regularisation::Bilinear, 70.0));
+  RheologyPassContext<2> c{&P, &fluid, {model.get()}};
+  const ViscosityRange range = update_viscosity<2>(c);
+  EXPECT_DOUBLE_EQ(P.mu[0], 70.0);
+  EXPECT_DOUBLE_EQ(P.mu[1], 0.07 + 7.5);
+  EXPECT_DOUBLE_EQ(P.yield_stress[1], 15.0);
+  EXPECT_DOUBLE_EQ(range.min, 7.57);
+  EXPECT_DOUBLE_EQ(range.max, 70.0);
+  EXPECT_EQ(range.capped, 1);
+  for (int k = 0; k < 10; ++k) accumulate_strain<2>(c, 0.01);
+  EXPECT_NEAR(P.strain[1](0, 1), 0.2, 1e-14);
+  EXPECT_NEAR(tensor_invariant(P.strain[1]), 0.2, 1e-14);
+  EXPECT_DOUBLE_EQ(tensor_invariant(P.strain[0]), 0.0);
+}
+
+}  // namespace
+}  // namespace liqsph::rheology
