@@ -6,3 +6,5 @@ liqsph_test(validation_3d LABEL validation
   SOURCES three_d_test.cpp LIBS liqsph_core liqsph_api)
 liqsph_test(unit_pipeline LABEL unit
   SOURCES pipeline_test.cpp LIBS liqsph_core liqsph_api)
+liqsph_test(validation_bingham_poiseuille LABEL validation
+  SOURCES bingham_poiseuille_test.cpp LIBS liqsph_core liqsph_api)

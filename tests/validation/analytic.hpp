@@ -1,5 +1,6 @@
 #pragma once
 // Reference solutions used by the validation tests and benchmarks.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -17,6 +18,17 @@ inline double poiseuille_velocity(double y, double t, double F, double nu, doubl
          std::exp(-k * k * pi * pi * nu * t / (L * L));
   }
   return v;
+}
+
+// Steady plane Poiseuille flow of a Bingham fluid between plates at y = 0 and y = W driven
+// by a body force F (Bird, Dai & Yarusso 1983; e.g. Shao & Lo 2003 for SPH): the shear
+// stress grows linearly from 0 at the centre, tau = rho F |s| with s = y - W/2, so a plug
+// |s| < s0 = tau_y / (rho F) moves rigidly and outside it
+//   u(s) = rho F / (2 mu_B) (L^2 - s^2) - tau_y / mu_B (L - |s|),  L = W/2.
+inline double bingham_poiseuille_velocity(double y, double F, double rho, double mu_b, double tau_y, double W) {
+  const double L = 0.5 * W, s0 = tau_y / (rho * F);
+  const double s = std::min(std::max(std::abs(y - L), s0), L);
+  return rho * F / (2.0 * mu_b) * (L * L - s * s) - tau_y / mu_b * (L - s);
 }
 
 // Martin & Moyce (1952) as tabulated in the thesis, Tables 3.3-3.4, with the thesis's own

@@ -1,0 +1,88 @@
+// Plane Poiseuille flow of a Bingham fluid against its analytic steady profile (plug of
+// half-width tau_y / (rho F), parabolic shear zones): the rheology layer end to end
+// (strain rate eq. 3.16, gamma-dot eq. 3.26, mu_eff eq. 3.25 capped by the bilinear law,
+// variable-viscosity Morris term, adaptive viscous time step).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/sim/simulation.hpp"
+#include "tests/validation/analytic.hpp"
+#include "tests/validation/case_files.hpp"
+
+namespace liqsph {
+namespace {
+
+struct BinghamCase {
+  double F, rho, mu_b, tau_y, W = 1e-3;
+};
+
+BinghamCase parameters(const CaseSpec& spec) {
+  const auto& r = *spec.materials[0].rheology;
+  return {spec.gravity[0], spec.materials[0].density, r.plastic_viscosity, r.yield_stress.constant};
+}
+
+// max |u - u_ref| over the fluid, relative to the analytic plug speed.
+double linf_error(const Simulation<2>& sim, const BinghamCase& b) {
+  const auto& P = sim.particles();
+  const double u_plug = reference::bingham_poiseuille_velocity(0.5 * b.W, b.F, b.rho, b.mu_b, b.tau_y, b.W);
+  double e = 0;
+  for (auto i : sim.fluid_slots())
+    e = std::max(e, std::abs(P.v[i][0] - reference::bingham_poiseuille_velocity(P.x[i][1], b.F, b.rho, b.mu_b,
+                                                                                    b.tau_y, b.W)));
+  return e / u_plug;
+}
+
+void run_to(Simulation<2>& sim, double t) {
+  while (sim.time() < t * (1 - 1e-12)) {
+    sim.clamp_next_dt(t - sim.time());
+    ASSERT_FALSE(sim.step().has_value());
+  }
+}
+
+TEST(BinghamPoiseuille, SteadyProfileMatchesTheAnalyticPlugFlow) {
+  const CaseSpec spec = testing::load_case("bingham-poiseuille.json");
+  const BinghamCase b = parameters(spec);
+  Simulation<2> sim(spec);
+  ASSERT_EQ(sim.fluid_count(), 200u);
+  run_to(sim, 1.0);
+  const double e = linf_error(sim, b);
+  std::printf("Bingham Poiseuille, cap %g mu_B: L_inf = %.2f %% of the plug speed after %ld steps\n",
+              spec.materials[0].rheology->max_viscosity / b.mu_b, 100 * e, sim.steps());
+  EXPECT_LT(e, 0.05);
+  // The yielded zones carry tau = tau_y + mu_B gamma-dot: at the walls the shear stress is
+  // rho F L (the force balance), and mu_eff there is mu_B + tau_y / gamma-dot.
+  const auto& P = sim.particles();
+  double tau_wall_max = 0, plug_mu_min = 1e300;
+  for (auto i : sim.fluid_slots()) {
+    const double s = std::abs(P.x[i][1] - 0.5 * b.W);
+    if (s > 0.45 * b.W) tau_wall_max = std::max(tau_wall_max, P.mu[i] * P.shear_rate[i]);
+    if (s < 0.05 * b.W) plug_mu_min = std::min(plug_mu_min, P.mu[i]);
+  }
+  const double tau_wall = b.rho * b.F * 0.45 * b.W;  // the stress at the outermost particle rows
+  EXPECT_NEAR(tau_wall_max, tau_wall, 0.15 * tau_wall);
+  // the plug centre sits on the rigid branch: mu_eff at the cap
+  EXPECT_DOUBLE_EQ(plug_mu_min, spec.materials[0].rheology->max_viscosity);
+}
+
+// Without a yield stress the same channel is Newtonian Poiseuille: the rheology layer
+// must reduce to the constant-viscosity solution (u_max = F W^2 / (8 nu)).
+TEST(BinghamPoiseuille, ZeroYieldStressIsNewtonian) {
+  CaseSpec spec = testing::load_case("bingham-poiseuille.json");
+  spec.materials[0].rheology->yield_stress.constant = 0.0;
+  const BinghamCase b = parameters(spec);
+  Simulation<2> sim(spec);
+  run_to(sim, 1.0);
+  const double u_max = b.F * b.rho * b.W * b.W / (8 * b.mu_b);
+  double e = 0;
+  for (auto i : sim.fluid_slots())
+    e = std::max(e, std::abs(sim.particles().v[i][0] -
+                             reference::bingham_poiseuille_velocity(sim.particles().x[i][1], b.F, b.rho, b.mu_b,
+                                                                    0.0, b.W)));
+  std::printf("tau_y = 0: L_inf = %.3f %% of u_max\n", 100 * e / u_max);
+  EXPECT_LT(e / u_max, 0.01);
+}
+
+}  // namespace
+}  // namespace liqsph
