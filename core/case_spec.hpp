@@ -137,10 +137,11 @@ struct StabilityLimits {
   double max_speed = 1e3;              // m/s
   bool stop_on_wall_crossing = true;
   // Fixed time steps only: stop when dt exceeds this multiple of h^2 / nu_max, the explicit
-  // viscous diffusion limit (Morris et al. 1997 advise 0.125 h^2/nu). A capped Bingham
+  // viscous diffusion limit (Morris et al. 1997 advise 0.125 h^2/nu; the Bingham gravity
+  // flow of Table 3.6 runs at 0.11 and blows up at 0.23, bench/RESULTS.md). A capped Bingham
   // viscosity or a steep recovery law can push nu far past what a fixed dt can carry; the
   // run then stops with this reason instead of blowing up. 0 turns the check off.
-  double max_viscous_dt_ratio = 0.5;
+  double max_viscous_dt_ratio = 0.15;
 };
 
 enum class ProbeKind { Particle, Line, SurgeFront, ColumnHeight };

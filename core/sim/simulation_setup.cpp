@@ -61,6 +61,24 @@ void Simulation<D>::build_particles() {
     if (b.kind == BodyKind::Fluid) fluid_boxes.push_back(bounding_box(b.shape, D));
   std::vector<Pending> main_set;
   WallSet<D> walls;
+  // Fluid is not built where a wall body stands (a pile inside the soil, a box wall
+  // overlapping a fluid box): points inside a wall box, or within dx/2 of a wall circle's
+  // disk, are left out, so fluid and wall particles never start closer than about dx/2.
+  auto inside_wall = [&](const Point& x) {
+    for (const auto& b : spec_.bodies) {
+      if (b.kind != BodyKind::Wall) continue;
+      if (const auto* box = std::get_if<BoxShape>(&b.shape)) {
+        bool in = true;
+        for (int d = 0; d < D; ++d) in = in && x[d] > box->min[d] && x[d] < box->max[d];
+        if (in) return true;
+      } else if (const auto* c = std::get_if<CircleShape>(&b.shape)) {
+        double r2 = 0;
+        for (int d = 0; d < D; ++d) r2 += (x[d] - c->center[d]) * (x[d] - c->center[d]);
+        if (r2 < std::pow(c->radius + 0.5 * dx_, 2)) return true;
+      }
+    }
+    return false;
+  };
   for (const auto& body : spec_.bodies) {
     const std::string& mname = body.material.empty() ? default_material : body.material;
     auto it = material_index.find(mname);
@@ -73,6 +91,7 @@ void Simulation<D>::build_particles() {
     double top = -1e300;
     for (const auto& fp : filled) top = std::max(top, height(fp) + 0.5 * dx_);
     for (const auto& fp : filled) {
+      if (!wall && inside_wall(fp.x)) continue;
       if (wall) {
         walls.x.push_back(to_vec<D>(fp.x));
         walls.normal.push_back(to_vec<D>(fp.normal));
