@@ -4,9 +4,13 @@
 // the plastic viscosity mu_B or the recovery law of eq. 4.4 (recovery_law.hpp).
 // mu_eff is infinite at rest; the regularisation keeps it finite:
 //   bilinear (thesis §3.4; the bi-viscosity model of O'Donovan & Tanner 1984):
-//       mu_eff = min(mu_max, eta_y + tau_min / gd); the default mu_max = 1000 mu_B is the
-//       usual bi-viscosity ratio. mu_max sets how rigid the plug is and, through
-//       h^2 / nu, the explicit time step: the run reports both.
+//       mu_eff = eta_y + min(tau_min / gd, mu_max - mu_B), i.e. min(mu_max, mu_B +
+//       tau_min / gd) without recovery; the default mu_max = 1000 mu_B is the usual
+//       bi-viscosity ratio. mu_max sets how rigid the plug is and, through h^2 / nu, the
+//       explicit time step: the run reports both. The cap regularises the yield term only:
+//       a recovered eta_y (eq. 4.4) adds to it uncapped, which is why the thesis's steep
+//       recovery slopes needed dt = 1e-5 s (§4.3.4) and why a fixed dt then meets the
+//       viscous time-step monitor.
 //   papanastasiou (Papanastasiou 1987): eta_y + tau_min (1 - exp(-m gd)) / gd, which tends
 //       to eta_y + m tau_min at rest.
 //   none: eq. 3.25 with gd floored at 1e-12 1/s.
@@ -38,11 +42,14 @@ class Bingham final : public RheologyModel {
     const double tau = yield_stress(q.pressure);
     const double gd = q.shear_rate;
     switch (r_.regularisation) {
-      case Regularisation::Bilinear:
-        if (tau <= 0.0) return std::min(eta, cap_);  // no strength (e.g. R p with p <= 0)
-        // tau / gd >= cap - eta <=> gd <= tau / (cap - eta): tested without dividing by 0
-        if (eta >= cap_ || tau >= (cap_ - eta) * gd) return cap_;
-        return eta + tau / gd;
+      case Regularisation::Bilinear: {
+        // the cap bounds the yield term: eta_y + min(tau/gd, mu_max - mu_B); without
+        // recovery (eta_y = mu_B) that is min(mu_max, mu_B + tau/gd)
+        const double room = cap_ - r_.plastic_viscosity;
+        if (tau <= 0.0) return eta;  // no strength (e.g. R p with p <= 0)
+        // tau / gd >= room <=> gd <= tau / room: tested without dividing by 0
+        return eta + (tau >= room * gd ? room : tau / gd);
+      }
       case Regularisation::Papanastasiou: {
         const double m = r_.papanastasiou_exponent;
         const double x = m * gd;
@@ -58,11 +65,17 @@ class Bingham final : public RheologyModel {
   double yield_stress(double pressure) const override { return yield_stress_at(r_.yield_stress, pressure); }
   bool has_yield_stress() const override { return true; }
   bool needs_strain() const override { return r_.recovery.has_value(); }
+  bool on_rigid_branch(const RheologyPoint& q) const override {
+    if (r_.regularisation != Regularisation::Bilinear) return false;
+    const double tau = yield_stress(q.pressure);
+    return tau > 0.0 && tau >= (cap_ - r_.plastic_viscosity) * q.shear_rate;
+  }
   double viscosity_cap() const override {
+    if (r_.recovery) return std::numeric_limits<double>::infinity();  // eta_y(gamma) is not capped
     switch (r_.regularisation) {
       case Regularisation::Bilinear: return cap_;
       case Regularisation::Papanastasiou:
-        if (!r_.recovery && r_.yield_stress.ratio == 0)
+        if (r_.yield_stress.ratio == 0)
           return r_.plastic_viscosity + r_.papanastasiou_exponent * r_.yield_stress.constant;
         return std::numeric_limits<double>::infinity();
       case Regularisation::None: return std::numeric_limits<double>::infinity();

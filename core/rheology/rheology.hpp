@@ -29,6 +29,8 @@ class RheologyModel {
   virtual bool has_yield_stress() const { return false; }
   // True when the law reads the accumulated strain (recovery of rigidity).
   virtual bool needs_strain() const { return false; }
+  // True where the regularisation holds mu_eff on its rigid (capped) branch.
+  virtual bool on_rigid_branch(const RheologyPoint& /*q*/) const { return false; }
   // The largest viscosity the law can return, Pa s (infinity when unbounded).
   virtual double viscosity_cap() const { return std::numeric_limits<double>::infinity(); }
   // Short description for the module list, e.g. "bingham[bilinear,yield=pressure]".

@@ -23,7 +23,7 @@ ViscosityRange update_viscosity(RheologyPassContext<D>& c) {
       RheologyPoint q{P.shear_rate[i], P.p[i], history ? tensor_invariant(P.strain[i]) : 0.0};
       P.mu[i] = model->viscosity(q);
       if (store_yield) P.yield_stress[i] = model->yield_stress(q.pressure);
-      if (P.mu[i] >= model->viscosity_cap()) ++capped;
+      if (model->on_rigid_branch(q)) ++capped;
     }
     lo = std::min(lo, P.mu[i]);
     hi = std::max(hi, P.mu[i]);

@@ -23,7 +23,7 @@ struct RheologyPassContext {
 // Viscosity range over the fluid after an update, for the run's report.
 struct ViscosityRange {
   double min = 0.0, max = 0.0;  // Pa s
-  long capped = 0;              // particles at their model's cap (the rigid branch)
+  long capped = 0;              // particles on the regularisation's rigid (capped) branch
 };
 
 template <int D>

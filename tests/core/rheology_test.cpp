@@ -114,14 +114,19 @@ TEST(Rheology, RecoveryLawOfEq44AndItsContinuousVariant) {
 }
 
 TEST(Rheology, BinghamWithRecoveryUsesTheRecoveredPlasticViscosity) {
-  MaterialSpec mat = bingham(0.1, 10.0, Regularisation::Bilinear, 1e5);  // the pile, §4.5
+  MaterialSpec mat = bingham(0.1, 10.0, Regularisation::Bilinear, 1e3);  // the pile, §4.5
   mat.rheology->recovery = RecoverySpec{0.1, 0.1, 1.1e5, -1.1e4, false};
   auto model = make_model(mat);
   EXPECT_TRUE(model->needs_strain());
   EXPECT_DOUBLE_EQ(mu(*model, 1.0, 0.0, 0.05), 0.1 + 10.0);
   EXPECT_NEAR(mu(*model, 1.0, 0.0, 0.15), 1.1e5 * 0.15 - 1.1e4 + 10.0, 1e-7);
-  EXPECT_NEAR(mu(*model, 1.0, 0.0, 0.5), 1.1e5 * 0.5 - 1.1e4 + 10.0, 1e-7);
-  EXPECT_DOUBLE_EQ(mu(*model, 1.0, 0.0, 2.0), 1e5);  // recovered past the cap: the cap
+  // the cap bounds the yield term only: at rest eta_y + (mu_max - mu_B) ...
+  EXPECT_NEAR(mu(*model, 0.0, 0.0, 0.05), 0.1 + (1e3 - 0.1), 1e-9);
+  EXPECT_TRUE(model->on_rigid_branch({0.0, 0.0, 0.05}));
+  EXPECT_FALSE(model->on_rigid_branch({1.0, 0.0, 0.05}));
+  // ... and a recovered eta_y goes past it: the law is unbounded
+  EXPECT_NEAR(mu(*model, 1.0, 0.0, 2.0), 1.1e5 * 2.0 - 1.1e4 + 10.0, 1e-6);
+  EXPECT_TRUE(std::isinf(model->viscosity_cap()));
 }
 
 // Hamada & Wakamatsu's pseudo-plastic law, eq. 2.4.

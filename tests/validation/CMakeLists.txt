@@ -8,3 +8,5 @@ liqsph_test(unit_pipeline LABEL unit
   SOURCES pipeline_test.cpp LIBS liqsph_core liqsph_api)
 liqsph_test(validation_bingham_poiseuille LABEL validation
   SOURCES bingham_poiseuille_test.cpp LIBS liqsph_core liqsph_api)
+liqsph_test(validation_stability LABEL validation
+  SOURCES stability_test.cpp LIBS liqsph_core liqsph_api)

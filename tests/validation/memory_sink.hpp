@@ -1,5 +1,6 @@
 #pragma once
 // A ResultSink that keeps everything in memory, for tests that inspect a whole run.
+#include <cmath>
 #include <map>
 #include <string>
 #include <vector>
@@ -16,15 +17,22 @@ class MemorySink : public ResultSink {
   std::vector<std::vector<double>> snapshot_positions;  // N x 3 per snapshot
   std::vector<ProbeSample> samples;
   bool finished = false;
+  long non_finite_values = 0;  // NaN/Inf anywhere in a snapshot field or probe sample
 
   void begin(const RunHeader& h) override { header = h; }
   void snapshot(const SnapshotView& s) override {
     snapshot_times.push_back(s.time);
-    for (const auto& f : s.fields)
+    for (const auto& f : s.fields) {
       if (f.name == "position") snapshot_positions.emplace_back(f.data, f.data + f.count * 3);
+      for (std::size_t k = 0; k < f.count * static_cast<std::size_t>(f.components); ++k)
+        if (!std::isfinite(f.data[k])) ++non_finite_values;
+    }
   }
   void probe_samples(const std::vector<ProbeSample>& s) override {
     samples.insert(samples.end(), s.begin(), s.end());
+    for (const auto& sample : s)
+      for (double v : sample.values)
+        if (!std::isfinite(v)) ++non_finite_values;
   }
   void finish(const RunSummary& s) override {
     summary = s;
