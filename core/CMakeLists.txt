@@ -11,6 +11,8 @@ add_library(liqsph_core STATIC
   sim/simulation_setup.cpp
   sim/simulation_step.cpp
   sim/probes.cpp
+  sim/simulation_state.cpp
+  sim/checkpoint.cpp
   sim/run.cpp
 )
 target_include_directories(liqsph_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -2,10 +2,14 @@
 // What a run hands to its observers (HDF5 writer, progress printer, later the service's
 // streams): plain views over the solver's arrays, no knowledge of files or sockets.
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
 namespace liqsph {
+
+class CheckpointWriter;  // core/sim/checkpoint.hpp
+class CheckpointReader;
 
 // One per-particle field of a snapshot: `count` rows of `components` doubles, row-major.
 struct FieldView {
@@ -57,7 +61,9 @@ struct ModuleTiming {
   long calls = 0;
 };
 
-enum class RunOutcome { Completed, Unstable, Cancelled };
+// Suspended: stopped on request after writing a checkpoint, to be resumed from it; the
+// sink's finish() is not called (the run is not over).
+enum class RunOutcome { Completed, Unstable, Cancelled, Suspended };
 
 struct RunSummary {
   RunOutcome outcome = RunOutcome::Completed;
@@ -71,6 +77,15 @@ struct RunSummary {
   double peak_density_deviation = 0.0;  // max |rho/rho0 - 1| over the whole run
   double peak_speed = 0.0;              // max |v| over the whole run, m/s
   std::vector<ModuleTiming> modules;
+  // Checkpoints (core/sim/CHECKPOINTS.md). wall_seconds and the module timings count every
+  // session of a resumed run; the checkpoint figures count this session only.
+  bool resumed = false;            // this session went on from a checkpoint
+  double resumed_from_time = 0.0;  // s: simulated time of that checkpoint
+  long resumed_from_step = 0;
+  long resume_count = 0;           // times the run has been resumed, over its whole life
+  long checkpoints_written = 0;
+  double checkpoint_seconds = 0.0;     // wall time spent writing them
+  std::uint64_t checkpoint_bytes = 0;  // size of the last one
 };
 
 class ResultSink {
@@ -80,6 +95,20 @@ class ResultSink {
   virtual void snapshot(const SnapshotView& snap) = 0;
   virtual void probe_samples(const std::vector<ProbeSample>& samples) = 0;
   virtual void finish(const RunSummary& summary) = 0;
+
+  // Checkpoints (core/sim/CHECKPOINTS.md). checkpoint() is called while run_case writes a
+  // checkpoint, after every sample made so far has been handed over: a sink that writes
+  // files makes them durable and stores in `out` what it needs to go on (keys of its own,
+  // starting "sink."). The default keeps nothing.
+  virtual void checkpoint(CheckpointWriter& out) { (void)out; }
+  // Called instead of begin() when a run resumes from `in`; afterwards the sink receives
+  // the outputs made after the checkpoint. The default calls begin(header): a sink that
+  // keeps nothing starts over there (an in-memory sink that lived through the suspend
+  // still holds what came before, so it ends up with the whole run).
+  virtual void resume(const RunHeader& header, const CheckpointReader& in) {
+    (void)in;
+    begin(header);
+  }
 };
 
 }  // namespace liqsph

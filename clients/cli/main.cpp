@@ -1,7 +1,12 @@
 // liqsph: command-line front end.
 //   liqsph run CASE.json [--out DIR] [--threads N] [--quiet]
+//              [--checkpoint FILE [--checkpoint-every SECONDS] [--resume]]
 //   liqsph validate CASE.json
-// Exit codes: 0 success, 1 usage or I/O error, 2 invalid case, 3 unstable run, 4 cancelled.
+// With --checkpoint, SIGINT/SIGTERM suspend the run after a checkpoint (exit 5); --resume
+// goes on from that checkpoint (core/sim/CHECKPOINTS.md).
+// Exit codes: 0 success, 1 usage or I/O error, 2 invalid case, 3 unstable run, 4 cancelled,
+// 5 suspended.
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -14,17 +19,24 @@
 #include "clients/cli/progress_printer.hpp"
 #include "core/error.hpp"
 #include "core/io/hdf5_writer.hpp"
+#include "core/sim/checkpoint.hpp"
 #include "core/sim/run.hpp"
 
 namespace {
 
-constexpr int kExitOk = 0, kExitUsage = 1, kExitBadCase = 2, kExitUnstable = 3, kExitCancelled = 4;
+constexpr int kExitOk = 0, kExitUsage = 1, kExitBadCase = 2, kExitUnstable = 3, kExitCancelled = 4,
+              kExitSuspended = 5;
+
+volatile std::sig_atomic_t g_suspend = 0;
+extern "C" void request_suspend(int) { g_suspend = 1; }
 
 int usage() {
   std::fprintf(stderr,
                "usage: liqsph run CASE.json [--out DIR] [--threads N] [--quiet]\n"
+               "                  [--checkpoint FILE [--checkpoint-every SECONDS] [--resume]]\n"
                "       liqsph validate CASE.json\n"
-               "exit codes: 0 ok, 1 usage/io error, 2 invalid case, 3 unstable run, 4 cancelled\n");
+               "exit codes: 0 ok, 1 usage/io error, 2 invalid case, 3 unstable run, 4 cancelled,\n"
+               "            5 suspended (SIGINT/SIGTERM with --checkpoint; go on with --resume)\n");
   return kExitUsage;
 }
 
@@ -53,13 +65,18 @@ int main(int argc, char** argv) {
   const std::string command = argv[1], path = argv[2];
   std::string out_dir, text;
   int threads = -1;
-  bool quiet = false;
+  bool quiet = false, resume = false;
+  liqsph::RunControl control;
   for (int i = 3; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--out") && i + 1 < argc) out_dir = argv[++i];
     else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) threads = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--quiet")) quiet = true;
+    else if (!std::strcmp(argv[i], "--checkpoint") && i + 1 < argc) control.checkpoint_path = argv[++i];
+    else if (!std::strcmp(argv[i], "--checkpoint-every") && i + 1 < argc) control.checkpoint_every_s = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--resume")) resume = true;
     else return usage();
   }
+  if ((resume || control.checkpoint_every_s > 0) && control.checkpoint_path.empty()) return usage();
   if (command != "run" && command != "validate") return usage();
   if (!read_file(path, text)) {
     std::fprintf(stderr, "%s: cannot read the case file\n", path.c_str());
@@ -79,17 +96,30 @@ int main(int argc, char** argv) {
   if (out_dir.empty()) out_dir = "out/" + spec.name;
   try {
     liqsph::io::Hdf5ResultWriter writer(out_dir);
+    if (!control.checkpoint_path.empty()) {
+      std::signal(SIGINT, request_suspend);
+      std::signal(SIGTERM, request_suspend);
+      control.suspend_requested = [] { return g_suspend != 0; };
+      if (resume) control.resume_from = control.checkpoint_path;
+    }
     auto progress = [&](const liqsph::Progress& p) {
       if (!quiet) liqsph::cli::print_progress(stdout, p);
       return true;
     };
-    const auto summary = liqsph::run_case(spec, writer, progress, 2.0);
+    const auto summary = liqsph::run_case(spec, writer, progress, 2.0, control);
     liqsph::cli::print_summary(stdout, summary);
+    if (summary.outcome == liqsph::RunOutcome::Suspended) {
+      std::printf("checkpoint: %s (go on with --resume)\n", control.checkpoint_path.string().c_str());
+      return kExitSuspended;
+    }
     std::printf("results: %s\n", std::filesystem::path(writer.h5_path()).string().c_str());
     std::printf("paraview: %s\n", std::filesystem::path(writer.xdmf_path()).string().c_str());
     if (summary.outcome == liqsph::RunOutcome::Unstable) return kExitUnstable;
     if (summary.outcome == liqsph::RunOutcome::Cancelled) return kExitCancelled;
     return kExitOk;
+  } catch (const liqsph::CheckpointError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitUsage;
   } catch (const liqsph::CaseError& e) {
     std::fprintf(stderr, "%s: invalid case\n  %s: %s\n", path.c_str(),
                  e.where().empty() ? "(root)" : e.where().c_str(), e.what());

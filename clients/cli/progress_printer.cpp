@@ -12,12 +12,21 @@ void print_progress(std::FILE* out, const Progress& p) {
 }
 
 void print_summary(std::FILE* out, const RunSummary& s) {
-  const char* outcome = s.outcome == RunOutcome::Completed ? "completed"
-                        : s.outcome == RunOutcome::Unstable ? "UNSTABLE"
-                                                            : "cancelled";
+  const char* outcome = s.outcome == RunOutcome::Completed   ? "completed"
+                        : s.outcome == RunOutcome::Unstable  ? "UNSTABLE"
+                        : s.outcome == RunOutcome::Suspended ? "suspended"
+                                                             : "cancelled";
   std::fprintf(out, "run %s: t = %.6g s, %ld steps, %.2f s wall, %.3g particle-steps/s\n", outcome,
                s.time, s.steps, s.wall_seconds, s.particle_steps_per_second);
-  if (!s.reason.empty()) std::fprintf(out, "reason: %s (monitor %s)\n", s.reason.c_str(), s.monitor.c_str());
+  if (!s.reason.empty())
+    std::fprintf(out, "reason: %s%s%s%s\n", s.reason.c_str(), s.monitor.empty() ? "" : " (monitor ",
+                 s.monitor.c_str(), s.monitor.empty() ? "" : ")");
+  if (s.resumed)
+    std::fprintf(out, "resumed from a checkpoint at t = %.6g s (step %ld), resume %ld of the run\n",
+                 s.resumed_from_time, s.resumed_from_step, s.resume_count);
+  if (s.checkpoints_written > 0)
+    std::fprintf(out, "checkpoints: %ld written, %.3f s in all, last %.3g MB\n", s.checkpoints_written,
+                 s.checkpoint_seconds, s.checkpoint_bytes / 1e6);
   std::fprintf(out, "modules (seconds, calls):\n");
   for (const auto& m : s.modules) std::fprintf(out, "  %-72s %9.3f %8ld\n", m.name.c_str(), m.seconds, m.calls);
 }

@@ -6,6 +6,8 @@ add_library(liqsph_io STATIC
   xdmf_writer.cpp
   hdf5_writer.cpp)
 target_include_directories(liqsph_io PUBLIC ${PROJECT_SOURCE_DIR})
+# checkpoint() and resume() go through the core's checkpoint files (core/sim/checkpoint.hpp).
+target_link_libraries(liqsph_io PUBLIC liqsph_core)
 if(TARGET HDF5::HDF5)
   target_link_libraries(liqsph_io PUBLIC HDF5::HDF5)
 else()

@@ -64,6 +64,37 @@ GroupHandle create_group(const std::string& file, hid_t parent, const std::strin
                            file, "H5Gcreate2", "group '" + child_name(parent, name) + "'"));
 }
 
+GroupHandle open_group(const std::string& file, hid_t parent, const std::string& name) {
+  return GroupHandle(check(H5Gopen2(parent, name.c_str(), H5P_DEFAULT), file, "H5Gopen2",
+                           "group '" + child_name(parent, name) + "'"));
+}
+
+DatasetHandle open_dataset(const std::string& file, hid_t parent, const std::string& name) {
+  return DatasetHandle(check(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), file, "H5Dopen2",
+                             "dataset '" + child_name(parent, name) + "'"));
+}
+
+bool link_exists(const std::string& file, hid_t parent, const std::string& name) {
+  return check(H5Lexists(parent, name.c_str(), H5P_DEFAULT), file, "H5Lexists",
+               "link '" + child_name(parent, name) + "'") > 0;
+}
+
+Shape dataset_shape(const std::string& file, hid_t dset) {
+  const std::string what = "dataset '" + object_name(dset) + "'";
+  DataspaceHandle space(check(H5Dget_space(dset), file, "H5Dget_space", what));
+  const int rank = check(H5Sget_simple_extent_ndims(space.get()), file, "H5Sget_simple_extent_ndims", what);
+  if (rank != 1 && rank != 2) throw IoError(file, "H5Sget_simple_extent_ndims", what + " is not of rank 1 or 2");
+  hsize_t dims[2] = {0, 0};
+  check(H5Sget_simple_extent_dims(space.get(), dims, nullptr), file, "H5Sget_simple_extent_dims", what);
+  return {dims[0], rank == 2 ? dims[1] : 0};
+}
+
+hsize_t link_count(const std::string& file, hid_t group) {
+  H5G_info_t info{};
+  check(H5Gget_info(group, &info), file, "H5Gget_info", "group '" + object_name(group) + "'");
+  return info.nlinks;
+}
+
 void write_attr_string(const std::string& file, hid_t obj, const std::string& name,
                        const std::string& value) {
   DatatypeHandle type = utf8_string_type(file);

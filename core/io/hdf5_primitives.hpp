@@ -22,6 +22,14 @@ struct Shape {
 std::string object_name(hid_t obj);
 
 GroupHandle create_group(const std::string& file, hid_t parent, const std::string& name);
+// Existing objects, for a file reopened to append to it (a resumed run).
+GroupHandle open_group(const std::string& file, hid_t parent, const std::string& name);
+DatasetHandle open_dataset(const std::string& file, hid_t parent, const std::string& name);
+bool link_exists(const std::string& file, hid_t parent, const std::string& name);
+// The extent of an open dataset of rank 1 ({rows, 0}) or 2; throws for another rank.
+Shape dataset_shape(const std::string& file, hid_t dset);
+// Number of links (groups, datasets) directly in a group.
+hsize_t link_count(const std::string& file, hid_t group);
 
 void write_attr_string(const std::string& file, hid_t obj, const std::string& name,
                        const std::string& value);

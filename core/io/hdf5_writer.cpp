@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <numeric>
 #include <system_error>
 
 #include "core/io/hdf5_primitives.hpp"
 #include "core/io/io_error.hpp"
+#include "core/sim/checkpoint.hpp"
 
 namespace liqsph::io {
 
@@ -19,6 +21,7 @@ const char* outcome_name(RunOutcome outcome) {
     case RunOutcome::Completed: return "completed";
     case RunOutcome::Unstable: return "unstable";
     case RunOutcome::Cancelled: return "cancelled";
+    case RunOutcome::Suspended: return "suspended";
   }
   return "unknown";
 }
@@ -27,6 +30,102 @@ std::string snapshot_name(std::size_t index) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%06zu", index);
   return buf;
+}
+
+// The XDMF records of the snapshots written so far, as bytes for a checkpoint: the file
+// holds the same facts, but not the fields' write order, which the sidecar keeps.
+class Bytes {
+ public:
+  void u64(std::uint64_t v) { raw(&v, 8); }
+  void f64(double v) { raw(&v, 8); }
+  void str(const std::string& s) {
+    u64(s.size());
+    raw(s.data(), s.size());
+  }
+  const std::vector<unsigned char>& data() const { return data_; }
+
+ private:
+  void raw(const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    data_.insert(data_.end(), b, b + n);
+  }
+  std::vector<unsigned char> data_;
+};
+
+class BytesIn {
+ public:
+  BytesIn(const std::vector<unsigned char>& d, const std::string& file) : d_(d), file_(file) {}
+  std::uint64_t u64() {
+    std::uint64_t v;
+    raw(&v, 8);
+    return v;
+  }
+  double f64() {
+    double v;
+    raw(&v, 8);
+    return v;
+  }
+  std::string str() {
+    const std::uint64_t n = u64();
+    if (n > d_.size() - at_) bad();
+    std::string s(reinterpret_cast<const char*>(d_.data() + at_), n);
+    at_ += n;
+    return s;
+  }
+  bool done() const { return at_ == d_.size(); }
+
+ private:
+  [[noreturn]] void bad() const { throw IoError(file_, "resume", "the checkpoint's snapshot index is damaged"); }
+  void raw(void* p, std::size_t n) {
+    if (n > d_.size() - at_) bad();
+    std::memcpy(p, d_.data() + at_, n);
+    at_ += n;
+  }
+  const std::vector<unsigned char>& d_;
+  const std::string& file_;
+  std::size_t at_ = 0;
+};
+
+std::vector<unsigned char> encode_snapshots(const std::vector<XdmfSnapshot>& snaps) {
+  Bytes b;
+  b.u64(snaps.size());
+  for (const XdmfSnapshot& s : snaps) {
+    b.str(s.group);
+    b.f64(s.time);
+    b.u64(static_cast<std::uint64_t>(s.step));
+    b.u64(s.count);
+    b.u64(s.fields.size());
+    for (const auto& f : s.fields) {
+      b.str(f.name);
+      b.u64(static_cast<std::uint64_t>(f.components));
+    }
+  }
+  return b.data();
+}
+
+std::vector<XdmfSnapshot> decode_snapshots(const std::vector<unsigned char>& bytes, const std::string& file) {
+  BytesIn in(bytes, file);
+  const std::uint64_t n = in.u64();
+  if (n > bytes.size()) throw IoError(file, "resume", "the checkpoint's snapshot index is damaged");
+  std::vector<XdmfSnapshot> snaps;
+  for (std::uint64_t k = 0; k < n; ++k) {
+    XdmfSnapshot s;
+    s.group = in.str();
+    s.time = in.f64();
+    s.step = static_cast<long>(in.u64());
+    s.count = in.u64();
+    const std::uint64_t fields = in.u64();
+    if (fields > bytes.size()) throw IoError(file, "resume", "the checkpoint's snapshot index is damaged");
+    for (std::uint64_t f = 0; f < fields; ++f) {
+      XdmfSnapshot::Field field;
+      field.name = in.str();
+      field.components = static_cast<int>(in.u64());
+      s.fields.push_back(std::move(field));
+    }
+    snaps.push_back(std::move(s));
+  }
+  if (!in.done()) throw IoError(file, "resume", "the checkpoint's snapshot index is damaged");
+  return snaps;
 }
 
 }  // namespace
@@ -70,13 +169,7 @@ void Hdf5ResultWriter::begin(const RunHeader& header) {
   if (begun_) throw IoError(file_, "begin", "begin() was already called");
   require_link_name(file_, "begin", "base", base_);
 
-  std::error_code ec;
-  std::filesystem::create_directories(directory_, ec);
-  if (ec) throw IoError(directory_.string(), "create_directories", ec.message());
-  for (const auto& stale : {h5_path(), xdmf_path()}) {
-    std::filesystem::remove(stale, ec);
-    if (ec) throw IoError(stale.string(), "remove", ec.message());
-  }
+  prepare_directory();
 
   h5_ = FileHandle(check(H5Fcreate(file_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
                          file_, "H5Fcreate", "creating the result file"));
@@ -86,6 +179,67 @@ void Hdf5ResultWriter::begin(const RunHeader& header) {
     check(H5Fflush(h5_.get(), H5F_SCOPE_GLOBAL), file_, "H5Fflush", "after the header");
   } catch (...) {
     // Leave a closed `.partial` behind; later calls report the earlier failure.
+    try {
+      close_file();
+    } catch (...) {
+    }
+    throw;
+  }
+}
+
+void Hdf5ResultWriter::prepare_directory() {
+  std::error_code ec;
+  std::filesystem::create_directories(directory_, ec);
+  if (ec) throw IoError(directory_.string(), "create_directories", ec.message());
+  for (const auto& stale : {h5_path(), xdmf_path()}) {
+    std::filesystem::remove(stale, ec);
+    if (ec) throw IoError(stale.string(), "remove", ec.message());
+  }
+}
+
+void Hdf5ResultWriter::checkpoint(CheckpointWriter& out) {
+  std::lock_guard lock(hdf5_mutex());
+  require_open("checkpoint");
+  // Everything into the file, then the file to disk: H5Fflush writes the raw data and the
+  // metadata cache, so the bytes on disk are a complete file that H5Fopen accepts.
+  flush_probes();
+  check(H5Fflush(h5_.get(), H5F_SCOPE_GLOBAL), file_, "H5Fflush", "for a checkpoint");
+  out.put("sink.hdf5.base", base_);
+  out.put_file("sink.hdf5.partial", partial_path());
+  const auto index = encode_snapshots(snapshots_);
+  out.put_bytes("sink.hdf5.snapshots", index.data(), index.size());
+}
+
+void Hdf5ResultWriter::resume(const RunHeader& header, const CheckpointReader& in) {
+  std::lock_guard lock(hdf5_mutex());
+  silence_hdf5_errors();
+  if (begun_) throw IoError(file_, "resume", "begin() or resume() was already called");
+  require_link_name(file_, "resume", "base", base_);
+  if (!in.has("sink.hdf5.partial"))
+    throw IoError(file_, "resume", "checkpoint '" + in.path().string() +
+                                       "' holds no result file (it was written through another sink)");
+  std::vector<XdmfSnapshot> snapshots = decode_snapshots(in.get_bytes("sink.hdf5.snapshots"), file_);
+  prepare_directory();
+  in.extract_file("sink.hdf5.partial", partial_path());
+
+  h5_ = FileHandle(check(H5Fopen(file_.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), file_, "H5Fopen",
+                         "reopening the result file restored from the checkpoint"));
+  begun_ = true;
+  try {
+    const hid_t root = h5_.get();
+    GroupHandle probes = h5::open_group(file_, root, "probes");
+    probes_.reserve(header.probes.size());
+    for (const ProbeLayout& layout : header.probes)
+      probes_.emplace_back(ProbeRecorder::Reopen{}, file_, probes.get(), layout, kProbeFlushEvery);
+    snapshots_group_ = h5::open_group(file_, root, "snapshots");
+    if (h5::link_count(file_, snapshots_group_.get()) != snapshots.size())
+      throw IoError(file_, "resume", "the restored file and the checkpoint's index disagree on the snapshots");
+    snapshots_ = std::move(snapshots);
+    if (h5::link_exists(file_, root, "connectivity")) {
+      connectivity_ = h5::open_dataset(file_, root, "connectivity");
+      connectivity_size_ = h5::dataset_shape(file_, connectivity_.get()).rows;
+    }
+  } catch (...) {
     try {
       close_file();
     } catch (...) {
@@ -222,6 +376,8 @@ void Hdf5ResultWriter::finish(const RunSummary& summary) {
     h5::write_attr_double(file_, g, "peak_density_deviation", summary.peak_density_deviation);
     h5::write_attr_double(file_, g, "peak_speed", summary.peak_speed);
     h5::write_attr_string(file_, g, "peak_speed_unit", "m/s");
+    h5::write_attr_int(file_, g, "resume_count", summary.resume_count);
+    h5::write_attr_double(file_, g, "resumed_from_time", summary.resumed_from_time);
 
     std::vector<std::string> names;
     std::vector<double> seconds;

@@ -2,6 +2,10 @@
 // ResultSink that records a run into one HDF5 file plus an XDMF sidecar for ParaView.
 // Layout: core/io/LAYOUT.md. While the run is going the file is `<base>.h5.partial`;
 // finish() renames it to `<base>.h5` and writes `<base>.xdmf`.
+// Checkpoints (core/sim/CHECKPOINTS.md): checkpoint() flushes the file and copies it,
+// whole, into the checkpoint; resume() puts that copy back as `.partial` (whatever a
+// crash left there is replaced: HDF5 keeps no journal, so a file killed mid-write may not
+// open) and reopens it to append the snapshots and probe samples that follow.
 #include <cstddef>
 #include <filesystem>
 #include <string>
@@ -32,6 +36,8 @@ class Hdf5ResultWriter : public ResultSink {
   void snapshot(const SnapshotView& snap) override;
   void probe_samples(const std::vector<ProbeSample>& samples) override;
   void finish(const RunSummary& summary) override;
+  void checkpoint(CheckpointWriter& out) override;
+  void resume(const RunHeader& header, const CheckpointReader& in) override;
 
   std::filesystem::path partial_path() const;  // <dir>/<base>.h5.partial
   std::filesystem::path h5_path() const;       // <dir>/<base>.h5
@@ -45,6 +51,7 @@ class Hdf5ResultWriter : public ResultSink {
   void ensure_connectivity(std::size_t count);
   void flush_probes();
   void close_file();
+  void prepare_directory();
 
   std::filesystem::path directory_;
   std::string base_;

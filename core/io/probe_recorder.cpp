@@ -57,6 +57,33 @@ ProbeRecorder::ProbeRecorder(std::string file, hid_t probes_group, const ProbeLa
   }
 }
 
+ProbeRecorder::ProbeRecorder(Reopen, std::string file, hid_t probes_group,
+                             const ProbeLayout& layout, std::size_t flush_every)
+    : file_(std::move(file)),
+      name_(layout.name),
+      flush_every_(std::max<std::size_t>(flush_every, 1)) {
+  require_link_name(file_, "resume", "probe", layout.name);
+  group_ = h5::open_group(file_, probes_group, layout.name);
+  time_ = h5::open_dataset(file_, group_.get(), "time");
+  written_ = h5::dataset_shape(file_, time_.get()).rows;
+  for (const ProbeQuantity& q : layout.quantities) {
+    require_link_name(file_, "resume", "probe '" + name_ + "' quantity", q.name);
+    Column column;
+    column.width = static_cast<std::size_t>(std::max(q.width, 1));
+    column.dataset = h5::open_dataset(file_, group_.get(), q.name);
+    const h5::Shape shape = h5::dataset_shape(file_, column.dataset.get());
+    const hsize_t cols = q.width == 1 ? 0 : static_cast<hsize_t>(q.width);
+    if (shape.cols != cols || shape.rows != written_) {
+      throw IoError(file_, "resume",
+                    "probe '" + name_ + "' quantity '" + q.name + "' does not match the case (" +
+                        std::to_string(shape.rows) + " x " + std::to_string(shape.cols) + " for " +
+                        std::to_string(written_) + " samples of width " + std::to_string(q.width) + ")");
+    }
+    values_per_sample_ += column.width;
+    columns_.push_back(std::move(column));
+  }
+}
+
 void ProbeRecorder::add(const ProbeSample& sample) {
   if (sample.values.size() != values_per_sample_) {
     throw IoError(file_, "probe_samples",

@@ -17,6 +17,12 @@ class ProbeRecorder {
   ProbeRecorder(std::string file, hid_t probes_group, const ProbeLayout& layout,
                 std::size_t flush_every);
 
+  // Reopens the group the constructor above made, in a file reopened to go on with a
+  // resumed run: later samples are appended after the rows already there.
+  struct Reopen {};
+  ProbeRecorder(Reopen, std::string file, hid_t probes_group, const ProbeLayout& layout,
+                std::size_t flush_every);
+
   // Buffers one sample; its values must be the quantities concatenated in layout order.
   void add(const ProbeSample& sample);
   // Appends all buffered samples to the datasets.

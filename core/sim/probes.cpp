@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "core/error.hpp"
 #include "core/fields.hpp"
@@ -151,6 +152,21 @@ void ProbeRecorder<D>::sample(const Simulation<D>& sim, std::vector<ProbeSample>
     }
     out.push_back(std::move(s));
   }
+}
+
+template <int D>
+std::vector<std::int32_t> ProbeRecorder<D>::tracked_ids() const {
+  std::vector<std::int32_t> ids;
+  for (const auto& t : tracked_) ids.push_back(t.particle_id);
+  return ids;
+}
+
+template <int D>
+void ProbeRecorder<D>::set_tracked_ids(const std::vector<std::int32_t>& ids) {
+  if (ids.size() != tracked_.size())
+    throw std::invalid_argument("probe state for " + std::to_string(ids.size()) + " probes, the case has " +
+                                std::to_string(tracked_.size()));
+  for (std::size_t k = 0; k < ids.size(); ++k) tracked_[k].particle_id = ids[k];
 }
 
 template class ProbeRecorder<2>;

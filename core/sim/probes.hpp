@@ -25,6 +25,11 @@ class ProbeRecorder {
   // Appends one sample per probe, taken from the simulation's current state.
   void sample(const Simulation<D>& sim, std::vector<ProbeSample>& out) const;
 
+  // The original particle id each probe follows (-1: not a particle probe). They are
+  // chosen from the positions at t = 0, so a resumed run takes them from its checkpoint.
+  std::vector<std::int32_t> tracked_ids() const;
+  void set_tracked_ids(const std::vector<std::int32_t>& ids);
+
  private:
   struct Tracked {
     ProbeKind kind;

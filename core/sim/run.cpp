@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <stdexcept>
 
 #include "core/error.hpp"
 #include "core/fields.hpp"
+#include "core/sim/checkpoint.hpp"
 #include "core/sim/probes.hpp"
 #include "core/sim/simulation.hpp"
 
@@ -52,12 +54,18 @@ class SnapshotBuilder {
 };
 
 template <int D>
-RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& progress, double period) {
+RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& progress, double period,
+                   const RunControl& control) {
   using clock = std::chrono::steady_clock;
   const auto t_start = clock::now();
   if (spec.threads > 0) omp_set_num_threads(spec.threads);
+  const bool checkpoints = control.suspend_requested || control.checkpoint_every_s > 0 ||
+                           control.checkpoint_every_steps > 0;
+  if (checkpoints && control.checkpoint_path.empty())
+    throw std::invalid_argument("RunControl: suspending or periodic checkpoints need a checkpoint_path");
 
   Simulation<D> sim(spec);
+  // The probes pick their particles from the state at t = 0, so before any resume.
   ProbeRecorder<D> probes(spec, sim);
   SnapshotBuilder<D> snapshots(spec);
 
@@ -71,12 +79,14 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
   header.smoothing_length = sim.smoothing_length();
   header.modules = sim.module_names();
   header.probes = probes.layouts();
-  sink.begin(header);
 
   std::vector<double> snap_times = spec.output.snapshot_times;
   std::sort(snap_times.begin(), snap_times.end());
   std::size_t next_snap = 0;
   double next_probe = 0.0;
+  double earlier_wall_s = 0.0;  // wall time of the sessions before this one
+  RunSummary summary;
+
   std::vector<ProbeSample> pending;
   auto flush_probes = [&] {
     if (!pending.empty()) sink.probe_samples(pending);
@@ -101,12 +111,83 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
       sink.snapshot(snapshots.build(sim));
     }
   };
-  take_outputs(false);
+  auto wall_so_far = [&] { return earlier_wall_s + std::chrono::duration<double>(clock::now() - t_start).count(); };
 
-  RunSummary summary;
+  // Everything the loop below reads from its earlier iterations, plus the sink's own
+  // state; taken between two steps, after that step's outputs.
+  auto write_checkpoint = [&] {
+    const auto t0 = clock::now();
+    flush_probes();
+    CheckpointWriter out(control.checkpoint_path, spec);
+    sim.save_state(out);
+    out.put("run.next_snapshot", static_cast<std::int64_t>(next_snap));
+    out.put("run.next_probe_time", next_probe);
+    out.put("run.peak_density_deviation", summary.peak_density_deviation);
+    out.put("run.peak_speed", summary.peak_speed);
+    out.put("run.wall_seconds", wall_so_far());
+    out.put("run.resume_count", static_cast<std::int64_t>(summary.resume_count));
+    out.put_array("run.probe_particle_ids", probes.tracked_ids());
+    sink.checkpoint(out);
+    out.commit();
+    ++summary.checkpoints_written;
+    summary.checkpoint_bytes = out.bytes_written();
+    summary.checkpoint_seconds += std::chrono::duration<double>(clock::now() - t0).count();
+  };
+
+  if (!control.resume_from.empty()) {
+    CheckpointReader in(control.resume_from);
+    in.require_case(spec);
+    sim.load_state(in);
+    std::vector<std::int32_t> ids;
+    in.get_array("run.probe_particle_ids", ids);
+    if (ids.size() != probes.tracked_ids().size())
+      throw CheckpointError("checkpoint '" + in.path().string() + "': probe state does not match the case");
+    probes.set_tracked_ids(ids);
+    next_snap = static_cast<std::size_t>(in.get_i64("run.next_snapshot"));
+    next_probe = in.get_f64("run.next_probe_time");
+    summary.peak_density_deviation = in.get_f64("run.peak_density_deviation");
+    summary.peak_speed = in.get_f64("run.peak_speed");
+    earlier_wall_s = in.get_f64("run.wall_seconds");
+    summary.resume_count = static_cast<long>(in.get_i64("run.resume_count")) + 1;
+    summary.resumed = true;
+    summary.resumed_from_time = sim.time();
+    summary.resumed_from_step = sim.steps();
+    // The outputs at the checkpoint's time were taken before it was written.
+    sink.resume(header, in);
+  } else {
+    sink.begin(header);
+    take_outputs(false);
+  }
+
   auto last_report = clock::now();
+  auto last_checkpoint = clock::now();
+  const long first_step = sim.steps();
   const double end = spec.end_time;
   while (sim.time() < end - 1e-12 * std::max(1.0, end) && sim.steps() < spec.max_steps) {
+    if (checkpoints) {
+      const bool suspend = control.suspend_requested && control.suspend_requested();
+      const bool due_steps = control.checkpoint_every_steps > 0 && sim.steps() > first_step &&
+                             sim.steps() % control.checkpoint_every_steps == 0;
+      const bool due_wall = control.checkpoint_every_s > 0 &&
+                            std::chrono::duration<double>(clock::now() - last_checkpoint).count() >=
+                                control.checkpoint_every_s;
+      if (suspend || due_steps || due_wall) {
+        write_checkpoint();
+        last_checkpoint = clock::now();
+      }
+      if (suspend) {
+        summary.outcome = RunOutcome::Suspended;
+        summary.reason = "suspended at t = " + std::to_string(sim.time()) + " s (step " +
+                         std::to_string(sim.steps()) + "), checkpoint " + control.checkpoint_path.string();
+        summary.time = sim.time();
+        summary.steps = sim.steps();
+        summary.wall_seconds = wall_so_far();
+        summary.particle_steps_per_second =
+            summary.wall_seconds > 0 ? double(sim.fluid_count()) * summary.steps / summary.wall_seconds : 0.0;
+        summary.modules = sim.module_timings();
+        return summary;  // no finish(): the run goes on from the checkpoint
+      }
+    }
     if (spec.time_step.adaptive) {
       double target = end;
       if (next_snap < snap_times.size()) target = std::min(target, snap_times[next_snap]);
@@ -134,7 +215,7 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
       p.end_time = end;
       p.dt = sim.last_dt();
       p.step = sim.steps();
-      p.elapsed_s = std::chrono::duration<double>(last_report - t_start).count();
+      p.elapsed_s = wall_so_far();
       p.eta_s = p.time > 0 ? p.elapsed_s * (end - p.time) / p.time : 0.0;
       p.particle_steps_per_second = p.elapsed_s > 0 ? double(sim.fluid_count()) * p.step / p.elapsed_s : 0.0;
       p.monitors = sim.monitors();
@@ -149,7 +230,7 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
   flush_probes();
   summary.time = sim.time();
   summary.steps = sim.steps();
-  summary.wall_seconds = std::chrono::duration<double>(clock::now() - t_start).count();
+  summary.wall_seconds = wall_so_far();
   summary.particle_steps_per_second =
       summary.wall_seconds > 0 ? double(sim.fluid_count()) * summary.steps / summary.wall_seconds : 0.0;
   summary.modules = sim.module_timings();
@@ -159,9 +240,10 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
 
 }  // namespace
 
-RunSummary run_case(const CaseSpec& spec, ResultSink& sink, const ProgressFn& progress, double period) {
-  if (spec.dimension == 2) return run_dim<2>(spec, sink, progress, period);
-  if (spec.dimension == 3) return run_dim<3>(spec, sink, progress, period);
+RunSummary run_case(const CaseSpec& spec, ResultSink& sink, const ProgressFn& progress, double period,
+                    const RunControl& control) {
+  if (spec.dimension == 2) return run_dim<2>(spec, sink, progress, period, control);
+  if (spec.dimension == 3) return run_dim<3>(spec, sink, progress, period, control);
   throw CaseError("/dimension", "dimension must be 2 or 3");
 }
 

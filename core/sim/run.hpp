@@ -3,7 +3,9 @@
 // Compiles the case, streams snapshots and probe samples to the sink as they are made,
 // reports progress, and stops at end_time, at max_steps, on a tripped stability monitor
 // (after a last snapshot, so the state that failed can be looked at) or when the progress
-// callback asks it to.
+// callback asks it to; with a RunControl it also writes checkpoints, suspends on request
+// and resumes from a checkpoint (core/sim/CHECKPOINTS.md).
+#include <filesystem>
 #include <functional>
 
 #include "core/case_spec.hpp"
@@ -23,7 +25,21 @@ struct Progress {
 // Returns false to cancel the run.
 using ProgressFn = std::function<bool(const Progress&)>;
 
+struct RunControl {
+  // Where checkpoints are written (atomically replaced each time); needed by the three
+  // triggers below.
+  std::filesystem::path checkpoint_path;
+  double checkpoint_every_s = 0.0;  // wall-clock seconds between checkpoints; 0 = never
+  long checkpoint_every_steps = 0;  // steps between checkpoints; 0 = never (deterministic)
+  // Polled once before every step (keep it cheap, e.g. an atomic load). When it returns
+  // true, run_case writes a checkpoint and returns RunOutcome::Suspended.
+  std::function<bool()> suspend_requested;
+  // A checkpoint of this same case to go on from; empty: start at t = 0. Throws
+  // CheckpointError when it is unreadable, damaged or of another case.
+  std::filesystem::path resume_from;
+};
+
 RunSummary run_case(const CaseSpec& spec, ResultSink& sink, const ProgressFn& progress = {},
-                    double progress_period_s = 1.0);
+                    double progress_period_s = 1.0, const RunControl& control = {});
 
 }  // namespace liqsph

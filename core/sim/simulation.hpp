@@ -27,6 +27,9 @@
 
 namespace liqsph {
 
+class CheckpointWriter;
+class CheckpointReader;
+
 // Wall-clock seconds and call count of one pipeline module.
 class ModuleClock {
  public:
@@ -39,6 +42,7 @@ class ModuleClock {
     ++timing_.calls;
   }
   const ModuleTiming& timing() const { return timing_; }
+  void restore(const ModuleTiming& t) { timing_.seconds = t.seconds, timing_.calls = t.calls; }
 
  private:
   ModuleTiming timing_;
@@ -115,6 +119,16 @@ class Simulation {
   long steps_ = 0;
   MonitorValues monitors_;
   WallCrossing last_crossing_;
+
+ public:
+  // Checkpoints (core/sim/CHECKPOINTS.md, defined in simulation_state.cpp): everything a
+  // step reads from the steps before it, so that a resumed run is bit-identical to one
+  // that never stopped. load_state() expects a Simulation just built from the same case.
+  void save_state(CheckpointWriter& out) const;
+  void load_state(const CheckpointReader& in);
+
+ private:
+  void index_slots();  // fluid_, strained_, wall_slots_, slot_of_id_ from the current slots
 };
 
 }  // namespace liqsph

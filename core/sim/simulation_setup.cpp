@@ -132,6 +132,11 @@ template <int D>
 void Simulation<D>::reorder_by_cell() {
   grid_.build(P_.x);
   P_.reorder(grid_.sorted());
+  index_slots();
+}
+
+template <int D>
+void Simulation<D>::index_slots() {
   fluid_.clear();
   strained_.clear();
   wall_slots_.clear();

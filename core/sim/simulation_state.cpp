@@ -1,0 +1,123 @@
+// Simulation<D>: its state in and out of a checkpoint (core/sim/CHECKPOINTS.md).
+//
+// What a step reads from the steps before it, and so what is saved:
+//   - every per-particle array, in the current slot order (ParticleSet::for_each_array,
+//     so an array added there is saved without a change here);
+//   - time, step count (the reorder cadence, every 16 steps, keys off it), last dt, the
+//     pending dt clamp and the monitors (the adaptive dt is computed from them);
+//   - the last wall crossing and the module clocks (reported, not read by the physics).
+// What is derived again on load, exactly as a step derives it: the slot index lists
+// (index_slots(), the same code reorder_by_cell() runs) and the cell grid, which every
+// step rebuilds from x by a deterministic counting sort before use, and which the probes
+// read between steps as built from the same x.
+// Everything else (kernel, walls and their grid, pair-loop contexts) is a function of the
+// case alone and is rebuilt by the constructor.
+#include <string>
+
+#include "core/sim/checkpoint.hpp"
+#include "core/sim/simulation.hpp"
+
+namespace liqsph {
+
+namespace {
+// A new monitor must be saved and loaded below: this fails to compile until it is.
+static_assert(sizeof(MonitorValues) == 5 * sizeof(double) + 3 * sizeof(long),
+              "MonitorValues changed: update save_state/load_state in simulation_state.cpp");
+
+template <int D>
+std::string array_names(ParticleSet<D>& P) {
+  std::string names;
+  P.for_each_array([&](const char* name, auto&) {
+    if (!names.empty()) names += ',';
+    names += name;
+  });
+  return names;
+}
+}  // namespace
+
+template <int D>
+void Simulation<D>::save_state(CheckpointWriter& out) const {
+  out.put("sim.time", time_);
+  out.put("sim.steps", static_cast<std::int64_t>(steps_));
+  out.put("sim.last_dt", last_dt_);
+  out.put("sim.dt_clamp", dt_clamp_);
+
+  const MonitorValues& m = monitors_;
+  out.put("sim.monitors.max_density_deviation", m.max_density_deviation);
+  out.put("sim.monitors.max_speed", m.max_speed);
+  out.put("sim.monitors.max_acceleration", m.max_acceleration);
+  out.put("sim.monitors.max_sound_speed", m.max_sound_speed);
+  out.put("sim.monitors.max_kinematic_viscosity", m.max_kinematic_viscosity);
+  out.put("sim.monitors.non_finite", static_cast<std::int64_t>(m.non_finite));
+  out.put("sim.monitors.left_domain", static_cast<std::int64_t>(m.left_domain));
+  out.put("sim.monitors.wall_crossings", static_cast<std::int64_t>(m.wall_crossings));
+  out.put("sim.wall_crossing.particle_id", static_cast<std::int64_t>(last_crossing_.particle_id));
+  out.put("sim.wall_crossing.count", static_cast<std::int64_t>(last_crossing_.count));
+
+  // for_each_array is a non-const visitor (reorder() needs it so); this one only reads.
+  auto& P = const_cast<ParticleSet<D>&>(P_);
+  out.put("sim.particles.count", static_cast<std::int64_t>(P.size()));
+  out.put("sim.particles.arrays", array_names(P));
+  P.for_each_array([&](const char* name, const auto& a) { out.put_array(std::string("sim.particles.") + name, a); });
+
+  for (const auto& t : module_timings()) {
+    // pair_forces carries its terms in brackets; the clock itself is "pair_forces"
+    const std::string name = t.name.substr(0, t.name.find('['));
+    out.put("sim.clock." + name + ".seconds", t.seconds);
+    out.put("sim.clock." + name + ".calls", static_cast<std::int64_t>(t.calls));
+  }
+}
+
+template <int D>
+void Simulation<D>::load_state(const CheckpointReader& in) {
+  const std::uint64_t n = P_.size();
+  if (static_cast<std::uint64_t>(in.get_i64("sim.particles.count")) != n)
+    throw CheckpointError("checkpoint '" + in.path().string() + "': it holds " +
+                          std::to_string(in.get_i64("sim.particles.count")) +
+                          " particles, this case builds " + std::to_string(n));
+  const std::string saved = in.get_string("sim.particles.arrays"), mine = array_names(P_);
+  if (saved != mine)
+    throw CheckpointError("checkpoint '" + in.path().string() + "': its particle arrays (" + saved +
+                          ") are not this engine's (" + mine + "); it was written by another version");
+  // Each array comes back with the slot order it had, so the floating-point order of every
+  // later sum is the uninterrupted run's. An array a case does not use stays empty.
+  P_.for_each_array([&](const char* name, auto& a) { in.get_array(std::string("sim.particles.") + name, a, {n}); });
+
+  time_ = in.get_f64("sim.time");
+  steps_ = static_cast<long>(in.get_i64("sim.steps"));
+  last_dt_ = in.get_f64("sim.last_dt");
+  dt_clamp_ = in.get_f64("sim.dt_clamp");
+  MonitorValues& m = monitors_;
+  m.max_density_deviation = in.get_f64("sim.monitors.max_density_deviation");
+  m.max_speed = in.get_f64("sim.monitors.max_speed");
+  m.max_acceleration = in.get_f64("sim.monitors.max_acceleration");
+  m.max_sound_speed = in.get_f64("sim.monitors.max_sound_speed");
+  m.max_kinematic_viscosity = in.get_f64("sim.monitors.max_kinematic_viscosity");
+  m.non_finite = static_cast<long>(in.get_i64("sim.monitors.non_finite"));
+  m.left_domain = static_cast<long>(in.get_i64("sim.monitors.left_domain"));
+  m.wall_crossings = static_cast<long>(in.get_i64("sim.monitors.wall_crossings"));
+  last_crossing_.particle_id = static_cast<std::int32_t>(in.get_i64("sim.wall_crossing.particle_id"));
+  last_crossing_.count = static_cast<long>(in.get_i64("sim.wall_crossing.count"));
+
+  index_slots();
+  grid_.build(P_.x);
+
+  ModuleClock* clocks[] = {&kick_drift_, &neighbours_, summation_ ? &*summation_ : nullptr,
+                           strain_ ? &*strain_ : nullptr, &eos_, &pair_,
+                           wall_clock_ ? &*wall_clock_ : nullptr,
+                           wall_pressure_ ? &*wall_pressure_ : nullptr, &kick_, &monitor_clock_};
+  for (ModuleClock* c : clocks) {
+    if (!c) continue;
+    const std::string key = "sim.clock." + c->timing().name;
+    // A clock the checkpoint does not know (a module added since) starts from zero.
+    if (in.has(key + ".seconds"))
+      c->restore({c->timing().name, in.get_f64(key + ".seconds"), static_cast<long>(in.get_i64(key + ".calls"))});
+  }
+}
+
+template void Simulation<2>::save_state(CheckpointWriter&) const;
+template void Simulation<3>::save_state(CheckpointWriter&) const;
+template void Simulation<2>::load_state(const CheckpointReader&);
+template void Simulation<3>::load_state(const CheckpointReader&);
+
+}  // namespace liqsph
