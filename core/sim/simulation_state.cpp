@@ -111,7 +111,8 @@ void Simulation<D>::load_state(const CheckpointReader& in) {
                            wall_pressure_ ? &*wall_pressure_ : nullptr, &kick_, &monitor_clock_};
   for (ModuleClock* c : clocks) {
     if (!c) continue;
-    const std::string key = "sim.clock." + c->timing().name;
+    const std::string& full = c->timing().name;  // saved without any "[...]" suffix
+    const std::string key = "sim.clock." + full.substr(0, full.find('['));
     // A clock the checkpoint does not know (a module added since) starts from zero.
     if (in.has(key + ".seconds"))
       c->restore({c->timing().name, in.get_f64(key + ".seconds"), static_cast<long>(in.get_i64(key + ".calls"))});

@@ -213,6 +213,20 @@ TEST(SimulationState, ThreeDimensionalAdaptiveRestoredStepsOnBitIdentically) {
   round_trip_and_continue<3>(spec, 19, 30);
 }
 
+// Bingham with recovery of rigidity (eq. 4.4): the accumulated strain tensor is history the
+// next steps read; gamma_c is lowered so the short run already sits on the recovered branch.
+TEST(SimulationState, AccumulatedStrainOfRecoveryRestoresBitIdentically) {
+  CaseSpec spec = testing::load_case("lateral-spreading-case3-model1.json");
+  spec.threads = 1;
+  spec.materials[0].rheology->recovery->critical_strain = 1e-5;
+  round_trip_and_continue<2>(spec, 37, 30);
+  Simulation<2> sim(spec);
+  for (int s = 0; s < 40; ++s) ASSERT_FALSE(sim.step());
+  double gamma_max = 0;
+  for (auto i : sim.fluid_slots()) gamma_max = std::max(gamma_max, std::sqrt(0.5 * sim.particles().strain[i].squaredNorm()));
+  EXPECT_GT(gamma_max, 1e-5);  // the strain history is non-trivial
+}
+
 TEST(SimulationState, CheckpointOfAnotherCaseIsRefused) {
   const ScratchDir dir("other");
   const CaseSpec dam = short_dam_break();
