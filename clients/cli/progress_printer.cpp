@@ -27,6 +27,14 @@ void print_summary(std::FILE* out, const RunSummary& s) {
   if (s.checkpoints_written > 0)
     std::fprintf(out, "checkpoints: %ld written, %.3f s in all, last %.3g MB\n", s.checkpoints_written,
                  s.checkpoint_seconds, s.checkpoint_bytes / 1e6);
+  const ViscosityReport& v = s.viscosity;
+  std::fprintf(out, "peak |rho/rho0 - 1| = %.3g, peak |v| = %.3g m/s\n", s.peak_density_deviation, s.peak_speed);
+  if (v.rheology)
+    std::fprintf(out,
+                 "rheology: mu_eff %.3g .. %.3g Pa s (cap %.3g), up to %ld particles on the rigid branch; "
+                 "viscous dt bound down to %.3g s against %.3g s for CFL/force, %ld step(s) %s\n",
+                 v.min, v.max, v.cap, v.max_capped, v.viscous_dt_min, v.other_dt_min, v.viscous_limited_steps,
+                 v.viscous_limited_steps == 0 ? "affected" : "set or exceeded by it");
   std::fprintf(out, "modules (seconds, calls):\n");
   for (const auto& m : s.modules) std::fprintf(out, "  %-72s %9.3f %8ld\n", m.name.c_str(), m.seconds, m.calls);
 }

@@ -378,6 +378,20 @@ void Hdf5ResultWriter::finish(const RunSummary& summary) {
     h5::write_attr_string(file_, g, "peak_speed_unit", "m/s");
     h5::write_attr_int(file_, g, "resume_count", summary.resume_count);
     h5::write_attr_double(file_, g, "resumed_from_time", summary.resumed_from_time);
+    {  // what the viscosity (a rheology's mu_eff) did to the run: core/results.hpp
+      const ViscosityReport& v = summary.viscosity;
+      GroupHandle visc = h5::create_group(file_, g, "viscosity");
+      const hid_t vg = visc.get();
+      h5::write_attr_int(file_, vg, "rheology", v.rheology ? 1 : 0);
+      h5::write_attr_double(file_, vg, "min", v.min);
+      h5::write_attr_double(file_, vg, "max", v.max);
+      h5::write_attr_double(file_, vg, "cap", v.cap);
+      h5::write_attr_string(file_, vg, "unit", "Pa s");
+      h5::write_attr_int(file_, vg, "max_capped_particles", v.max_capped);
+      h5::write_attr_double(file_, vg, "viscous_dt_min", v.viscous_dt_min);
+      h5::write_attr_double(file_, vg, "other_dt_min", v.other_dt_min);
+      h5::write_attr_int(file_, vg, "viscous_limited_steps", v.viscous_limited_steps);
+    }
 
     std::vector<std::string> names;
     std::vector<double> seconds;
