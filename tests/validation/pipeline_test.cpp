@@ -80,3 +80,77 @@ TEST(Pipeline, WallsWithoutLennardJonesStillMonitorCrossing) {
 
 }  // namespace
 }  // namespace liqsph
+
+namespace liqsph {
+namespace {
+
+// The rheology layer exists only when a case names it: a Newtonian viscous scene has no
+// strain-rate pass, no rheology module, no strain history, and no memory for any of them.
+TEST(Pipeline, RheologyCostsNothingWhenAbsent) {
+  CaseSpec c = inviscid_box();
+  c.materials[0].dynamic_viscosity = 1e-3;
+  c.viscosity = ViscosityForm::Morris;
+  Simulation<2> sim(c);
+  for (int k = 0; k < 3; ++k) ASSERT_FALSE(sim.step().has_value());
+  const auto names = sim.module_names();
+  EXPECT_FALSE(has(names, "strain_rate"));
+  EXPECT_FALSE(has(names, "rheology"));
+  EXPECT_TRUE(sim.particles().strain_rate.empty());
+  EXPECT_TRUE(sim.particles().shear_rate.empty());
+  EXPECT_TRUE(sim.particles().strain.empty());
+  EXPECT_TRUE(sim.particles().yield_stress.empty());
+  EXPECT_FALSE(sim.computes_field("shear_rate"));
+  const auto fields = sim.default_snapshot_fields();
+  EXPECT_EQ(std::count(fields.begin(), fields.end(), "shear_rate"), 0);
+}
+
+// Bingham adds the strain-rate pass and its rheology module (after the EOS, which the
+// yield stress may read); recovery adds the strain history; each runs every step.
+TEST(Pipeline, BinghamAndRecoveryAddTheirModules) {
+  CaseSpec c = inviscid_box();
+  RheologySpec r;
+  r.model = "bingham";
+  r.plastic_viscosity = 0.1;
+  r.yield_stress.constant = 10.0;
+  c.materials[0].rheology = r;
+  c.materials[0].dynamic_viscosity = 0.1;
+  c.viscosity = ViscosityForm::Morris;
+  {
+    Simulation<2> sim(c);
+    for (int k = 0; k < 3; ++k) ASSERT_FALSE(sim.step().has_value());
+    const auto names = sim.module_names();
+    const auto at = [&](const std::string& p) {
+      return std::find_if(names.begin(), names.end(), [&](const std::string& n) { return n.rfind(p, 0) == 0; }) -
+             names.begin();
+    };
+    EXPECT_TRUE(has(names, "rheology.bingham[bilinear,yield=constant]"));
+    EXPECT_LT(at("strain_rate"), at("eos.tait"));
+    EXPECT_LT(at("eos.tait"), at("rheology.bingham"));
+    EXPECT_LT(at("rheology.bingham"), at("pair_forces"));
+    EXPECT_FALSE(has(names, "rheology.strain_history"));
+    EXPECT_TRUE(sim.particles().strain.empty());
+    for (const auto& m : sim.module_timings()) EXPECT_GE(m.calls, 3) << m.name;
+  }
+  c.materials[0].rheology->recovery = RecoverySpec{0.1, 0.1, 1.1e4, -1.1e3, false};
+  {
+    Simulation<2> sim(c);
+    ASSERT_FALSE(sim.step().has_value());
+    EXPECT_TRUE(has(sim.module_names(), "rheology.strain_history"));
+    EXPECT_EQ(sim.particles().strain.size(), sim.particles().size());
+  }
+}
+
+// Asking for a rheology output switches on just the module that computes it.
+TEST(Pipeline, RequestedShearRateAddsOnlyTheStrainRatePass) {
+  CaseSpec c = inviscid_box();
+  c.output.snapshot_fields = {"shear_rate"};
+  Simulation<2> sim(c);
+  EXPECT_TRUE(has(sim.module_names(), "strain_rate"));
+  EXPECT_FALSE(has(sim.module_names(), "rheology"));
+  EXPECT_FALSE(has(sim.module_names(), "rheology.strain_history"));
+  EXPECT_TRUE(sim.computes_field("shear_rate"));
+  EXPECT_FALSE(sim.computes_field("strain_invariant"));
+}
+
+}  // namespace
+}  // namespace liqsph
