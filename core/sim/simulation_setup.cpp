@@ -48,13 +48,21 @@ void Simulation<D>::build_particles() {
     int material;
     ParticleKind kind;
     Point velocity;
-    double depth = 0.0;  // fluid: depth below the body's top along gravity, m
+    double depth = 0.0;  // fluid: depth below the body's top along the vertical, m
   };
-  // Hydrostatic depth is measured along the gravity component that is not periodic: a
-  // body force along a periodic axis (Poiseuille, an infinite slope) builds no pressure.
-  Vec<D> g = to_vec<D>(spec_.gravity);
-  for (int d = 0; d < D; ++d)
-    if (spec_.periodic[d]) g[d] = 0.0;
+  // Hydrostatic depth is measured along the vertical axis (the one with gravity's largest
+  // non-periodic component) with that component only. A body force along the other axes (Poiseuille's drive, the
+  // downslope component g sin(theta) of a tilted box) builds no pressure at the start: a
+  // layer parallel to its bed starts from the infinite-slope state p = rho g cos(theta) d,
+  // with p = 0 all along its free surface. (Measuring depth along g itself would put the
+  // downstream surface of a 3 m layer on a 4.2 % slope 0.13 m "deep".)
+  Vec<D> g = Vec<D>::Zero();
+  {
+    int vertical = 0;
+    for (int d = 1; d < D; ++d)
+      if (std::abs(spec_.gravity[d]) > std::abs(spec_.gravity[vertical])) vertical = d;
+    if (!spec_.periodic[vertical]) g[vertical] = spec_.gravity[vertical];
+  }
   const double g_norm = g.norm();
   std::vector<BoxShape> fluid_boxes;
   for (const auto& b : spec_.bodies)

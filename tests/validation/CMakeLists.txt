@@ -10,3 +10,5 @@ liqsph_test(validation_bingham_poiseuille LABEL validation
   SOURCES bingham_poiseuille_test.cpp LIBS liqsph_core liqsph_api)
 liqsph_test(validation_stability LABEL validation
   SOURCES stability_test.cpp LIBS liqsph_core liqsph_api)
+liqsph_test(validation_gravity_flow LABEL validation
+  SOURCES gravity_flow_test.cpp LIBS liqsph_core liqsph_api)
