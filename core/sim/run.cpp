@@ -118,6 +118,15 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
     }
   };
   auto wall_so_far = [&] { return earlier_wall_s + std::chrono::duration<double>(clock::now() - t_start).count(); };
+  // Where the run ended and what it cost, for every way out of the loop.
+  auto close_summary = [&] {
+    summary.time = sim.time();
+    summary.steps = sim.steps();
+    summary.wall_seconds = wall_so_far();
+    summary.particle_steps_per_second =
+        summary.wall_seconds > 0 ? double(sim.fluid_count()) * summary.steps / summary.wall_seconds : 0.0;
+    summary.modules = sim.module_timings();
+  };
 
   // Everything the loop below reads from its earlier iterations, plus the sink's own
   // state; taken between two steps, after that step's outputs.
@@ -197,12 +206,7 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
         summary.outcome = RunOutcome::Suspended;
         summary.reason = "suspended at t = " + std::to_string(sim.time()) + " s (step " +
                          std::to_string(sim.steps()) + "), checkpoint " + control.checkpoint_path.string();
-        summary.time = sim.time();
-        summary.steps = sim.steps();
-        summary.wall_seconds = wall_so_far();
-        summary.particle_steps_per_second =
-            summary.wall_seconds > 0 ? double(sim.fluid_count()) * summary.steps / summary.wall_seconds : 0.0;
-        summary.modules = sim.module_timings();
+        close_summary();
         return summary;  // no finish(): the run goes on from the checkpoint
       }
     }
@@ -258,12 +262,7 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
     }
   }
   flush_probes();
-  summary.time = sim.time();
-  summary.steps = sim.steps();
-  summary.wall_seconds = wall_so_far();
-  summary.particle_steps_per_second =
-      summary.wall_seconds > 0 ? double(sim.fluid_count()) * summary.steps / summary.wall_seconds : 0.0;
-  summary.modules = sim.module_timings();
+  close_summary();
   sink.finish(summary);
   return summary;
 }

@@ -74,17 +74,24 @@ TEST(HardCaseStability, LateralSpreadingWithArtificialViscosityEndsCleanly) {
   }
 }
 
-// Model 2 of Table 4.4 at dt = 1e-4 s: once gamma passes gamma_c the recovered viscosity
-// B gamma + C (which the bilinear cap does not bound) climbs past what an explicit step can
-// diffuse. The viscous time-step monitor must stop the run, naming the cure, before
-// anything blows up. gamma_c is lowered so that the short run reaches the recovered branch.
-TEST(HardCaseStability, SteepRecoveryAtCoarseTimeStepStopsOnTheViscousLimit) {
+// Case 3 with Model 2 of Table 4.4, gamma_c lowered so that a short run reaches the
+// recovered branch.
+CaseSpec steep_recovery() {
   CaseSpec spec = testing::load_case("lateral-spreading-case3-model1.json");
   auto& r = *spec.materials[0].rheology;
   r.recovery->B = 1.1e5;
   r.recovery->C = -1.1e4;
   r.recovery->critical_strain = 0.002;
   shorten(spec, 0.6);
+  return spec;
+}
+
+// Model 2 of Table 4.4 at dt = 1e-4 s: once gamma passes gamma_c the recovered viscosity
+// B gamma + C (which the bilinear cap does not bound) climbs past what an explicit step can
+// diffuse. The viscous time-step monitor must stop the run, naming the cure, before
+// anything blows up.
+TEST(HardCaseStability, SteepRecoveryAtCoarseTimeStepStopsOnTheViscousLimit) {
+  const CaseSpec spec = steep_recovery();
   testing::MemorySink sink;
   const RunSummary s = run_case(spec, sink);
   print("steep recovery, dt = 1e-4 s", s);
@@ -99,13 +106,8 @@ TEST(HardCaseStability, SteepRecoveryAtCoarseTimeStepStopsOnTheViscousLimit) {
 // The same law with the check switched off: the solver is then on its own, and a blow-up
 // must still end on a monitor (density, speed, NaN, wall crossing) with clean results.
 TEST(HardCaseStability, SteepRecoveryWithoutTheViscousCheckStillEndsCleanly) {
-  CaseSpec spec = testing::load_case("lateral-spreading-case3-model1.json");
-  auto& r = *spec.materials[0].rheology;
-  r.recovery->B = 1.1e5;
-  r.recovery->C = -1.1e4;
-  r.recovery->critical_strain = 0.002;
+  CaseSpec spec = steep_recovery();
   spec.limits.max_viscous_dt_ratio = 0.0;
-  shorten(spec, 0.6);
   testing::MemorySink sink;
   const RunSummary s = run_case(spec, sink);
   print("steep recovery, no viscous check", s);
