@@ -29,6 +29,7 @@ add_library(liqsph_api STATIC
   schema_walk.cpp
   semantic_checks.cpp
   validation_error.cpp
+  status_json.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/case_schema_text.cpp)
 target_include_directories(liqsph_api PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(liqsph_api SYSTEM PRIVATE ${VALIJSON_INCLUDE_DIR})

@@ -1,0 +1,124 @@
+#include "api/status_json.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace liqsph::api {
+
+using nlohmann::json;
+
+namespace {
+// JSON has no NaN/Inf; a monitor that saw one reports null rather than breaking the document.
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+}  // namespace
+
+const char* outcome_name(RunOutcome outcome) {
+  switch (outcome) {
+    case RunOutcome::Completed: return "completed";
+    case RunOutcome::Unstable: return "unstable";
+    case RunOutcome::Cancelled: return "cancelled";
+  }
+  return "unknown";
+}
+
+int progress_percent(const Progress& p) {
+  if (!(p.end_time > 0)) return 0;
+  return std::clamp(static_cast<int>(std::floor(100.0 * p.time / p.end_time)), 0, 100);
+}
+
+json progress_json(const Progress& p) {
+  const auto& m = p.monitors;
+  return {{"time", num(p.time)},
+          {"end_time", num(p.end_time)},
+          {"dt", num(p.dt)},
+          {"step", p.step},
+          {"elapsed_s", num(p.elapsed_s)},
+          {"eta_s", num(p.eta_s)},
+          {"particle_steps_per_second", num(p.particle_steps_per_second)},
+          {"progress", progress_percent(p)},
+          {"monitors",
+           {{"max_density_deviation", num(m.max_density_deviation)},
+            {"max_speed", num(m.max_speed)},
+            {"max_acceleration", num(m.max_acceleration)},
+            {"max_sound_speed", num(m.max_sound_speed)},
+            {"max_kinematic_viscosity", num(m.max_kinematic_viscosity)},
+            {"non_finite", m.non_finite},
+            {"left_domain", m.left_domain},
+            {"wall_crossings", m.wall_crossings}}}};
+}
+
+json summary_json(const RunSummary& s) {
+  json modules = json::array();
+  for (const auto& m : s.modules) modules.push_back({{"name", m.name}, {"seconds", num(m.seconds)}, {"calls", m.calls}});
+  return {{"outcome", outcome_name(s.outcome)},
+          {"reason", s.reason},
+          {"monitor", s.monitor},
+          {"value", num(s.value)},
+          {"limit", num(s.limit)},
+          {"time", num(s.time)},
+          {"steps", s.steps},
+          {"wall_seconds", num(s.wall_seconds)},
+          {"particle_steps_per_second", num(s.particle_steps_per_second)},
+          {"peak_density_deviation", num(s.peak_density_deviation)},
+          {"peak_speed", num(s.peak_speed)},
+          {"modules", modules}};
+}
+
+json header_json(const RunHeader& h) {
+  json probes = json::array();
+  for (const auto& p : h.probes) {
+    json q = json::array();
+    for (const auto& x : p.quantities) q.push_back({{"name", x.name}, {"unit", x.unit}, {"width", x.width}});
+    probes.push_back({{"name", p.name}, {"kind", p.kind}, {"quantities", q}});
+  }
+  return {{"case_name", h.case_name},
+          {"dimension", h.dimension},
+          {"fluid_particles", h.fluid_particles},
+          {"wall_particles", h.wall_particles},
+          {"spacing", h.spacing},
+          {"smoothing_length", h.smoothing_length},
+          {"modules", h.modules},
+          {"probes", probes}};
+}
+
+json probe_samples_json(const RunHeader& h, const std::vector<ProbeSample>& samples) {
+  json out = json::array();
+  for (const auto& s : samples) {
+    if (s.probe >= h.probes.size()) continue;
+    const auto& layout = h.probes[s.probe];
+    json values = json::object();
+    std::size_t at = 0;
+    for (const auto& q : layout.quantities) {
+      if (at + static_cast<std::size_t>(q.width) > s.values.size()) break;
+      if (q.width == 1) {
+        values[q.name] = num(s.values[at]);
+      } else {
+        json arr = json::array();
+        for (int k = 0; k < q.width; ++k) arr.push_back(num(s.values[at + k]));
+        values[q.name] = arr;
+      }
+      at += static_cast<std::size_t>(q.width);
+    }
+    out.push_back({{"probe", layout.name}, {"time", num(s.time)}, {"values", values}});
+  }
+  return {{"samples", out}};
+}
+
+json snapshot_json(const SnapshotView& snap, std::size_t index) {
+  json fields = json::array();
+  for (const auto& f : snap.fields)
+    fields.push_back({{"name", f.name}, {"unit", f.unit}, {"components", f.components}});
+  return {{"index", index}, {"time", num(snap.time)}, {"step", snap.step}, {"fields", fields}};
+}
+
+json violations_json(const std::vector<Violation>& violations) {
+  json out = json::array();
+  for (const auto& v : violations) out.push_back({{"pointer", v.pointer}, {"rule", v.rule}, {"message", v.message}});
+  return out;
+}
+
+std::string dump(const json& j, int indent) {
+  return j.dump(indent, ' ', false, json::error_handler_t::replace);
+}
+
+}  // namespace liqsph::api

@@ -1,0 +1,32 @@
+# liqsphd: the simulation service (HTTP API, SQLite job queue, workers, live streams).
+find_package(Boost 1.74 REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_library(liqsphd_lib STATIC
+  admission.cpp
+  config.cpp
+  event_hub.cpp
+  http_server.cpp
+  job_json.cpp
+  job_sink.cpp
+  job_store.cpp
+  metrics.cpp
+  problem.cpp
+  router.cpp
+  routes_jobs.cpp
+  routes_meta.cpp
+  routes_results.cpp
+  snapshot_reader.cpp
+  sqlite.cpp
+  stream_session.cpp
+  workers.cpp)
+target_include_directories(liqsphd_lib PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(liqsphd_lib PUBLIC liqsph_api liqsph_io liqsph_core Boost::boost SQLite::SQLite3
+  Threads::Threads OpenMP::OpenMP_CXX)
+target_compile_definitions(liqsphd_lib PUBLIC BOOST_BEAST_USE_STD_STRING_VIEW)
+
+add_executable(liqsphd main.cpp)
+target_link_libraries(liqsphd PRIVATE liqsphd_lib)
+# Where /cases finds the shipped cases when neither the config nor a flag says.
+target_compile_definitions(liqsphd PRIVATE LIQSPH_DEFAULT_CASES_DIR="${PROJECT_SOURCE_DIR}/cases")

@@ -1,0 +1,146 @@
+#include "server/config.hpp"
+
+#include <fstream>
+#include <map>
+#include <stdexcept>
+#include <thread>
+
+namespace liqsphd {
+
+namespace {
+
+std::string trim(const std::string& s) {
+  const auto a = s.find_first_not_of(" \t\r");
+  if (a == std::string::npos) return "";
+  const auto b = s.find_last_not_of(" \t\r");
+  return s.substr(a, b - a + 1);
+}
+
+long to_long(const std::string& key, const std::string& v, long lo, long hi) {
+  try {
+    std::size_t used = 0;
+    const long x = std::stol(v, &used);
+    if (used != v.size() || x < lo || x > hi) throw std::out_of_range(v);
+    return x;
+  } catch (const std::exception&) {
+    throw ConfigError(key + ": expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                      "], got '" + v + "'");
+  }
+}
+
+double to_double(const std::string& key, const std::string& v, double lo, double hi) {
+  try {
+    std::size_t used = 0;
+    const double x = std::stod(v, &used);
+    if (used != v.size() || !(x >= lo && x <= hi)) throw std::out_of_range(v);
+    return x;
+  } catch (const std::exception&) {
+    throw ConfigError(key + ": expected a number in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                      "], got '" + v + "'");
+  }
+}
+
+// name:secret[:admin]
+Token to_token(const std::string& v) {
+  const auto a = v.find(':');
+  if (a == std::string::npos || a == 0) throw ConfigError("token: expected NAME:SECRET[:admin]");
+  Token t;
+  t.name = v.substr(0, a);
+  t.secret = v.substr(a + 1);
+  if (t.secret.size() > 6 && t.secret.ends_with(":admin")) {
+    t.secret.resize(t.secret.size() - 6);
+    t.admin = true;
+  }
+  if (t.secret.size() < 8) throw ConfigError("token " + t.name + ": the secret needs at least 8 characters");
+  return t;
+}
+
+void apply(Config& c, const std::string& key, const std::string& v) {
+  auto& L = c.limits;
+  if (key == "address") c.address = v;
+  else if (key == "port") c.port = static_cast<int>(to_long(key, v, 0, 65535));
+  else if (key == "port-file") c.port_file = v;
+  else if (key == "data-dir") c.data_dir = v;
+  else if (key == "cases-dir") c.cases_dir = v;
+  else if (key == "cores") c.cores = static_cast<int>(to_long(key, v, 0, 4096));
+  else if (key == "workers") c.workers = static_cast<int>(to_long(key, v, 1, 256));
+  else if (key == "threads-per-worker") c.threads_per_worker = static_cast<int>(to_long(key, v, 0, 4096));
+  else if (key == "http-threads") c.http_threads = static_cast<int>(to_long(key, v, 1, 64));
+  else if (key == "progress-period") c.progress_period_s = to_double(key, v, 0.01, 60);
+  else if (key == "heartbeat") c.heartbeat_s = to_double(key, v, 0.05, 3600);
+  else if (key == "lease") c.lease_s = to_double(key, v, 1, 86400);
+  else if (key == "recovery") {
+    if (v != "requeue" && v != "resume") throw ConfigError("recovery: expected requeue or resume");
+    c.recovery = v;
+  } else if (key == "token") c.tokens.push_back(to_token(v));
+  else if (key == "max-body-bytes") L.max_body_bytes = static_cast<std::size_t>(to_long(key, v, 1024, 1L << 30));
+  else if (key == "max-header-bytes") L.max_header_bytes = static_cast<std::size_t>(to_long(key, v, 1024, 1 << 20));
+  else if (key == "max-particles") L.max_particles = to_double(key, v, 1, 1e9);
+  else if (key == "max-end-time") L.max_end_time = to_double(key, v, 1e-6, 1e9);
+  else if (key == "max-steps") L.max_steps = to_long(key, v, 1, 1L << 40);
+  else if (key == "max-streams") L.max_streams = static_cast<int>(to_long(key, v, 0, 100000));
+  else if (key == "max-queued") L.max_queued = static_cast<int>(to_long(key, v, 1, 10000000));
+  else if (key == "request-timeout") L.request_timeout_s = to_double(key, v, 0.1, 3600);
+  else if (key == "stream-queue") L.stream_queue = static_cast<std::size_t>(to_long(key, v, 2, 1 << 20));
+  else throw ConfigError("unknown setting '" + key + "'");
+}
+
+void read_file(Config& c, const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError("cannot read config file " + path);
+  std::string line;
+  int no = 0;
+  while (std::getline(in, line)) {
+    ++no;
+    line = trim(line.substr(0, line.find('#')));
+    if (line.empty()) continue;
+    const auto eq = line.find('=');
+    if (eq == std::string::npos) throw ConfigError(path + ":" + std::to_string(no) + ": expected key = value");
+    try {
+      apply(c, trim(line.substr(0, eq)), trim(line.substr(eq + 1)));
+    } catch (const ConfigError& e) {
+      throw ConfigError(path + ":" + std::to_string(no) + ": " + e.what());
+    }
+  }
+}
+
+}  // namespace
+
+bool is_loopback(const std::string& a) {
+  return a == "127.0.0.1" || a == "::1" || a == "localhost" || a.starts_with("127.");
+}
+
+Config load_config(int argc, char** argv) {
+  std::vector<std::pair<std::string, std::string>> flags;
+  std::string file;
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    if (!a.starts_with("--")) throw ConfigError("unexpected argument '" + a + "'");
+    a = a.substr(2);
+    std::string v;
+    if (const auto eq = a.find('='); eq != std::string::npos) {
+      v = a.substr(eq + 1);
+      a = a.substr(0, eq);
+    } else if (i + 1 < argc) {
+      v = argv[++i];
+    } else {
+      throw ConfigError("--" + a + " needs a value");
+    }
+    if (a == "config") file = v;
+    else flags.emplace_back(a, v);
+  }
+  Config c;
+  if (!file.empty()) read_file(c, file);
+  for (const auto& [k, v] : flags) apply(c, k, v);
+
+  if (c.cores == 0) c.cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (c.threads_per_worker == 0) c.threads_per_worker = std::max(1, c.cores / c.workers);
+  if (c.workers * c.threads_per_worker > c.cores)
+    throw ConfigError("workers x threads-per-worker = " + std::to_string(c.workers * c.threads_per_worker) +
+                      " exceeds cores = " + std::to_string(c.cores));
+  if (!is_loopback(c.address) && c.tokens.empty())
+    throw ConfigError("listening on " + c.address + " (not loopback) requires at least one token");
+  return c;
+}
+
+}  // namespace liqsphd

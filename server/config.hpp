@@ -1,0 +1,59 @@
+#pragma once
+// Daemon configuration: defaults that work out of the box (loopback, ./var, one worker),
+// overridden by a config file (`key = value` lines) and then by flags (`--key value` or
+// `--key=value`, the same keys). See deploy/liqsphd.conf for every key.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace liqsphd {
+
+struct Token {
+  std::string name, secret;
+  bool admin = false;
+};
+
+struct Limits {
+  std::size_t max_body_bytes = 1 << 20;   // a case file is a few KiB
+  std::size_t max_header_bytes = 16 << 10;
+  double max_particles = 500000;          // estimated from the bodies before any work
+  double max_end_time = 3600;             // simulated seconds
+  long max_steps = 10000000;
+  int max_streams = 64;                   // open SSE/NDJSON streams, all jobs together
+  int max_queued = 1000;                  // accepted jobs waiting
+  // Whole request (headers + body), and the wait for the next request on a kept-alive
+  // connection: a slowloris client trickling bytes is cut off after this.
+  double request_timeout_s = 10;
+  std::size_t stream_queue = 256;         // events buffered per stream client
+};
+
+struct Config {
+  std::string address = "127.0.0.1";
+  int port = 8080;
+  std::string port_file;  // written with the bound port once listening (port 0 = any free)
+  std::filesystem::path data_dir = "var";
+  std::filesystem::path cases_dir;  // shipped cases served by /cases
+  int cores = 0;                    // 0 = all the machine's cores
+  int workers = 1;
+  int threads_per_worker = 0;       // 0 = cores / workers
+  int http_threads = 2;
+  double progress_period_s = 0.5;   // progress events and lease heartbeats
+  double heartbeat_s = 15;          // SSE comment heartbeat
+  double lease_s = 60;
+  std::string recovery = "requeue";
+  std::vector<Token> tokens;
+  Limits limits;
+};
+
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Flags win over the file named by --config. Throws ConfigError on an unknown key, a bad
+// value or an inconsistent whole (workers x threads > cores, non-loopback without tokens).
+Config load_config(int argc, char** argv);
+
+bool is_loopback(const std::string& address);
+
+}  // namespace liqsphd

@@ -1,0 +1,162 @@
+#include "server/http_server.hpp"
+
+#include <boost/asio/strand.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+
+#include <chrono>
+#include <cstdio>
+
+#include "server/problem.hpp"
+#include "server/range_file_body.hpp"
+#include "server/router.hpp"
+#include "server/stream_session.hpp"
+
+namespace liqsphd {
+
+namespace beast = boost::beast;
+namespace net = boost::asio;
+using tcp = net::ip::tcp;
+
+namespace {
+
+std::chrono::milliseconds ms(double s) { return std::chrono::milliseconds(static_cast<long>(s * 1000)); }
+
+class Session : public std::enable_shared_from_this<Session> {
+ public:
+  Session(tcp::socket&& socket, Service& svc) : stream_(std::move(socket)), svc_(svc) { ++svc_.metrics.open_connections; }
+  ~Session() { --svc_.metrics.open_connections; }
+  void start() {
+    net::dispatch(stream_.get_executor(), [self = shared_from_this()] { self->read(); });
+  }
+
+ private:
+  void read() {
+    parser_.emplace();
+    parser_->header_limit(static_cast<std::uint32_t>(svc_.config.limits.max_header_bytes));
+    parser_->body_limit(svc_.config.limits.max_body_bytes);
+    stream_.expires_after(ms(svc_.config.limits.request_timeout_s));
+    http::async_read(stream_, buffer_, *parser_,
+                     [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_read(ec); });
+  }
+
+  void on_read(beast::error_code ec) {
+    if (ec == http::error::end_of_stream || ec == beast::error::timeout || ec == net::error::eof ||
+        ec == net::error::connection_reset || ec == net::error::operation_aborted) {
+      // A client that went quiet (or trickled bytes for too long) is simply let go.
+      return close();
+    }
+    if (ec) {
+      Reply r;
+      if (ec == http::error::body_limit)
+        r = problem(http::status::payload_too_large, "payload-too-large", "Request body too large",
+                    "the limit is " + std::to_string(svc_.config.limits.max_body_bytes) + " bytes");
+      else if (ec == http::error::header_limit)
+        r = problem(http::status::request_header_fields_too_large, "headers-too-large", "Request headers too large",
+                    "the limit is " + std::to_string(svc_.config.limits.max_header_bytes) + " bytes");
+      else
+        r = problem(http::status::bad_request, "bad-request", "Malformed HTTP request", ec.message());
+      r.route = "malformed";
+      svc_.metrics.observe_request(r.route, static_cast<int>(r.status), 0);
+      return send(std::move(r), false, 11, false);
+    }
+    auto req = parser_->release();
+    const auto t0 = std::chrono::steady_clock::now();
+    Reply r = route(svc_, req);
+    const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    svc_.metrics.observe_request(r.route, r.stream ? 200 : static_cast<int>(r.status), took);
+    if (r.stream) {
+      stream_.expires_never();
+      std::make_shared<StreamSession>(std::move(stream_), svc_, *r.stream, std::move(buffer_))->start();
+      return;
+    }
+    send(std::move(r), req.keep_alive(), req.version(), req.method() == http::verb::head);
+  }
+
+  template <class Body>
+  void finish_headers(http::response<Body>& res, const Reply& r) {
+    res.set(http::field::server, "liqsphd");
+    res.set(http::field::content_type, r.content_type);
+    for (const auto& [k, v] : r.headers) res.set(k, v);
+  }
+
+  void send(Reply r, bool keep_alive, unsigned version, bool head) {
+    const double write_timeout = r.file ? 600 : 30;
+    stream_.expires_after(ms(write_timeout));
+    if (r.file) {
+      auto res = std::make_shared<http::response<RangeFileBody>>(r.status, version);
+      finish_headers(*res, r);
+      res->keep_alive(keep_alive);
+      beast::error_code ec;
+      res->body().file.open(r.file->path.c_str(), beast::file_mode::scan, ec);
+      if (ec) {
+        return send(problem(http::status::not_found, "not-found", "No such result file", "it went away"), keep_alive,
+                    version, head);
+      }
+      res->body().offset = r.file->offset;
+      res->body().length = head ? 0 : r.file->length;
+      res->content_length(r.file->length);
+      write(res);
+      return;
+    }
+    auto res = std::make_shared<http::response<http::string_body>>(r.status, version);
+    finish_headers(*res, r);
+    res->keep_alive(keep_alive);
+    if (r.status != http::status::not_modified) {
+      res->content_length(r.body.size());
+      if (!head) res->body() = std::move(r.body);
+    }
+    write(res);
+  }
+
+  template <class Res>
+  void write(std::shared_ptr<Res> res) {
+    http::async_write(stream_, *res, [self = shared_from_this(), res](beast::error_code ec, std::size_t) {
+      if (ec || !res->keep_alive()) return self->close();
+      self->read();
+    });
+  }
+
+  void close() {
+    beast::error_code ec;
+    stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
+    stream_.close();
+  }
+
+  beast::tcp_stream stream_;
+  beast::flat_buffer buffer_;
+  std::optional<http::request_parser<http::string_body>> parser_;
+  Service& svc_;
+};
+
+}  // namespace
+
+HttpServer::HttpServer(net::io_context& ioc, Service& svc) : ioc_(ioc), svc_(svc), acceptor_(net::make_strand(ioc)) {}
+
+unsigned short HttpServer::listen(const std::string& address, unsigned short port) {
+  const auto addr = net::ip::make_address(address == "localhost" ? "127.0.0.1" : address);
+  tcp::endpoint ep(addr, port);
+  acceptor_.open(ep.protocol());
+  acceptor_.set_option(net::socket_base::reuse_address(true));
+  acceptor_.bind(ep);
+  acceptor_.listen(net::socket_base::max_listen_connections);
+  accept();
+  return acceptor_.local_endpoint().port();
+}
+
+void HttpServer::stop_accepting() {
+  net::post(acceptor_.get_executor(), [this] {
+    beast::error_code ec;
+    acceptor_.close(ec);
+  });
+}
+
+void HttpServer::accept() {
+  acceptor_.async_accept(net::make_strand(ioc_), [this](beast::error_code ec, tcp::socket socket) {
+    if (ec == net::error::operation_aborted || !acceptor_.is_open()) return;
+    if (!ec) std::make_shared<Session>(std::move(socket), svc_)->start();
+    accept();
+  });
+}
+
+}  // namespace liqsphd

@@ -1,0 +1,55 @@
+#include "server/job_json.hpp"
+
+#include "server/routes.hpp"
+
+namespace liqsphd {
+
+using nlohmann::json;
+
+bool is_terminal(const std::string& s) { return s == "successful" || s == "failed" || s == "dismissed"; }
+
+namespace {
+json parse_or_null(const std::string& text) {
+  if (text.empty()) return nullptr;
+  auto j = json::parse(text, nullptr, false);
+  return j.is_discarded() ? json(nullptr) : j;
+}
+json link(const std::string& href, const char* rel, const char* type, const char* title) {
+  return {{"href", href}, {"rel", rel}, {"type", type}, {"title", title}};
+}
+}  // namespace
+
+json status_info(const JobRow& row, const std::string& base) {
+  const std::string self = base + "/jobs/" + row.id;
+  json j{{"jobID", row.id},       {"processID", "sph"},          {"type", "process"},
+         {"status", row.status},  {"message", row.message},      {"created", rfc3339(row.created)},
+         {"updated", rfc3339(row.updated)}, {"progress", row.progress}, {"case_name", row.case_name},
+         {"attempts", row.attempts}};
+  if (row.started > 0) j["started"] = rfc3339(row.started);
+  if (row.finished > 0) j["finished"] = rfc3339(row.finished);
+  if (auto live = parse_or_null(row.live_json); !live.is_null()) j["run"] = live;
+  if (auto header = parse_or_null(row.header_json); !header.is_null()) {
+    j["setup"] = header;
+    j["modules"] = header.value("modules", json::array());
+  }
+  if (auto summary = parse_or_null(row.summary_json); !summary.is_null()) {
+    j["summary"] = summary;
+    j["module_timings"] = summary.value("modules", json::array());
+    if (row.status == "failed")
+      j["failure"] = {{"reason", row.message},
+                      {"monitor", summary.value("monitor", "")},
+                      {"value", summary.value("value", json(nullptr))},
+                      {"limit", summary.value("limit", json(nullptr))}};
+  } else if (row.status == "failed") {
+    j["failure"] = {{"reason", row.message}};
+  }
+  json links = json::array({link(self, "self", "application/json", "this job"),
+                            link(self + "/events", "monitor", "text/event-stream", "live events (SSE)")});
+  if (row.status == "successful" || row.status == "failed")
+    links.push_back(link(self + "/results", "http://www.opengis.net/def/rel/ogc/1.0/results", "application/json",
+                         "results"));
+  j["links"] = links;
+  return j;
+}
+
+}  // namespace liqsphd

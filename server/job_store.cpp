@@ -1,0 +1,357 @@
+#include "server/job_store.hpp"
+
+#include <chrono>
+#include <random>
+
+namespace liqsphd {
+
+namespace {
+
+constexpr const char* kSchema = R"sql(
+CREATE TABLE IF NOT EXISTS jobs(
+  n INTEGER PRIMARY KEY AUTOINCREMENT,
+  id TEXT NOT NULL UNIQUE,
+  owner TEXT NOT NULL,
+  status TEXT NOT NULL CHECK(status IN ('accepted','running','successful','failed','dismissed')),
+  case_name TEXT NOT NULL,
+  case_json TEXT NOT NULL,
+  idempotency_key TEXT,
+  created REAL NOT NULL, started REAL NOT NULL DEFAULT 0, finished REAL NOT NULL DEFAULT 0,
+  updated REAL NOT NULL,
+  progress INTEGER NOT NULL DEFAULT 0,
+  live_json TEXT NOT NULL DEFAULT '', summary_json TEXT NOT NULL DEFAULT '',
+  header_json TEXT NOT NULL DEFAULT '', message TEXT NOT NULL DEFAULT '',
+  attempts INTEGER NOT NULL DEFAULT 0,
+  lease_owner TEXT, lease_expires REAL,
+  UNIQUE(owner, idempotency_key));
+CREATE INDEX IF NOT EXISTS jobs_by_status ON jobs(status, n);
+CREATE TABLE IF NOT EXISTS history(
+  job_id TEXT NOT NULL REFERENCES jobs(id), at REAL NOT NULL, status TEXT NOT NULL,
+  message TEXT NOT NULL);
+CREATE INDEX IF NOT EXISTS history_by_job ON history(job_id);
+CREATE TABLE IF NOT EXISTS events(
+  job_id TEXT NOT NULL REFERENCES jobs(id), seq INTEGER NOT NULL, attempt INTEGER NOT NULL,
+  type TEXT NOT NULL, data TEXT NOT NULL, at REAL NOT NULL,
+  PRIMARY KEY(job_id, seq)) WITHOUT ROWID;
+)sql";
+
+constexpr const char* kColumns =
+    "id, n, owner, status, case_name, case_json, created, started, finished, updated, progress, "
+    "live_json, summary_json, header_json, message, attempts";
+
+JobRow read_row(const Stmt& s) {
+  JobRow r;
+  r.id = s.text(0);
+  r.n = s.i64(1);
+  r.owner = s.text(2);
+  r.status = s.text(3);
+  r.case_name = s.text(4);
+  r.case_json = s.text(5);
+  r.created = s.f64(6);
+  r.started = s.f64(7);
+  r.finished = s.f64(8);
+  r.updated = s.f64(9);
+  r.progress = static_cast<int>(s.i64(10));
+  r.live_json = s.text(11);
+  r.summary_json = s.text(12);
+  r.header_json = s.text(13);
+  r.message = s.text(14);
+  r.attempts = static_cast<int>(s.i64(15));
+  return r;
+}
+
+// 128 random bits: ids are not guessable, so knowing one job's id says nothing of another's.
+std::string new_job_id() {
+  static thread_local std::mt19937_64 rng{std::random_device{}()};
+  static const char* hex = "0123456789abcdef";
+  std::string id;
+  for (int k = 0; k < 2; ++k) {
+    auto v = rng();
+    for (int i = 0; i < 16; ++i, v >>= 4) id += hex[v & 15];
+  }
+  return id;
+}
+
+}  // namespace
+
+// Borrowed connection, given back to the pool on scope exit.
+class JobStore::Lease {
+ public:
+  explicit Lease(JobStore& s) : s_(s), db_(s.acquire()) {}
+  ~Lease() { s_.release(std::move(db_)); }
+  Db& operator*() { return *db_; }
+  Db* operator->() { return db_.get(); }
+
+ private:
+  JobStore& s_;
+  std::unique_ptr<Db> db_;
+};
+
+double JobStore::now() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+JobStore::JobStore(std::string db_path) : path_(std::move(db_path)) {
+  Lease db(*this);
+  migrate(*db);
+}
+
+std::unique_ptr<Db> JobStore::acquire() {
+  {
+    std::lock_guard lock(pool_mutex_);
+    if (!pool_.empty()) {
+      auto db = std::move(pool_.back());
+      pool_.pop_back();
+      return db;
+    }
+  }
+  return std::make_unique<Db>(path_);
+}
+
+void JobStore::release(std::unique_ptr<Db> db) {
+  std::lock_guard lock(pool_mutex_);
+  if (pool_.size() < 16) pool_.push_back(std::move(db));
+}
+
+void JobStore::migrate(Db& db) {
+  WriteTx tx(db);
+  db.exec(kSchema);
+  tx.commit();
+}
+
+void JobStore::add_history(Db& db, const std::string& id, const std::string& status,
+                           const std::string& message) {
+  Stmt(db, "INSERT INTO history(job_id, at, status, message) VALUES(?,?,?,?)")
+      .bind(1, id).bind(2, now()).bind(3, status).bind(4, message).run();
+}
+
+std::pair<JobRow, bool> JobStore::create(const NewJob& job) {
+  Lease db(*this);
+  WriteTx tx(*db);
+  if (job.idempotency_key) {
+    Stmt q(*db, std::string("SELECT ") + kColumns + " FROM jobs WHERE owner = ? AND idempotency_key = ?");
+    q.bind(1, job.owner).bind(2, *job.idempotency_key);
+    if (q.step()) return {read_row(q), false};
+  }
+  const std::string id = new_job_id();
+  const double t = now();
+  Stmt(*db, "INSERT INTO jobs(id, owner, status, case_name, case_json, idempotency_key, created, updated) "
+            "VALUES(?,?,'accepted',?,?,?,?,?)")
+      .bind(1, id).bind(2, job.owner).bind(3, job.case_name).bind(4, job.case_json)
+      .bind(5, job.idempotency_key).bind(6, t).bind(7, t).run();
+  add_history(*db, id, "accepted", "");
+  append_event_in_tx(*db, id, 0, "status", R"({"status":"accepted"})");
+  Stmt q(*db, std::string("SELECT ") + kColumns + " FROM jobs WHERE id = ?");
+  q.bind(1, id);
+  q.step();
+  JobRow row = read_row(q);
+  tx.commit();
+  return {row, true};
+}
+
+std::optional<JobRow> JobStore::get(const std::string& id) {
+  Lease db(*this);
+  Stmt q(*db, std::string("SELECT ") + kColumns + " FROM jobs WHERE id = ?");
+  q.bind(1, id);
+  if (!q.step()) return std::nullopt;
+  return read_row(q);
+}
+
+std::vector<JobRow> JobStore::list(const std::string& owner, const std::vector<std::string>& statuses,
+                                   std::optional<std::int64_t> before, int limit) {
+  std::string sql = std::string("SELECT ") + kColumns + " FROM jobs WHERE n < ?";
+  if (!owner.empty()) sql += " AND owner = ?";
+  if (!statuses.empty()) {
+    sql += " AND status IN (";
+    for (std::size_t i = 0; i < statuses.size(); ++i) sql += i ? ",?" : "?";
+    sql += ")";
+  }
+  sql += " ORDER BY n DESC LIMIT ?";
+  Lease db(*this);
+  Stmt q(*db, sql);
+  int k = 1;
+  q.bind(k++, before.value_or(INT64_MAX));
+  if (!owner.empty()) q.bind(k++, owner);
+  for (const auto& s : statuses) q.bind(k++, s);
+  q.bind(k, limit);
+  std::vector<JobRow> rows;
+  while (q.step()) rows.push_back(read_row(q));
+  return rows;
+}
+
+std::optional<Claim> JobStore::claim(const std::string& worker, double lease_s) {
+  Lease db(*this);
+  WriteTx tx(*db);
+  const double t = now();
+  Stmt q(*db,
+         "UPDATE jobs SET status = 'running', started = ?1, updated = ?1, progress = 0, live_json = '', "
+         "attempts = attempts + 1, lease_owner = ?2, lease_expires = ?3 "
+         "WHERE n = (SELECT n FROM jobs WHERE status = 'accepted' ORDER BY n LIMIT 1) "
+         "RETURNING id, case_json, attempts");
+  q.bind(1, t).bind(2, worker).bind(3, t + lease_s);
+  if (!q.step()) return std::nullopt;
+  Claim c{q.text(0), q.text(1), static_cast<int>(q.i64(2))};
+  q.reset();
+  add_history(*db, c.id, "running", "claimed by " + worker);
+  append_event_in_tx(*db, c.id, c.attempt, "status",
+                     R"({"status":"running","attempt":)" + std::to_string(c.attempt) + "}");
+  tx.commit();
+  return c;
+}
+
+std::optional<std::int64_t> JobStore::record_progress(const std::string& id, int attempt, int percent,
+                                       const std::string& live_json, double lease_s) {
+  Lease db(*this);
+  WriteTx tx(*db);
+  const double t = now();
+  Stmt(*db, "UPDATE jobs SET progress = ?, live_json = ?, updated = ?, lease_expires = ? "
+            "WHERE id = ? AND status = 'running'")
+      .bind(1, percent).bind(2, live_json).bind(3, t).bind(4, t + lease_s).bind(5, id).run();
+  if (db->changes() == 0) return std::nullopt;
+  const auto seq = append_event_in_tx(*db, id, attempt, "progress", live_json);
+  tx.commit();
+  return seq;
+}
+
+void JobStore::set_header(const std::string& id, const std::string& header_json) {
+  Lease db(*this);
+  WriteTx tx(*db);
+  Stmt(*db, "UPDATE jobs SET header_json = ?, updated = ? WHERE id = ?")
+      .bind(1, header_json).bind(2, now()).bind(3, id).run();
+  tx.commit();
+}
+
+bool JobStore::finish(const std::string& id, const std::string& status, const std::string& message,
+                      const std::string& summary_json) {
+  Lease db(*this);
+  WriteTx tx(*db);
+  const double t = now();
+  Stmt u(*db, "UPDATE jobs SET status = ?, message = ?, summary_json = ?, finished = ?, updated = ?, "
+              "progress = CASE WHEN ? = 'successful' THEN 100 ELSE progress END, lease_owner = NULL "
+              "WHERE id = ? AND status = 'running'");
+  u.bind(1, status).bind(2, message).bind(3, summary_json).bind(4, t).bind(5, t).bind(6, status).bind(7, id).run();
+  const bool changed = db->changes() > 0;
+  if (changed) add_history(*db, id, status, message);
+  tx.commit();
+  return changed;
+}
+
+std::optional<JobStore::Dismissal> JobStore::dismiss(const std::string& id) {
+  Lease db(*this);
+  WriteTx tx(*db);
+  Stmt q(*db, "SELECT status, attempts FROM jobs WHERE id = ?");
+  q.bind(1, id);
+  if (!q.step()) return std::nullopt;
+  const std::string before = q.text(0);
+  const int attempt = static_cast<int>(q.i64(1));
+  q.reset();
+  if (before == "dismissed") return Dismissal{before, 0};
+  const double t = now();
+  Stmt(*db, "UPDATE jobs SET status = 'dismissed', updated = ?, finished = ?, lease_owner = NULL, "
+            "message = 'dismissed by the client' WHERE id = ?")
+      .bind(1, t).bind(2, t).bind(3, id).run();
+  add_history(*db, id, "dismissed", "was " + before);
+  const auto seq = append_event_in_tx(*db, id, attempt, "end", R"({"status":"dismissed"})");
+  tx.commit();
+  return Dismissal{before, seq};
+}
+
+bool JobStore::requeue(const std::string& id, const std::string& reason) {
+  Lease db(*this);
+  WriteTx tx(*db);
+  Stmt q(*db, "UPDATE jobs SET status = 'accepted', updated = ?, lease_owner = NULL, lease_expires = NULL "
+              "WHERE id = ? AND status = 'running' RETURNING attempts");
+  q.bind(1, now()).bind(2, id);
+  if (!q.step()) return false;
+  const int attempt = static_cast<int>(q.i64(0));
+  q.reset();
+  add_history(*db, id, "accepted", reason);
+  append_event_in_tx(*db, id, attempt, "status", R"({"status":"accepted","requeued":true})");
+  tx.commit();
+  return true;
+}
+
+int JobStore::requeue_all_running(const std::string& reason) {
+  std::vector<std::string> ids;
+  {
+    Lease db(*this);
+    Stmt q(*db, "SELECT id FROM jobs WHERE status = 'running'");
+    while (q.step()) ids.push_back(q.text(0));
+  }
+  int n = 0;
+  for (const auto& id : ids) n += requeue(id, reason) ? 1 : 0;
+  return n;
+}
+
+int JobStore::requeue_expired_leases(const std::string& reason) {
+  std::vector<std::string> ids;
+  {
+    Lease db(*this);
+    Stmt q(*db, "SELECT id FROM jobs WHERE status = 'running' AND lease_expires < ?");
+    q.bind(1, now());
+    while (q.step()) ids.push_back(q.text(0));
+  }
+  int n = 0;
+  for (const auto& id : ids) n += requeue(id, reason) ? 1 : 0;
+  return n;
+}
+
+std::map<std::string, std::int64_t> JobStore::count_by_status() {
+  std::map<std::string, std::int64_t> out;
+  for (const char* s : {"accepted", "running", "successful", "failed", "dismissed"}) out[s] = 0;
+  Lease db(*this);
+  Stmt q(*db, "SELECT status, COUNT(*) FROM jobs GROUP BY status");
+  while (q.step()) out[q.text(0)] = q.i64(1);
+  return out;
+}
+
+// ---- event log ----
+
+std::int64_t JobStore::append_event_in_tx(Db& db, const std::string& id, int attempt, const std::string& type,
+                                          const std::string& data) {
+  Stmt q(db, "INSERT INTO events(job_id, seq, attempt, type, data, at) "
+             "VALUES(?1, (SELECT COALESCE(MAX(seq), 0) + 1 FROM events WHERE job_id = ?1), ?2, ?3, ?4, ?5) "
+             "RETURNING seq");
+  q.bind(1, id).bind(2, attempt).bind(3, type).bind(4, data).bind(5, now());
+  q.step();
+  return q.i64(0);
+}
+
+std::int64_t JobStore::append_event(const std::string& id, int attempt, const std::string& type,
+                                    const std::string& data) {
+  Lease db(*this);
+  WriteTx tx(*db);
+  const auto seq = append_event_in_tx(*db, id, attempt, type, data);
+  tx.commit();
+  return seq;
+}
+
+std::vector<Event> JobStore::events_after(const std::string& id, std::int64_t after, int limit) {
+  Lease db(*this);
+  Stmt q(*db, "SELECT seq, type, data, attempt FROM events WHERE job_id = ? AND seq > ? ORDER BY seq LIMIT ?");
+  q.bind(1, id).bind(2, after).bind(3, limit);
+  std::vector<Event> out;
+  while (q.step()) out.push_back({q.i64(0), q.text(1), q.text(2), static_cast<int>(q.i64(3))});
+  return out;
+}
+
+std::vector<Event> JobStore::events_of(const std::string& id, int attempt, const std::string& type) {
+  Lease db(*this);
+  Stmt q(*db, "SELECT seq, type, data, attempt FROM events WHERE job_id = ? AND attempt = ? AND type = ? "
+              "ORDER BY seq");
+  q.bind(1, id).bind(2, attempt).bind(3, type);
+  std::vector<Event> out;
+  while (q.step()) out.push_back({q.i64(0), q.text(1), q.text(2), static_cast<int>(q.i64(3))});
+  return out;
+}
+
+std::vector<HistoryEntry> JobStore::history(const std::string& id) {
+  Lease db(*this);
+  Stmt q(*db, "SELECT at, status, message FROM history WHERE job_id = ? ORDER BY rowid");
+  q.bind(1, id);
+  std::vector<HistoryEntry> out;
+  while (q.step()) out.push_back({q.f64(0), q.text(1), q.text(2)});
+  return out;
+}
+
+}  // namespace liqsphd

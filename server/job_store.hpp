@@ -1,0 +1,111 @@
+#pragma once
+// JobStore: the durable job queue in SQLite. Jobs, their case, status history and every
+// event a run emitted live here, so a restart (even after kill -9) loses nothing that was
+// accepted, and a stream client can replay what it missed from the event log.
+//
+// Every write is one BEGIN IMMEDIATE transaction; workers claim with a single
+// UPDATE ... WHERE n = (SELECT ... LIMIT 1) RETURNING, so two workers never get the same
+// job. A claimed job carries a lease (owner + expiry) that progress heartbeats extend.
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "server/sqlite.hpp"
+
+namespace liqsphd {
+
+struct JobRow {
+  std::string id;
+  std::int64_t n = 0;  // creation order: the keyset cursor of GET /jobs
+  std::string owner, status, case_name, case_json;
+  double created = 0, started = 0, finished = 0, updated = 0;  // unix seconds, 0 = not yet
+  int progress = 0;                                             // 0..100
+  std::string live_json, summary_json, header_json, message;    // JSON texts ("" = none)
+  int attempts = 0;
+};
+
+struct NewJob {
+  std::string owner, case_name, case_json;
+  std::optional<std::string> idempotency_key;
+};
+
+struct Claim {
+  std::string id, case_json;
+  int attempt = 0;
+};
+
+struct Event {
+  std::int64_t seq = 0;
+  std::string type, data;  // data: JSON text
+  int attempt = 0;
+};
+
+struct HistoryEntry {
+  double at = 0;
+  std::string status, message;
+};
+
+class JobStore {
+ public:
+  explicit JobStore(std::string db_path);
+
+  // Inserts an accepted job (and its first event). With an idempotency key already used by
+  // the same owner, returns that first job and false instead.
+  std::pair<JobRow, bool> create(const NewJob& job);
+  std::optional<JobRow> get(const std::string& id);
+  // Newest first; `before` is the cursor (a row's n), `owner` empty = everyone's.
+  std::vector<JobRow> list(const std::string& owner, const std::vector<std::string>& statuses,
+                           std::optional<std::int64_t> before, int limit);
+
+  std::optional<Claim> claim(const std::string& worker, double lease_s);
+  // Heartbeat + progress: extends the lease, stores the live status and logs the event
+  // (returns its seq). nullopt when the job is no longer running (dismissed): stop it.
+  std::optional<std::int64_t> record_progress(const std::string& id, int attempt, int percent,
+                               const std::string& live_json, double lease_s);
+  void set_header(const std::string& id, const std::string& header_json);
+  // running -> status (successful | failed); false when the job is no longer running
+  // (dismissed meanwhile): then nothing changes.
+  bool finish(const std::string& id, const std::string& status, const std::string& message,
+              const std::string& summary_json);
+  // accepted|running|successful|failed -> dismissed, logging an "end" event. Returns the
+  // status before and that event's seq (0 when it was already dismissed: nothing changes),
+  // or nullopt for an unknown id.
+  struct Dismissal {
+    std::string before;
+    std::int64_t end_seq = 0;
+  };
+  std::optional<Dismissal> dismiss(const std::string& id);
+  // running -> accepted (drain, crash recovery, lease expiry).
+  bool requeue(const std::string& id, const std::string& reason);
+  int requeue_all_running(const std::string& reason);
+  int requeue_expired_leases(const std::string& reason);
+
+  std::int64_t append_event(const std::string& id, int attempt, const std::string& type,
+                            const std::string& data);
+  std::vector<Event> events_after(const std::string& id, std::int64_t after, int limit);
+  std::vector<Event> events_of(const std::string& id, int attempt, const std::string& type);
+  std::vector<HistoryEntry> history(const std::string& id);
+
+  std::map<std::string, std::int64_t> count_by_status();
+
+  static double now();  // unix seconds
+
+ private:
+  class Lease;
+  std::unique_ptr<Db> acquire();
+  void release(std::unique_ptr<Db> db);
+  void migrate(Db& db);
+  std::int64_t append_event_in_tx(Db& db, const std::string& id, int attempt, const std::string& type,
+                                  const std::string& data);
+  void add_history(Db& db, const std::string& id, const std::string& status, const std::string& message);
+
+  std::string path_;
+  std::mutex pool_mutex_;
+  std::vector<std::unique_ptr<Db>> pool_;  // one connection per concurrent user, reused
+};
+
+}  // namespace liqsphd

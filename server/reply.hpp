@@ -1,0 +1,44 @@
+#pragma once
+// What a route answers, independent of how the connection sends it: a document, a file
+// range, or the start of an event stream (the connection is then handed to a StreamSession).
+#include <boost/beast/http.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace liqsphd {
+
+namespace http = boost::beast::http;
+using Request = http::request<http::string_body>;
+
+struct FileRange {
+  std::filesystem::path path;
+  std::uint64_t offset = 0, length = 0;
+};
+
+struct StreamStart {
+  std::string job_id;
+  bool ndjson = false;
+  std::int64_t after = 0;  // Last-Event-ID: replay what came after it
+};
+
+struct Reply {
+  http::status status = http::status::ok;
+  std::string content_type = "application/json";
+  std::string body;
+  std::vector<std::pair<std::string, std::string>> headers;
+  std::optional<FileRange> file;
+  std::optional<StreamStart> stream;
+  std::string route = "unmatched";  // the route pattern, for metrics
+
+  Reply& header(std::string name, std::string value) {
+    headers.emplace_back(std::move(name), std::move(value));
+    return *this;
+  }
+};
+
+}  // namespace liqsphd

@@ -1,0 +1,217 @@
+#include "server/router.hpp"
+
+#include <ctime>
+
+#include "api/status_json.hpp"
+#include "server/problem.hpp"
+#include "server/routes.hpp"
+
+namespace liqsphd {
+
+namespace {
+
+int hex_value(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  return -1;
+}
+
+// Percent-decoding of one query component ('+' is a space in forms); false on a bad escape.
+bool decode(std::string_view in, std::string& out) {
+  out.clear();
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    if (in[i] == '%') {
+      if (i + 2 >= in.size()) return false;
+      const int a = hex_value(in[i + 1]), b = hex_value(in[i + 2]);
+      if (a < 0 || b < 0) return false;
+      out += static_cast<char>(a * 16 + b);
+      i += 2;
+    } else {
+      out += in[i] == '+' ? ' ' : in[i];
+    }
+  }
+  return true;
+}
+
+bool parse_query(std::string_view q, std::map<std::string, std::string>& out) {
+  while (!q.empty()) {
+    const auto amp = q.find('&');
+    const auto part = q.substr(0, amp);
+    q = amp == std::string_view::npos ? std::string_view() : q.substr(amp + 1);
+    if (part.empty()) continue;
+    const auto eq = part.find('=');
+    std::string k, v;
+    if (!decode(part.substr(0, eq), k)) return false;
+    if (eq != std::string_view::npos && !decode(part.substr(eq + 1), v)) return false;
+    out[k] = v;
+  }
+  return true;
+}
+
+// Constant time in the secret's content (only its length can leak through timing).
+bool same_secret(std::string_view a, std::string_view b) {
+  if (a.size() != b.size() || b.empty()) return false;
+  unsigned char diff = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return diff == 0;
+}
+
+std::optional<Principal> authenticate(Service& svc, const Request& req) {
+  if (svc.config.tokens.empty()) return Principal{};
+  const auto it = req.find(http::field::authorization);
+  if (it == req.end()) return std::nullopt;
+  const std::string_view value(it->value().data(), it->value().size());
+  if (!value.starts_with("Bearer ")) return std::nullopt;
+  const auto secret = value.substr(7);
+  for (const auto& t : svc.config.tokens)
+    if (same_secret(secret, t.secret)) return Principal{t.name, t.admin};
+  return std::nullopt;
+}
+
+Reply method_not_allowed(const std::string& allow) {
+  auto r = problem(http::status::method_not_allowed, "method-not-allowed", "Method not allowed",
+                   "this resource accepts " + allow);
+  r.header("Allow", allow);
+  return r;
+}
+
+// Matches the path and method; sets r.route to the pattern.
+Reply dispatch(Ctx& c) {
+  const auto& s = c.seg;
+  const auto m = c.req.method();
+  const bool get = m == http::verb::get || m == http::verb::head;
+  auto only = [&](bool ok, const char* allow, const char* pattern, auto&& fn) {
+    Reply r = ok ? fn() : method_not_allowed(allow);
+    r.route = pattern;
+    return r;
+  };
+  const std::size_t n = s.size();
+  if (n == 0) return only(get, "GET", "/", [&] { return landing(c); });
+  if (n == 1 && s[0] == "conformance") return only(get, "GET", "/conformance", [&] { return conformance(c); });
+  if (n == 1 && s[0] == "health") return only(get, "GET", "/health", [&] { return health(c); });
+  if (n == 1 && s[0] == "metrics") return only(get, "GET", "/metrics", [&] { return metrics_text(c); });
+  if (n == 1 && s[0] == "processes") return only(get, "GET", "/processes", [&] { return process_list(c); });
+  if (n >= 2 && s[0] == "processes" && s[1] != "sph") {
+    Reply r = problem(http::status::not_found, problem_type::kNoSuchProcess, "No such process",
+                      "the only process is 'sph'");
+    r.route = "/processes/{id}";
+    return r;
+  }
+  if (n == 2 && s[0] == "processes")
+    return only(get, "GET", "/processes/sph", [&] { return process_description(c); });
+  if (n == 3 && s[0] == "processes" && s[2] == "execution")
+    return only(m == http::verb::post, "POST", "/processes/sph/execution", [&] { return execute_process(c); });
+  if (n == 2 && s[0] == "schemas" && s[1] == "case")
+    return only(get, "GET", "/schemas/case", [&] { return case_schema(c); });
+  if (n == 1 && s[0] == "cases") return only(get, "GET", "/cases", [&] { return case_list(c); });
+  if (n == 2 && s[0] == "cases") return only(get, "GET", "/cases/{name}", [&] { return case_file(c, s[1]); });
+  if (s[0] == "jobs") {
+    if (n == 1) {
+      if (m == http::verb::post) return only(true, "", "/jobs", [&] { return submit_case(c); });
+      return only(get, "GET, POST", "/jobs", [&] { return job_list(c); });
+    }
+    const auto& id = s[1];
+    if (n == 2) {
+      if (m == http::verb::delete_) return only(true, "", "/jobs/{id}", [&] { return job_dismiss(c, id); });
+      return only(get, "GET, DELETE", "/jobs/{id}", [&] { return job_status(c, id); });
+    }
+    if (n == 3 && s[2] == "events") return only(get, "GET", "/jobs/{id}/events", [&] { return job_events(c, id); });
+    if (s[2] == "results") {
+      if (n == 3) return only(get, "GET", "/jobs/{id}/results", [&] { return results_index(c, id); });
+      if (n == 4 && s[3] == "probes")
+        return only(get, "GET", "/jobs/{id}/results/probes", [&] { return probe_list(c, id); });
+      if (n == 5 && s[3] == "probes")
+        return only(get, "GET", "/jobs/{id}/results/probes/{name}", [&] { return probe_history(c, id, s[4]); });
+      if (n == 4 && s[3] == "snapshots")
+        return only(get, "GET", "/jobs/{id}/results/snapshots", [&] { return snapshot_list(c, id); });
+      if (n == 5 && s[3] == "snapshots")
+        return only(get, "GET", "/jobs/{id}/results/snapshots/{k}", [&] { return snapshot_data(c, id, s[4]); });
+      if (n == 4)
+        return only(get, "GET", "/jobs/{id}/results/{file}", [&] { return results_file(c, id, s[3]); });
+    }
+  }
+  return problem(http::status::not_found, "not-found", "Not found", "no resource at this path");
+}
+
+}  // namespace
+
+std::string Ctx::base() const {
+  const auto it = req.find(http::field::host);
+  std::string host = it == req.end() ? "localhost" : std::string(it->value());
+  // A Host header is the client's to write: keep only what a host[:port] may hold.
+  for (char ch : host)
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == ':' || ch == '-' || ch == '[' ||
+          ch == ']'))
+      return "http://localhost";
+  return "http://" + host;
+}
+
+std::string rfc3339(double t) {
+  if (t <= 0) return "";
+  const std::time_t s = static_cast<std::time_t>(t);
+  std::tm tm{};
+  gmtime_r(&s, &tm);
+  char buf[96];
+  const int ms = static_cast<int>((t - static_cast<double>(s)) * 1000);
+  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900, tm.tm_mon + 1,
+                tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, ms);
+  return buf;
+}
+
+Reply json_reply(const nlohmann::json& j, http::status status) {
+  Reply r;
+  r.status = status;
+  r.body = liqsph::api::dump(j, 2);
+  return r;
+}
+
+Reply no_such_job(const std::string& id) {
+  return problem(http::status::not_found, problem_type::kNoSuchJob, "No such job",
+                 "no job with id '" + id + "'");
+}
+
+std::optional<JobRow> visible_job(Ctx& c, const std::string& id) {
+  // Ids are 32 lowercase hex digits: anything else cannot name a job (nor a folder).
+  if (id.size() != 32 || id.find_first_not_of("0123456789abcdef") != std::string::npos) return std::nullopt;
+  auto row = c.svc.store.get(id);
+  if (!row || (!c.who.admin && row->owner != c.who.name)) return std::nullopt;
+  return row;
+}
+
+Reply route(Service& svc, const Request& req) {
+  try {
+    const std::string target(req.target());
+    if (target.empty() || target[0] != '/')
+      return problem(http::status::bad_request, "bad-request", "Bad request target", "the target must be a path");
+    const auto qpos = target.find('?');
+    Ctx c{svc, req, target.substr(0, qpos), {}, {}, {}};
+    if (qpos != std::string::npos && !parse_query(std::string_view(target).substr(qpos + 1), c.query))
+      return problem(http::status::bad_request, "bad-query", "Malformed query string", "a %-escape is invalid");
+    std::string_view p = c.path;
+    while (!p.empty()) {
+      p.remove_prefix(1);
+      const auto slash = p.find('/');
+      const auto seg = p.substr(0, slash);
+      if (!seg.empty()) c.seg.emplace_back(seg);
+      p = slash == std::string_view::npos ? std::string_view() : p.substr(slash);
+    }
+    const bool open = c.seg.size() == 1 && c.seg[0] == "health";
+    if (!open) {
+      auto who = authenticate(svc, req);
+      if (!who) {
+        auto r = problem(http::status::unauthorized, "unauthorized", "Authentication required",
+                         "send 'Authorization: Bearer <token>'");
+        r.header("WWW-Authenticate", "Bearer realm=\"liqsphd\"");
+        r.route = "auth";
+        return r;
+      }
+      c.who = *who;
+    }
+    return dispatch(c);
+  } catch (const std::exception& e) {
+    return problem(http::status::internal_server_error, "internal", "Internal error", e.what());
+  }
+}
+
+}  // namespace liqsphd

@@ -1,0 +1,62 @@
+#pragma once
+// The routes of the API, one function each, grouped by file: routes_meta.cpp (landing,
+// conformance, processes, schemas, cases, health, metrics), routes_jobs.cpp (submit, list,
+// status, dismiss, events), routes_results.cpp (results, downloads, probes, snapshots).
+// router.cpp matches the path and method, authenticates, and calls one of these.
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "server/job_store.hpp"
+#include "server/reply.hpp"
+#include "server/service.hpp"
+
+namespace liqsphd {
+
+struct Principal {
+  std::string name;  // "" when the daemon has no tokens (loopback only): one shared owner
+  bool admin = false;
+};
+
+struct Ctx {
+  Service& svc;
+  const Request& req;
+  std::string path;
+  std::map<std::string, std::string> query;
+  Principal who;
+  std::vector<std::string> seg;  // path segments
+  std::string base() const;      // "http://host" as the client addressed us, for links
+};
+
+// The job, when it exists and this principal may see it (others' jobs look absent).
+std::optional<JobRow> visible_job(Ctx& c, const std::string& id);
+Reply no_such_job(const std::string& id);
+std::string rfc3339(double unix_seconds);
+Reply json_reply(const nlohmann::json& j, http::status status = http::status::ok);
+
+Reply landing(Ctx& c);
+Reply conformance(Ctx& c);
+Reply process_list(Ctx& c);
+Reply process_description(Ctx& c);
+Reply case_schema(Ctx& c);
+Reply case_list(Ctx& c);
+Reply case_file(Ctx& c, const std::string& name);
+Reply health(Ctx& c);
+Reply metrics_text(Ctx& c);
+
+Reply submit_case(Ctx& c);       // POST /jobs: the body is the case
+Reply execute_process(Ctx& c);   // POST /processes/sph/execution: OGC execute request
+Reply job_list(Ctx& c);
+Reply job_status(Ctx& c, const std::string& id);
+Reply job_dismiss(Ctx& c, const std::string& id);
+Reply job_events(Ctx& c, const std::string& id);
+
+Reply results_index(Ctx& c, const std::string& id);
+Reply results_file(Ctx& c, const std::string& id, const std::string& file);
+Reply probe_list(Ctx& c, const std::string& id);
+Reply probe_history(Ctx& c, const std::string& id, const std::string& name);
+Reply snapshot_list(Ctx& c, const std::string& id);
+Reply snapshot_data(Ctx& c, const std::string& id, const std::string& index);
+
+}  // namespace liqsphd

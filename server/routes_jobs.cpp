@@ -1,0 +1,206 @@
+// Routes: submit (POST /jobs, POST /processes/sph/execution), list, status, dismiss, events.
+#include <charconv>
+
+#include "api/case_parser.hpp"
+#include "api/status_json.hpp"
+#include "server/admission.hpp"
+#include "server/job_json.hpp"
+#include "server/problem.hpp"
+#include "server/routes.hpp"
+
+namespace liqsphd {
+
+using nlohmann::json;
+
+namespace {
+
+bool parse_int(const std::string& s, std::int64_t& out) {
+  const auto* end = s.data() + s.size();
+  auto [p, ec] = std::from_chars(s.data(), end, out);
+  return ec == std::errc() && p == end && !s.empty();
+}
+
+bool json_content_type(const Request& req) {
+  const auto it = req.find(http::field::content_type);
+  if (it == req.end()) return true;  // curl -d without -H: take it as JSON
+  std::string v(it->value());
+  for (auto& ch : v) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  v = v.substr(0, v.find(';'));
+  while (!v.empty() && v.back() == ' ') v.pop_back();
+  return v == "application/json" || (v.starts_with("application/") && v.ends_with("+json")) ||
+         v == "application/x-www-form-urlencoded";  // what curl -d sends by default
+}
+
+Reply invalid_case(const liqsph::api::ValidationError& e) {
+  bool syntax = false;
+  for (const auto& v : e.violations()) syntax |= v.rule == "syntax";
+  const auto status = syntax ? http::status::bad_request : http::status::unprocessable_entity;
+  const auto n = e.violations().size();
+  return problem(status, syntax ? "malformed-json" : "invalid-case",
+                 syntax ? "The body is not valid JSON" : "The case does not satisfy the case schema",
+                 std::to_string(n) + " problem" + (n == 1 ? "" : "s") + " found; see 'violations'",
+                 {{"violations", liqsph::api::violations_json(e.violations())}});
+}
+
+// Shared by both submission routes: `case_text` is the case document as it will be stored.
+Reply submit(Ctx& c, const std::string& case_text) {
+  auto& svc = c.svc;
+  if (svc.draining)
+    return problem(http::status::service_unavailable, "shutting-down", "Shutting down",
+                   "the daemon is draining; submit again after it restarts")
+        .header("Retry-After", "5");
+  std::optional<std::string> key;
+  if (const auto it = c.req.find("Idempotency-Key"); it != c.req.end()) {
+    std::string k(it->value());
+    if (k.empty() || k.size() > 200 || k.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                                           "0123456789-_.:~+/=") != std::string::npos)
+      return problem(http::status::bad_request, "bad-idempotency-key", "Bad Idempotency-Key",
+                     "1 to 200 characters of A-Z a-z 0-9 - _ . : ~ + / =");
+    key = k;
+  }
+  liqsph::CaseSpec spec;
+  try {
+    spec = liqsph::api::parse_case(case_text);
+  } catch (const liqsph::api::ValidationError& e) {
+    return invalid_case(e);
+  } catch (const std::exception& e) {
+    return problem(http::status::unprocessable_entity, "invalid-case", "The case cannot be compiled", e.what());
+  }
+  const auto limits = admission_violations(spec, svc.config.limits);
+  if (!limits.empty())
+    return problem(http::status::unprocessable_entity, "limit-exceeded", "The case exceeds this server's limits",
+                   limits.front().message, {{"violations", liqsph::api::violations_json(limits)}});
+  if (svc.store.count_by_status()["accepted"] >= svc.config.limits.max_queued)
+    return problem(http::status::service_unavailable, "queue-full", "The queue is full",
+                   "too many jobs are waiting; try again later")
+        .header("Retry-After", "30");
+  auto [row, fresh] = svc.store.create({c.who.name, spec.name, case_text, key});
+  if (!fresh && row.case_json != case_text)
+    return problem(http::status::unprocessable_entity, "idempotency-key-reused", "Idempotency-Key reused",
+                   "this key was used for a different case (job " + row.id + ")");
+  if (fresh) svc.workers.wake();
+  Reply r = json_reply(status_info(row, c.base()), http::status::created);
+  r.header("Location", "/jobs/" + row.id);
+  if (!fresh) r.header("Idempotent-Replayed", "true");
+  return r;
+}
+
+}  // namespace
+
+Reply submit_case(Ctx& c) {
+  if (!json_content_type(c.req))
+    return problem(http::status::unsupported_media_type, "unsupported-media-type", "Unsupported media type",
+                   "send the case as application/json");
+  return submit(c, c.req.body());
+}
+
+Reply execute_process(Ctx& c) {
+  if (!json_content_type(c.req))
+    return problem(http::status::unsupported_media_type, "unsupported-media-type", "Unsupported media type",
+                   "send the execute request as application/json");
+  // ordered_json keeps the members in the client's order, so the stored case reads as sent.
+  auto doc = nlohmann::ordered_json::parse(c.req.body(), nullptr, false);
+  if (doc.is_discarded())
+    return problem(http::status::bad_request, "malformed-json", "The body is not valid JSON",
+                   "expected {\"inputs\": {...the case...}}",
+                   {{"violations", json::array({{{"pointer", ""}, {"rule", "syntax"}, {"message", "not JSON"}}})}});
+  if (!doc.is_object() || !doc.contains("inputs") || !doc["inputs"].is_object())
+    return problem(http::status::bad_request, "invalid-execute-request", "Not an OGC execute request",
+                   "expected an object with an 'inputs' object (the case's members, or {\"case\": {...}})");
+  auto inputs = doc["inputs"];
+  if (inputs.size() == 1 && inputs.contains("case") && inputs["case"].is_object()) inputs = inputs["case"];
+  return submit(c, inputs.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
+}
+
+Reply job_list(Ctx& c) {
+  static const std::vector<std::string> kStatuses{"accepted", "running", "successful", "failed", "dismissed"};
+  std::vector<std::string> statuses;
+  if (auto it = c.query.find("status"); it != c.query.end()) {
+    std::string_view rest = it->second;
+    while (!rest.empty()) {
+      const auto comma = rest.find(',');
+      std::string s(rest.substr(0, comma));
+      rest = comma == std::string_view::npos ? std::string_view() : rest.substr(comma + 1);
+      if (std::find(kStatuses.begin(), kStatuses.end(), s) == kStatuses.end())
+        return problem(http::status::bad_request, "bad-query", "Unknown status",
+                       "status must be accepted, running, successful, failed or dismissed (comma-separated)");
+      statuses.push_back(s);
+    }
+  }
+  std::int64_t limit = 100;
+  if (auto it = c.query.find("limit"); it != c.query.end() && (!parse_int(it->second, limit) || limit < 1 || limit > 1000))
+    return problem(http::status::bad_request, "bad-query", "Bad limit", "limit must be an integer in 1..1000");
+  std::optional<std::int64_t> before;
+  if (auto it = c.query.find("cursor"); it != c.query.end()) {
+    std::int64_t v = 0;
+    if (!parse_int(it->second, v) || v < 0)
+      return problem(http::status::bad_request, "bad-query", "Bad cursor", "use the cursor from a 'next' link");
+    before = v;
+  }
+  const auto rows = c.svc.store.list(c.who.admin ? "" : c.who.name, statuses, before, static_cast<int>(limit));
+  json jobs = json::array();
+  for (const auto& r : rows) jobs.push_back(status_info(r, c.base()));
+  std::string filter = "limit=" + std::to_string(limit);
+  if (auto it = c.query.find("status"); it != c.query.end()) filter += "&status=" + it->second;
+  json links = json::array({{{"href", c.base() + "/jobs?" + filter}, {"rel", "self"}, {"type", "application/json"}}});
+  if (static_cast<std::int64_t>(rows.size()) == limit)
+    links.push_back({{"href", c.base() + "/jobs?" + filter + "&cursor=" + std::to_string(rows.back().n)},
+                     {"rel", "next"},
+                     {"type", "application/json"}});
+  return json_reply({{"jobs", jobs}, {"links", links}});
+}
+
+Reply job_status(Ctx& c, const std::string& id) {
+  auto row = visible_job(c, id);
+  if (!row) return no_such_job(id);
+  Reply r = json_reply(status_info(*row, c.base()));
+  if (!is_terminal(row->status)) r.header("Retry-After", "1");  // for polling loops
+  return r;
+}
+
+Reply job_dismiss(Ctx& c, const std::string& id) {
+  auto row = visible_job(c, id);
+  if (!row) return no_such_job(id);
+  auto d = c.svc.store.dismiss(id);
+  if (!d) return no_such_job(id);
+  if (d->before == "dismissed")
+    return problem(http::status::gone, "gone", "Job already dismissed", "job '" + id + "' was dismissed before");
+  // A running job stops at its next progress report; its worker then removes its files.
+  if (!c.svc.workers.cancel(id)) {
+    std::error_code ec;
+    std::filesystem::remove_all(c.svc.workers.job_dir(id), ec);
+  }
+  c.svc.hub.publish(id, {d->end_seq, "end", R"({"status":"dismissed"})"});
+  row = c.svc.store.get(id);
+  return json_reply(status_info(*row, c.base()));
+}
+
+Reply job_events(Ctx& c, const std::string& id) {
+  auto row = visible_job(c, id);
+  if (!row) return no_such_job(id);
+  StreamStart s{id, false, 0};
+  if (auto it = c.query.find("format"); it != c.query.end()) {
+    if (it->second == "ndjson") s.ndjson = true;
+    else if (it->second != "sse")
+      return problem(http::status::bad_request, "bad-query", "Unknown format", "format is sse (default) or ndjson");
+  } else if (auto a = c.req.find(http::field::accept); a != c.req.end() &&
+                                                         std::string(a->value()).find("application/x-ndjson") != std::string::npos) {
+    s.ndjson = true;
+  }
+  std::string last;
+  if (auto it = c.req.find("Last-Event-ID"); it != c.req.end()) last = std::string(it->value());
+  else if (auto q = c.query.find("last_event_id"); q != c.query.end()) last = q->second;
+  if (!last.empty() && (!parse_int(last, s.after) || s.after < 0))
+    return problem(http::status::bad_request, "bad-last-event-id", "Bad Last-Event-ID",
+                   "Last-Event-ID is the id of an event this stream sent (a non-negative integer)");
+  if (c.svc.metrics.open_streams.load() >= c.svc.config.limits.max_streams)
+    return problem(http::status::service_unavailable, "too-many-streams", "Too many open streams",
+                   "this server holds at most " + std::to_string(c.svc.config.limits.max_streams) +
+                       " streams; poll GET /jobs/{id} or retry later")
+        .header("Retry-After", "10");
+  Reply r;
+  r.stream = s;
+  return r;
+}
+
+}  // namespace liqsphd

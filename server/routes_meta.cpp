@@ -1,0 +1,145 @@
+// Routes: landing page, conformance, process list and description, the case schema, the
+// shipped cases, health and metrics.
+#include <fstream>
+#include <sstream>
+
+#include "api/case_parser.hpp"
+#include "api/status_json.hpp"
+#include "server/problem.hpp"
+#include "server/routes.hpp"
+
+namespace liqsphd {
+
+using nlohmann::json;
+
+namespace {
+json link(const std::string& href, const char* rel, const char* type, const char* title) {
+  return {{"href", href}, {"rel", rel}, {"type", type}, {"title", title}};
+}
+json process_summary(const std::string& base) {
+  return {{"id", "sph"},
+          {"title", "SPH simulation of liquefied soil"},
+          {"description", "Runs one liqsph case (the inputs are the members of the case schema) and returns an HDF5 "
+                          "result file with an XDMF sidecar, probe histories and snapshots."},
+          {"version", "0.1.0"},
+          {"jobControlOptions", json::array({"async-execute", "dismiss"})},
+          {"outputTransmission", json::array({"reference"})},
+          {"links", json::array({link(base + "/processes/sph", "self", "application/json", "process description"),
+                                 link(base + "/processes/sph/execution",
+                                      "http://www.opengis.net/def/rel/ogc/1.0/execute", "application/json",
+                                      "execute")})}};
+}
+}  // namespace
+
+Reply landing(Ctx& c) {
+  const auto b = c.base();
+  return json_reply(
+      {{"title", "liqsphd"},
+       {"description", "SPH simulation service for liquefied soil (OGC API - Processes 1.0)"},
+       {"links", json::array({link(b + "/", "self", "application/json", "this document"),
+                              link(b + "/conformance", "http://www.opengis.net/def/rel/ogc/1.0/conformance",
+                                   "application/json", "conformance classes"),
+                              link(b + "/processes", "http://www.opengis.net/def/rel/ogc/1.0/processes",
+                                   "application/json", "processes"),
+                              link(b + "/jobs", "http://www.opengis.net/def/rel/ogc/1.0/job-list", "application/json",
+                                   "jobs"),
+                              link(b + "/schemas/case", "describedby", "application/schema+json", "case schema"),
+                              link(b + "/cases", "related", "application/json", "shipped cases"),
+                              link(b + "/health", "status", "application/json", "health"),
+                              link(b + "/metrics", "related", "text/plain", "Prometheus metrics")})}});
+}
+
+Reply conformance(Ctx&) {
+  const std::string p = "http://www.opengis.net/spec/ogcapi-processes-1/1.0/conf/";
+  return json_reply({{"conformsTo", json::array({p + "core", p + "json", p + "job-list", p + "dismiss"})}});
+}
+
+Reply process_list(Ctx& c) {
+  return json_reply({{"processes", json::array({process_summary(c.base())})},
+                     {"links", json::array({link(c.base() + "/processes", "self", "application/json", "processes")})}});
+}
+
+Reply process_description(Ctx& c) {
+  static const json schema = json::parse(liqsph::api::case_schema_text());
+  json inputs = json::object();
+  const auto required = schema.value("required", json::array());
+  for (const auto& [name, prop] : schema["properties"].items()) {
+    const bool req = std::find(required.begin(), required.end(), name) != required.end();
+    // The member's own schema refers to the case schema's definitions: point at it there.
+    inputs[name] = {{"title", name},
+                    {"description", prop.value("description", "")},
+                    {"minOccurs", req ? 1 : 0},
+                    {"maxOccurs", 1},
+                    {"schema", {{"$ref", c.base() + "/schemas/case#/properties/" + name}}}};
+  }
+  json d = process_summary(c.base());
+  d["inputs"] = inputs;
+  d["outputs"] = {{"results", {{"title", "HDF5 result file (with XDMF sidecar)"},
+                               {"schema", {{"type", "string"}, {"contentMediaType", "application/x-hdf5"}}}}}};
+  return json_reply(d);
+}
+
+Reply case_schema(Ctx&) {
+  Reply r;
+  r.content_type = "application/schema+json";
+  r.body = liqsph::api::case_schema_text();
+  return r;
+}
+
+namespace {
+std::vector<std::string> case_names(const std::filesystem::path& dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    if (e.is_regular_file() && e.path().extension() == ".json") names.push_back(e.path().stem().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+}  // namespace
+
+Reply case_list(Ctx& c) {
+  json list = json::array();
+  for (const auto& n : case_names(c.svc.config.cases_dir))
+    list.push_back({{"name", n}, {"href", c.base() + "/cases/" + n}});
+  return json_reply({{"cases", list}});
+}
+
+Reply case_file(Ctx& c, const std::string& raw) {
+  std::string name = raw.ends_with(".json") ? raw.substr(0, raw.size() - 5) : raw;
+  // Only names listed by /cases: a path cannot reach outside the cases folder.
+  const auto names = case_names(c.svc.config.cases_dir);
+  if (std::find(names.begin(), names.end(), name) == names.end())
+    return problem(http::status::not_found, "no-such-case", "No such case", "see GET /cases");
+  std::ifstream in(c.svc.config.cases_dir / (name + ".json"), std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  Reply r;
+  r.body = ss.str();
+  return r;
+}
+
+Reply health(Ctx& c) {
+  auto counts = c.svc.store.count_by_status();  // also proves the database answers
+  return json_reply({{"status", c.svc.draining ? "draining" : "ok"},
+                     {"workers", c.svc.config.workers},
+                     {"running", c.svc.workers.running()},
+                     {"queued", counts["accepted"]}});
+}
+
+Reply metrics_text(Ctx& c) {
+  std::ostringstream o;
+  const auto counts = c.svc.store.count_by_status();
+  o << "# HELP liqsphd_queue_depth Accepted jobs waiting for a worker.\n# TYPE liqsphd_queue_depth gauge\n"
+    << "liqsphd_queue_depth " << counts.at("accepted") << "\n";
+  o << "# HELP liqsphd_jobs Jobs in the store by status.\n# TYPE liqsphd_jobs gauge\n";
+  for (const auto& [s, n] : counts) o << "liqsphd_jobs{status=\"" << s << "\"} " << n << "\n";
+  o << "# HELP liqsphd_workers_busy Workers running a job.\n# TYPE liqsphd_workers_busy gauge\n"
+    << "liqsphd_workers_busy " << c.svc.workers.running() << "\n";
+  o << c.svc.metrics.render();
+  Reply r;
+  r.content_type = "text/plain; version=0.0.4; charset=utf-8";
+  r.body = o.str();
+  return r;
+}
+
+}  // namespace liqsphd

@@ -1,0 +1,261 @@
+// Routes: results index, HDF5/XDMF downloads (strong ETag, byte ranges), probe histories
+// (JSON, CSV) and snapshots (JSON). Files are only ever the fixed names below inside the
+// job's own folder: nothing in the request path becomes part of a file path.
+#include <sys/stat.h>
+
+#include <charconv>
+#include <sstream>
+
+#include "api/status_json.hpp"
+#include "server/problem.hpp"
+#include "server/routes.hpp"
+#include "server/snapshot_reader.hpp"
+
+namespace liqsphd {
+
+using nlohmann::json;
+
+namespace {
+
+Reply not_ready(const JobRow& row) {
+  return problem(http::status::not_found, problem_type::kResultNotReady, "Result not ready",
+                 "job '" + row.id + "' is " + row.status + "; results exist once it is successful or failed");
+}
+
+bool finished(const JobRow& r) { return r.status == "successful" || r.status == "failed"; }
+
+// The result file as it stands: results.h5 after the run, results.h5.partial during it.
+std::filesystem::path live_h5(const std::filesystem::path& dir) {
+  std::error_code ec;
+  if (std::filesystem::exists(dir / "results.h5", ec)) return dir / "results.h5";
+  return dir / "results.h5.partial";
+}
+
+struct ByteRange {
+  std::uint64_t first = 0, last = 0;
+};
+enum class RangeParse { None, One, Unsatisfiable };
+
+// One range of "bytes=a-b", "bytes=a-" or "bytes=-n". Several ranges are answered with the
+// whole file (RFC 9110 lets a server ignore Range), as is any other unit.
+RangeParse parse_range(std::string_view v, std::uint64_t size, ByteRange& r) {
+  if (!v.starts_with("bytes=")) return RangeParse::None;
+  v.remove_prefix(6);
+  if (v.find(',') != std::string_view::npos) return RangeParse::None;
+  const auto dash = v.find('-');
+  if (dash == std::string_view::npos) return RangeParse::None;
+  auto num = [](std::string_view s, std::uint64_t& out) {
+    auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+    return ec == std::errc() && p == s.data() + s.size() && !s.empty();
+  };
+  const auto a = v.substr(0, dash), b = v.substr(dash + 1);
+  std::uint64_t x = 0, y = 0;
+  if (a.empty()) {
+    if (!num(b, y)) return RangeParse::None;
+    if (y == 0 || size == 0) return RangeParse::Unsatisfiable;
+    r = {size - std::min(y, size), size - 1};
+    return RangeParse::One;
+  }
+  if (!num(a, x)) return RangeParse::None;
+  if (!b.empty() && (!num(b, y) || y < x)) return RangeParse::None;
+  if (x >= size) return RangeParse::Unsatisfiable;
+  r = {x, b.empty() ? size - 1 : std::min(y, size - 1)};
+  return RangeParse::One;
+}
+
+Reply download(Ctx& c, const std::filesystem::path& path, const char* type) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode))
+    return problem(http::status::not_found, "not-found", "No such result file", "the run wrote no such file");
+  const auto size = static_cast<std::uint64_t>(st.st_size);
+  // Strong: the files never change once the run finished; a rerun gives a new inode/mtime.
+  std::ostringstream tag;
+  tag << '"' << std::hex << st.st_ino << '-' << size << '-' << st.st_mtim.tv_sec << '.' << st.st_mtim.tv_nsec << '"';
+  const std::string etag = tag.str();
+  Reply r;
+  r.content_type = type;
+  r.header("ETag", etag).header("Accept-Ranges", "bytes");
+  if (auto it = c.req.find(http::field::if_none_match); it != c.req.end() && std::string(it->value()) == etag) {
+    r.status = http::status::not_modified;
+    return r;
+  }
+  ByteRange br{0, size ? size - 1 : 0};
+  bool partial = false;
+  if (auto it = c.req.find(http::field::range); it != c.req.end()) {
+    bool honour = true;
+    if (auto ir = c.req.find(http::field::if_range); ir != c.req.end()) honour = std::string(ir->value()) == etag;
+    if (honour) {
+      switch (parse_range(std::string_view(it->value().data(), it->value().size()), size, br)) {
+        case RangeParse::None: break;
+        case RangeParse::One: partial = true; break;
+        case RangeParse::Unsatisfiable: {
+          auto p = problem(http::status::range_not_satisfiable, "range-not-satisfiable", "Range not satisfiable",
+                           "the file has " + std::to_string(size) + " bytes");
+          p.header("Content-Range", "bytes */" + std::to_string(size));
+          return p;
+        }
+      }
+    }
+  }
+  if (partial) {
+    r.status = http::status::partial_content;
+    r.header("Content-Range", "bytes " + std::to_string(br.first) + "-" + std::to_string(br.last) + "/" +
+                                  std::to_string(size));
+    r.file = FileRange{path, br.first, br.last - br.first + 1};
+  } else {
+    r.file = FileRange{path, 0, size};
+  }
+  return r;
+}
+
+// Every probe sample of the job's current attempt, from its event log, by probe name.
+struct ProbeHistory {
+  json quantities = json::array();
+  std::string kind;
+  std::vector<double> time;
+  std::vector<json> values;  // one object {quantity: value} a sample
+};
+
+std::map<std::string, ProbeHistory> probe_histories(Ctx& c, const JobRow& row) {
+  std::map<std::string, ProbeHistory> out;
+  auto header = json::parse(row.header_json.empty() ? "{}" : row.header_json, nullptr, false);
+  if (header.is_object())
+    for (const auto& p : header.value("probes", json::array())) {
+      auto& h = out[p.value("name", "")];
+      h.kind = p.value("kind", "");
+      h.quantities = p.value("quantities", json::array());
+    }
+  for (const auto& e : c.svc.store.events_of(row.id, row.attempts, "probe")) {
+    auto j = json::parse(e.data, nullptr, false);
+    if (!j.is_object()) continue;
+    for (const auto& s : j.value("samples", json::array())) {
+      auto it = out.find(s.value("probe", ""));
+      if (it == out.end()) continue;
+      it->second.time.push_back(s.value("time", 0.0));
+      it->second.values.push_back(s.value("values", json::object()));
+    }
+  }
+  return out;
+}
+
+std::string csv_number(const json& v) { return v.is_number() ? v.dump() : ""; }
+
+}  // namespace
+
+Reply results_index(Ctx& c, const std::string& id) {
+  auto row = visible_job(c, id);
+  if (!row) return no_such_job(id);
+  if (!finished(*row)) return not_ready(*row);
+  const std::string self = c.base() + "/jobs/" + id + "/results";
+  auto link = [](std::string href, const char* rel, const char* type, std::string title) {
+    return json{{"href", std::move(href)}, {"rel", rel}, {"type", type}, {"title", std::move(title)}};
+  };
+  json links = json::array({link(self + "/results.h5", "enclosure", "application/x-hdf5", "HDF5 result file"),
+                            link(self + "/results.xdmf", "alternate", "application/xml", "XDMF sidecar for ParaView"),
+                            link(self + "/probes", "related", "application/json", "probe histories"),
+                            link(self + "/snapshots", "related", "application/json", "snapshots")});
+  return json_reply({{"jobID", id}, {"status", row->status}, {"links", links}});
+}
+
+Reply results_file(Ctx& c, const std::string& id, const std::string& file) {
+  auto row = visible_job(c, id);
+  if (!row) return no_such_job(id);
+  const char* type = file == "results.h5" ? "application/x-hdf5" : file == "results.xdmf" ? "application/xml" : nullptr;
+  if (!type) return problem(http::status::not_found, "not-found", "No such result", "results.h5 or results.xdmf");
+  if (!finished(*row)) return not_ready(*row);
+  return download(c, c.svc.workers.job_dir(id) / file, type);
+}
+
+Reply probe_list(Ctx& c, const std::string& id) {
+  auto row = visible_job(c, id);
+  if (!row) return no_such_job(id);
+  if (row->header_json.empty()) return not_ready(*row);
+  json probes = json::array();
+  for (const auto& [name, h] : probe_histories(c, *row)) {
+    const std::string href = c.base() + "/jobs/" + id + "/results/probes/" + name;
+    probes.push_back({{"name", name}, {"kind", h.kind}, {"quantities", h.quantities}, {"samples", h.time.size()},
+                      {"links", json::array({{{"href", href}, {"type", "application/json"}},
+                                             {{"href", href + ".csv"}, {"type", "text/csv"}}})}});
+  }
+  return json_reply({{"jobID", id}, {"probes", probes}});
+}
+
+Reply probe_history(Ctx& c, const std::string& id, const std::string& raw) {
+  auto row = visible_job(c, id);
+  if (!row) return no_such_job(id);
+  if (row->header_json.empty()) return not_ready(*row);
+  std::string name = raw;
+  bool csv = c.query.count("format") && c.query["format"] == "csv";
+  if (name.ends_with(".csv")) name.resize(name.size() - 4), csv = true;
+  else if (name.ends_with(".json")) name.resize(name.size() - 5);
+  const auto all = probe_histories(c, *row);
+  const auto it = all.find(name);
+  if (it == all.end()) return problem(http::status::not_found, "no-such-probe", "No such probe", "no probe '" + name + "'");
+  const auto& h = it->second;
+  if (!csv) {
+    json values = json::object();
+    for (const auto& q : h.quantities) {
+      const std::string qn = q.value("name", "");
+      json col = json::array();
+      for (const auto& v : h.values) col.push_back(v.value(qn, json(nullptr)));
+      values[qn] = std::move(col);
+    }
+    return json_reply({{"probe", name}, {"kind", h.kind}, {"quantities", h.quantities}, {"time", h.time}, {"values", values}});
+  }
+  std::ostringstream o;
+  o << "time";
+  for (const auto& q : h.quantities) {
+    const int w = q.value("width", 1);
+    const std::string qn = q.value("name", "");
+    for (int k = 0; k < w; ++k) o << ',' << qn << (w > 1 ? "[" + std::to_string(k) + "]" : "");
+  }
+  o << "\n";
+  for (std::size_t i = 0; i < h.time.size(); ++i) {
+    o << json(h.time[i]).dump();
+    for (const auto& q : h.quantities) {
+      const auto& v = h.values[i].value(q.value("name", ""), json(nullptr));
+      const int w = q.value("width", 1);
+      for (int k = 0; k < w; ++k) o << ',' << (v.is_array() ? csv_number(k < int(v.size()) ? v[k] : json()) : csv_number(v));
+    }
+    o << "\n";
+  }
+  Reply r;
+  r.content_type = "text/csv; charset=utf-8";
+  r.body = o.str();
+  return r;
+}
+
+Reply snapshot_list(Ctx& c, const std::string& id) {
+  auto row = visible_job(c, id);
+  if (!row) return no_such_job(id);
+  if (row->header_json.empty()) return not_ready(*row);
+  json list = json::array();
+  for (const auto& e : c.svc.store.events_of(id, row->attempts, "snapshot")) {
+    auto j = json::parse(e.data, nullptr, false);
+    if (j.is_object()) list.push_back(j);
+  }
+  return json_reply({{"jobID", id}, {"snapshots", list}});
+}
+
+Reply snapshot_data(Ctx& c, const std::string& id, const std::string& index) {
+  auto row = visible_job(c, id);
+  if (!row) return no_such_job(id);
+  std::size_t k = 0;
+  auto [p, ec] = std::from_chars(index.data(), index.data() + index.size(), k);
+  if (ec != std::errc() || p != index.data() + index.size() || k > 999999)
+    return problem(http::status::not_found, "no-such-snapshot", "No such snapshot", "snapshots are numbered 0, 1, ...");
+  if (row->header_json.empty()) return not_ready(*row);
+  std::vector<std::string> only;
+  if (auto it = c.query.find("fields"); it != c.query.end()) {
+    std::stringstream ss(it->second);
+    for (std::string f; std::getline(ss, f, ',');) only.push_back(f);
+  }
+  auto snap = read_snapshot(live_h5(c.svc.workers.job_dir(id)), k, only);
+  if (!snap) return problem(http::status::not_found, "no-such-snapshot", "No such snapshot", "snapshot " + index + " was not written");
+  (*snap)["jobID"] = id;
+  Reply r;
+  r.body = liqsph::api::dump(*snap);
+  return r;
+}
+
+}  // namespace liqsphd

@@ -1,0 +1,26 @@
+#pragma once
+// Everything a request handler may reach, owned in one place and built in dependency order.
+#include <atomic>
+
+#include "server/config.hpp"
+#include "server/event_hub.hpp"
+#include "server/job_store.hpp"
+#include "server/metrics.hpp"
+#include "server/workers.hpp"
+
+namespace liqsphd {
+
+struct Service {
+  explicit Service(Config c)
+      : config(std::move(c)),
+        store((config.data_dir / "liqsphd.sqlite").string()),
+        workers(config, store, hub, metrics) {}
+  Config config;
+  JobStore store;
+  EventHub hub;
+  Metrics metrics;
+  WorkerPool workers;
+  std::atomic<bool> draining{false};  // SIGTERM received: refuse new jobs
+};
+
+}  // namespace liqsphd

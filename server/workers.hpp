@@ -1,0 +1,59 @@
+#pragma once
+// WorkerPool: `workers` threads, each claiming one accepted job at a time from the store
+// and running it with run_case on `threads_per_worker` OpenMP threads (so workers x
+// threads never exceeds the configured cores). A job is stopped only through run_case's
+// progress callback: dismissal (DELETE) and drain (SIGTERM: the job goes back to accepted)
+// both set a flag that the next progress report reads.
+#include <atomic>
+#include <condition_variable>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "server/config.hpp"
+#include "server/event_hub.hpp"
+#include "server/job_store.hpp"
+#include "server/metrics.hpp"
+
+namespace liqsphd {
+
+class WorkerPool {
+ public:
+  WorkerPool(const Config& config, JobStore& store, EventHub& hub, Metrics& metrics);
+  ~WorkerPool();
+
+  void start();
+  void wake();  // a job was submitted
+  // Asks a running job to stop because it was dismissed; false when no worker runs it.
+  bool cancel(const std::string& job_id);
+  // Stops claiming, asks every running job to stop and go back to the queue, joins.
+  void drain();
+  std::size_t running() const;
+
+  std::filesystem::path job_dir(const std::string& id) const;
+
+ private:
+  enum Stop : int { kRun = 0, kDismiss = 1, kRequeue = 2 };
+  struct Control {
+    std::atomic<int> stop{kRun};
+  };
+  void loop(int index);
+  void run_job(const Claim& claim);
+
+  const Config& config_;
+  JobStore& store_;
+  EventHub& hub_;
+  Metrics& metrics_;
+  std::vector<std::thread> threads_;
+  std::atomic<bool> stopping_{false};
+  mutable std::mutex m_;
+  std::condition_variable cv_;
+  bool pending_ = false;
+  std::map<std::string, std::shared_ptr<Control>> running_;
+};
+
+}  // namespace liqsphd
