@@ -31,6 +31,33 @@ bool json_content_type(const Request& req) {
          v == "application/x-www-form-urlencoded";  // what curl -d sends by default
 }
 
+// Nesting deeper than any case needs is refused before parsing: a megabyte of '[' would
+// otherwise cost the parser (and the destructor of what it built) a deep recursion.
+bool nesting_within(const std::string& text, int max_depth) {
+  int depth = 0;
+  bool in_string = false, escaped = false;
+  for (char ch : text) {
+    if (in_string) {
+      if (escaped) escaped = false;
+      else if (ch == '\\') escaped = true;
+      else if (ch == '"') in_string = false;
+    } else if (ch == '"') {
+      in_string = true;
+    } else if (ch == '[' || ch == '{') {
+      if (++depth > max_depth) return false;
+    } else if (ch == ']' || ch == '}') {
+      --depth;
+    }
+  }
+  return true;
+}
+
+Reply too_deep() {
+  return problem(http::status::bad_request, "malformed-json", "JSON nested too deeply",
+                 "a case nests at most 32 levels",
+                 {{"violations", json::array({{{"pointer", ""}, {"rule", "syntax"}, {"message", "nesting too deep"}}})}});
+}
+
 Reply invalid_case(const liqsph::api::ValidationError& e) {
   bool syntax = false;
   for (const auto& v : e.violations()) syntax |= v.rule == "syntax";
@@ -58,11 +85,16 @@ Reply submit(Ctx& c, const std::string& case_text) {
                      "1 to 200 characters of A-Z a-z 0-9 - _ . : ~ + / =");
     key = k;
   }
+  if (!nesting_within(case_text, 32)) return too_deep();
   liqsph::CaseSpec spec;
   try {
     spec = liqsph::api::parse_case(case_text);
   } catch (const liqsph::api::ValidationError& e) {
     return invalid_case(e);
+  } catch (const nlohmann::json::exception& e) {
+    // The parser's number overflow (1e999) escapes parse_case as out_of_range: still syntax.
+    return problem(http::status::bad_request, "malformed-json", "The body is not valid JSON", e.what(),
+                   {{"violations", json::array({{{"pointer", ""}, {"rule", "syntax"}, {"message", e.what()}}})}});
   } catch (const std::exception& e) {
     return problem(http::status::unprocessable_entity, "invalid-case", "The case cannot be compiled", e.what());
   }
@@ -98,6 +130,7 @@ Reply execute_process(Ctx& c) {
   if (!json_content_type(c.req))
     return problem(http::status::unsupported_media_type, "unsupported-media-type", "Unsupported media type",
                    "send the execute request as application/json");
+  if (!nesting_within(c.req.body(), 34)) return too_deep();
   // ordered_json keeps the members in the client's order, so the stored case reads as sent.
   auto doc = nlohmann::ordered_json::parse(c.req.body(), nullptr, false);
   if (doc.is_discarded())

@@ -1,0 +1,14 @@
+# Service tests: each starts a real liqsphd on loopback (free port, temporary data dir).
+set(LIQSPH_SERVICE_PYTHON "/usr/bin/python3" CACHE FILEPATH "Interpreter with h5py for the service tests")
+set(_svc_defs
+  LIQSPHD_BIN="$<TARGET_FILE:liqsphd>"
+  LIQSPH_CLI="$<TARGET_FILE:liqsph>"
+  LIQSPH_PYTHON="${LIQSPH_SERVICE_PYTHON}")
+
+foreach(t e2e bad_input crash auth)
+  liqsph_test(service_${t} LABEL service TIMEOUT 180
+    SOURCES ${t}_test.cpp
+    LIBS nlohmann_json::nlohmann_json)
+  target_compile_definitions(service_${t} PRIVATE ${_svc_defs})
+  add_dependencies(service_${t} liqsphd liqsph)
+endforeach()
