@@ -10,6 +10,7 @@ packages=(
   libsqlite3-dev
   libgtest-dev libgmock-dev
   python3 python3-h5py python3-numpy
+  curl jq
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs, builds and runs every test (unit and validation), two at a time, one OpenMP
+# Installs, builds and runs every test (unit, validation, service), two at a time, one OpenMP
 # thread each so that concurrent tests do not fight over the cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
