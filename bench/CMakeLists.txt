@@ -6,3 +6,9 @@ target_compile_definitions(bench_dam_break_throughput PRIVATE LIQSPH_SOURCE_DIR=
 add_executable(bench_poiseuille_convergence poiseuille_convergence.cpp)
 target_link_libraries(bench_poiseuille_convergence PRIVATE liqsph_core liqsph_api)
 target_compile_definitions(bench_poiseuille_convergence PRIVATE LIQSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+if(TARGET liqsphd)
+  add_executable(bench_service_load service_load.cpp)
+  target_include_directories(bench_service_load PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(bench_service_load PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+endif()

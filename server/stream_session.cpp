@@ -51,9 +51,10 @@ void StreamSession::start() {
       self->in_flight_ = false;
       if (ec) return self->close();
       self->replay();
+      self->ready_ = true;
       self->arm_heartbeat();
       self->watch_peer();
-      self->flush();
+      self->on_wake();
     });
   });
 }
@@ -97,7 +98,7 @@ void StreamSession::replay() {
 
 void StreamSession::on_wake() {
   wake_flag_->store(false);
-  if (closed_) return;
+  if (closed_ || !ready_) return;
   auto batch = sub_->take();
   if (batch.overflowed) {
     replay();

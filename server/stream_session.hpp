@@ -38,7 +38,9 @@ class StreamSession : public std::enable_shared_from_this<StreamSession> {
   std::shared_ptr<Subscription> sub_;
   std::int64_t last_sent_ = 0;
   std::string out_, writing_;
-  bool in_flight_ = false, ended_ = false, closed_ = false;
+  // ready_: the replay is done; live events wait in the queue until then, or they would
+  // advance last_sent_ past events the replay has yet to send.
+  bool in_flight_ = false, ended_ = false, closed_ = false, ready_ = false;
   std::shared_ptr<std::atomic<bool>> wake_flag_ = std::make_shared<std::atomic<bool>>(false);
 };
 
