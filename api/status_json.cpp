@@ -17,6 +17,7 @@ const char* outcome_name(RunOutcome outcome) {
     case RunOutcome::Completed: return "completed";
     case RunOutcome::Unstable: return "unstable";
     case RunOutcome::Cancelled: return "cancelled";
+    case RunOutcome::Suspended: return "suspended";
   }
   return "unknown";
 }
@@ -61,6 +62,10 @@ json summary_json(const RunSummary& s) {
           {"particle_steps_per_second", num(s.particle_steps_per_second)},
           {"peak_density_deviation", num(s.peak_density_deviation)},
           {"peak_speed", num(s.peak_speed)},
+          {"resumed", s.resumed},
+          {"resume_count", s.resume_count},
+          {"checkpoints_written", s.checkpoints_written},
+          {"checkpoint_seconds", num(s.checkpoint_seconds)},
           {"modules", modules}};
 }
 

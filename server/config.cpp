@@ -69,6 +69,7 @@ void apply(Config& c, const std::string& key, const std::string& v) {
   else if (key == "progress-period") c.progress_period_s = to_double(key, v, 0.01, 60);
   else if (key == "heartbeat") c.heartbeat_s = to_double(key, v, 0.05, 3600);
   else if (key == "lease") c.lease_s = to_double(key, v, 1, 86400);
+  else if (key == "checkpoint-every") c.checkpoint_every_s = to_double(key, v, 0, 86400);
   else if (key == "recovery") {
     if (v != "requeue" && v != "resume") throw ConfigError("recovery: expected requeue or resume");
     c.recovery = v;

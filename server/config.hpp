@@ -40,7 +40,10 @@ struct Config {
   double progress_period_s = 0.5;   // progress events and lease heartbeats
   double heartbeat_s = 15;          // SSE comment heartbeat
   double lease_s = 60;
+  // requeue: an interrupted job starts again at t = 0; resume: it goes on from its last
+  // checkpoint (written every checkpoint_every_s, and on SIGTERM).
   std::string recovery = "requeue";
+  double checkpoint_every_s = 60;
   std::vector<Token> tokens;
   Limits limits;
 };

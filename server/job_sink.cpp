@@ -22,6 +22,16 @@ void JobSink::begin(const liqsph::RunHeader& header) {
   emit("header", text);
 }
 
+void JobSink::resume(const liqsph::RunHeader& header, const liqsph::CheckpointReader& in) {
+  writer_.resume(header, in);
+  header_ = header;
+  // Snapshot numbers go on from the checkpoint, as they do in the file.
+  snapshots_ = writer_.snapshots_written();
+  const auto text = liqsph::api::dump(liqsph::api::header_json(header));
+  store_.set_header(id_, text);
+  emit("header", text);
+}
+
 void JobSink::snapshot(const liqsph::SnapshotView& snap) {
   // The file first: a client that reacts to "snapshot" must find it there.
   writer_.snapshot(snap);

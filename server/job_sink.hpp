@@ -19,6 +19,8 @@ class JobSink : public liqsph::ResultSink {
   void snapshot(const liqsph::SnapshotView& snap) override;
   void probe_samples(const std::vector<liqsph::ProbeSample>& samples) override;
   void finish(const liqsph::RunSummary& summary) override;
+  void checkpoint(liqsph::CheckpointWriter& out) override { writer_.checkpoint(out); }
+  void resume(const liqsph::RunHeader& header, const liqsph::CheckpointReader& in) override;
 
   // Log + publish one event; returns its seq.
   std::int64_t emit(const std::string& type, const std::string& data);

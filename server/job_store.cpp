@@ -337,9 +337,9 @@ std::vector<Event> JobStore::events_after(const std::string& id, std::int64_t af
 
 std::vector<Event> JobStore::events_of(const std::string& id, int attempt, const std::string& type) {
   Lease db(*this);
-  Stmt q(*db, "SELECT seq, type, data, attempt FROM events WHERE job_id = ? AND attempt = ? AND type = ? "
-              "ORDER BY seq");
-  q.bind(1, id).bind(2, attempt).bind(3, type);
+  Stmt q(*db, "SELECT seq, type, data, attempt FROM events WHERE job_id = ? AND (attempt = ? OR ? < 0) "
+              "AND type = ? ORDER BY seq");
+  q.bind(1, id).bind(2, attempt).bind(3, attempt).bind(4, type);
   std::vector<Event> out;
   while (q.step()) out.push_back({q.i64(0), q.text(1), q.text(2), static_cast<int>(q.i64(3))});
   return out;

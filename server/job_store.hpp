@@ -87,6 +87,7 @@ class JobStore {
   std::int64_t append_event(const std::string& id, int attempt, const std::string& type,
                             const std::string& data);
   std::vector<Event> events_after(const std::string& id, std::int64_t after, int limit);
+  // attempt < 0: every attempt's.
   std::vector<Event> events_of(const std::string& id, int attempt, const std::string& type);
   std::vector<HistoryEntry> history(const std::string& id);
 

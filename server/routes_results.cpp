@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 
 #include <charconv>
+#include <cmath>
 #include <sstream>
 
 #include "api/status_json.hpp"
@@ -116,6 +117,31 @@ struct ProbeHistory {
   std::vector<json> values;  // one object {quantity: value} a sample
 };
 
+// The events of `type` that make up the run as it stands. A later attempt supersedes an
+// earlier one from its own first key on (key: a sample's time, a snapshot's index): a
+// re-queued run starts again at 0 and replaces everything, a resumed one goes on from its
+// checkpoint and keeps what came before it.
+struct Keyed {
+  int attempt;
+  double key;
+  json item;
+};
+std::vector<json> current_run(std::vector<Keyed> all) {
+  std::map<int, double> first;
+  for (const auto& k : all) {
+    auto [it, fresh] = first.emplace(k.attempt, k.key);
+    if (!fresh) it->second = std::min(it->second, k.key);
+  }
+  std::vector<json> out;
+  for (const auto& k : all) {
+    auto later = first.upper_bound(k.attempt);
+    double cutoff = INFINITY;
+    for (; later != first.end(); ++later) cutoff = std::min(cutoff, later->second);
+    if (k.key < cutoff) out.push_back(k.item);
+  }
+  return out;
+}
+
 std::map<std::string, ProbeHistory> probe_histories(Ctx& c, const JobRow& row) {
   std::map<std::string, ProbeHistory> out;
   auto header = json::parse(row.header_json.empty() ? "{}" : row.header_json, nullptr, false);
@@ -125,15 +151,17 @@ std::map<std::string, ProbeHistory> probe_histories(Ctx& c, const JobRow& row) {
       h.kind = p.value("kind", "");
       h.quantities = p.value("quantities", json::array());
     }
-  for (const auto& e : c.svc.store.events_of(row.id, row.attempts, "probe")) {
+  std::vector<Keyed> all;
+  for (const auto& e : c.svc.store.events_of(row.id, -1, "probe")) {
     auto j = json::parse(e.data, nullptr, false);
     if (!j.is_object()) continue;
-    for (const auto& s : j.value("samples", json::array())) {
-      auto it = out.find(s.value("probe", ""));
-      if (it == out.end()) continue;
-      it->second.time.push_back(s.value("time", 0.0));
-      it->second.values.push_back(s.value("values", json::object()));
-    }
+    for (const auto& s : j.value("samples", json::array())) all.push_back({e.attempt, s.value("time", 0.0), s});
+  }
+  for (const auto& s : current_run(std::move(all))) {
+    auto it = out.find(s.value("probe", ""));
+    if (it == out.end()) continue;
+    it->second.time.push_back(s.value("time", 0.0));
+    it->second.values.push_back(s.value("values", json::object()));
   }
   return out;
 }
@@ -229,12 +257,12 @@ Reply snapshot_list(Ctx& c, const std::string& id) {
   auto row = visible_job(c, id);
   if (!row) return no_such_job(id);
   if (row->header_json.empty()) return not_ready(*row);
-  json list = json::array();
-  for (const auto& e : c.svc.store.events_of(id, row->attempts, "snapshot")) {
+  std::vector<Keyed> all;
+  for (const auto& e : c.svc.store.events_of(id, -1, "snapshot")) {
     auto j = json::parse(e.data, nullptr, false);
-    if (j.is_object()) list.push_back(j);
+    if (j.is_object()) all.push_back({e.attempt, j.value("index", 0.0), j});
   }
-  return json_reply({{"jobID", id}, {"snapshots", list}});
+  return json_reply({{"jobID", id}, {"snapshots", current_run(std::move(all))}});
 }
 
 Reply snapshot_data(Ctx& c, const std::string& id, const std::string& index) {

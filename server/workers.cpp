@@ -7,6 +7,7 @@
 
 #include "api/case_parser.hpp"
 #include "api/status_json.hpp"
+#include "core/sim/checkpoint.hpp"
 #include "core/sim/run.hpp"
 #include "server/job_sink.hpp"
 
@@ -91,13 +92,16 @@ void WorkerPool::run_job(const Claim& claim) {
     running_[claim.id] = control;
   }
   const auto dir = job_dir(claim.id);
+  const bool resume_mode = config_.recovery == "resume";
+  const auto checkpoint = dir / "checkpoint.ckpt";
+  bool suspended = false;
   std::string status = "failed", message;
   std::string summary_text;
   try {
     auto spec = liqsph::api::parse_case(claim.case_json);
     spec.threads = config_.threads_per_worker;
     spec.max_steps = std::min(spec.max_steps, config_.limits.max_steps);
-    JobSink sink(store_, hub_, claim.id, claim.attempt, dir);
+    auto sink = std::make_unique<JobSink>(store_, hub_, claim.id, claim.attempt, dir);
     auto progress = [&](const liqsph::Progress& p) {
       const auto live = liqsph::api::dump(liqsph::api::progress_json(p));
       const auto seq = store_.record_progress(claim.id, claim.attempt, liqsph::api::progress_percent(p), live,
@@ -109,10 +113,30 @@ void WorkerPool::run_job(const Claim& claim) {
       }
       hub_.publish(claim.id, {*seq, "progress", live});
       metrics_.set_solver_rate(claim.id, p.particle_steps_per_second);
-      return control->stop.load() == kRun;
+      // With checkpoints a drain suspends the run (suspend_requested) instead of cancelling it.
+      return control->stop.load() == kRun || (resume_mode && control->stop.load() == kRequeue);
     };
+    liqsph::RunControl rc;
+    if (resume_mode) {
+      rc.checkpoint_path = checkpoint;
+      rc.checkpoint_every_s = config_.checkpoint_every_s;
+      rc.suspend_requested = [&control] { return control->stop.load(std::memory_order_relaxed) == kRequeue; };
+      std::error_code ec;
+      if (std::filesystem::exists(checkpoint, ec)) rc.resume_from = checkpoint;
+    }
     if (control->stop == kRun) {
-      const auto summary = liqsph::run_case(spec, sink, progress, config_.progress_period_s);
+      liqsph::RunSummary summary;
+      try {
+        summary = liqsph::run_case(spec, *sink, progress, config_.progress_period_s, rc);
+      } catch (const liqsph::CheckpointError& e) {
+        // An unusable checkpoint: start over from t = 0 rather than fail the job.
+        std::fprintf(stderr, "liqsphd: job %s: checkpoint unusable (%s); starting afresh\n", claim.id.c_str(), e.what());
+        std::filesystem::remove(checkpoint);
+        rc.resume_from.clear();
+        sink = std::make_unique<JobSink>(store_, hub_, claim.id, claim.attempt, dir);
+        summary = liqsph::run_case(spec, *sink, progress, config_.progress_period_s, rc);
+      }
+      suspended = summary.outcome == liqsph::RunOutcome::Suspended;
       summary_text = liqsph::api::dump(liqsph::api::summary_json(summary));
       if (summary.outcome == liqsph::RunOutcome::Completed) {
         status = "successful";
@@ -129,13 +153,14 @@ void WorkerPool::run_job(const Claim& claim) {
   }
   metrics_.clear_solver_rate(claim.id);
   const int stop = control->stop.load();
-  if (stop == kRequeue) {
-    store_.requeue(claim.id, "daemon shutting down");
+  if (stop == kRequeue || suspended) {
+    store_.requeue(claim.id, suspended ? "daemon shutting down; checkpointed" : "daemon shutting down");
   } else if (stop == kDismiss) {
     // Already dismissed in the store (that wrote the "end" event); drop its files.
     std::error_code ec;
     std::filesystem::remove_all(dir, ec);
-  } else if (store_.finish(claim.id, status, message, summary_text)) {
+  } else if (std::error_code ec; store_.finish(claim.id, status, message, summary_text)) {
+    std::filesystem::remove(checkpoint, ec);  // run_case leaves it; a finished job needs none
     nlohmann::json end{{"status", status}, {"message", message}};
     if (!summary_text.empty()) end["summary"] = nlohmann::json::parse(summary_text);
     const auto data = liqsph::api::dump(end);

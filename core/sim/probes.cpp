@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "core/error.hpp"
 #include "core/fields.hpp"
@@ -22,6 +23,20 @@ void particle_field_value(const ParticleSet<D>& P, std::uint32_t i, const std::s
   else if (name == "mass") out.push_back(P.m[i]);
   else if (name == "kind") out.push_back(static_cast<double>(P.kind[i]));
   else if (name == "id") out.push_back(static_cast<double>(P.id[i]));
+  else if (name == "effective_viscosity") out.push_back(P.mu[i]);
+  else if (name == "yield_stress") out.push_back(P.yield_stress.empty() ? 0.0 : P.yield_stress[i]);
+  else if (name == "shear_rate" || name == "shear_stress" || name == "yielded") {
+    const double gd = P.shear_rate.empty() ? 0.0 : P.shear_rate[i];
+    const double tau = P.mu[i] * gd;
+    const double tau_y = P.yield_stress.empty() ? 0.0 : P.yield_stress[i];
+    out.push_back(name == "shear_rate" ? gd : name == "shear_stress" ? tau : (tau >= tau_y ? 1.0 : 0.0));
+  } else if (name.rfind("strain_", 0) == 0 && !P.strain.empty()) {
+    const auto& e = P.strain[i];
+    if (name == "strain_xx") out.push_back(e(0, 0));
+    else if (name == "strain_yy") out.push_back(e(1, 1));
+    else if (name == "strain_xy") out.push_back(e(0, 1));
+    else out.push_back(std::sqrt(0.5 * e.squaredNorm()));
+  }
   else throw CaseError("", "field '" + name + "' is not computed by this engine");
 }
 
@@ -151,6 +166,21 @@ void ProbeRecorder<D>::sample(const Simulation<D>& sim, std::vector<ProbeSample>
     }
     out.push_back(std::move(s));
   }
+}
+
+template <int D>
+std::vector<std::int32_t> ProbeRecorder<D>::tracked_ids() const {
+  std::vector<std::int32_t> ids;
+  for (const auto& t : tracked_) ids.push_back(t.particle_id);
+  return ids;
+}
+
+template <int D>
+void ProbeRecorder<D>::set_tracked_ids(const std::vector<std::int32_t>& ids) {
+  if (ids.size() != tracked_.size())
+    throw std::invalid_argument("probe state for " + std::to_string(ids.size()) + " probes, the case has " +
+                                std::to_string(tracked_.size()));
+  for (std::size_t k = 0; k < ids.size(); ++k) tracked_[k].particle_id = ids[k];
 }
 
 template class ProbeRecorder<2>;

@@ -95,4 +95,48 @@ TEST(Crash, SigtermDrainsRequeuesAndExitsZero) {
   fs::remove_all(root);
 }
 
+// recovery = resume: kill -9 after a checkpoint, restart: the job goes on from it, and the
+// result (file, probe history) equals an uninterrupted run bit for bit.
+TEST(Crash, KillDashNineResumesFromCheckpoint) {
+  auto root = make_temp_dir("resume");
+  const std::vector<std::string> flags{"--recovery", "resume", "--checkpoint-every", "0.2"};
+  auto d = std::make_unique<Daemon>(root, flags);
+  const auto doc = long_case();
+  const std::string a = d->post("/jobs", doc.dump()).json()["jobID"];
+  wait_running(*d, a, 30);
+  const auto ckpt = d->data_dir() / "jobs" / a / "checkpoint.ckpt";
+  for (int i = 0; i < 500 && !fs::exists(ckpt); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(fs::exists(ckpt));
+  d->kill9();
+  d->start();
+  auto s = d->wait_done(a);
+  EXPECT_EQ(s["status"], "successful");
+  EXPECT_EQ(s["attempts"], 2);
+  EXPECT_EQ(s["summary"]["resumed"], true);
+  EXPECT_GE(s["summary"]["resume_count"].get<int>(), 1);
+  EXPECT_EQ(s["summary"]["steps"], 6000);
+  EXPECT_FALSE(fs::exists(ckpt));  // a finished job keeps no checkpoint
+  EXPECT_EQ(d->get("/jobs/" + a + "/results/snapshots").json()["snapshots"].size(), 3u);
+
+  write_text(root / "service.h5", d->get("/jobs/" + a + "/results/results.h5").body);
+  write_text(root / "probe.json", d->get("/jobs/" + a + "/results/probes/toe").body);
+  write_text(root / "long.json", doc.dump());
+  ASSERT_EQ(run_cli(root / "long.json", root / "cli"), 0);
+  EXPECT_EQ(compare_h5("'" + (root / "service.h5").string() + "' '" + (root / "cli/results.h5").string() +
+                       "' --probe-json '" + (root / "probe.json").string() + "'"),
+            0);
+
+  // SIGTERM in resume mode checkpoints the running job; the next start goes on from it.
+  const std::string b = d->post("/jobs", doc.dump()).json()["jobID"];
+  wait_running(*d, b, 20);
+  EXPECT_EQ(d->terminate(), 0);
+  EXPECT_TRUE(fs::exists(d->data_dir() / "jobs" / b / "checkpoint.ckpt"));
+  d->start();
+  auto sb = d->wait_done(b);
+  EXPECT_EQ(sb["status"], "successful");
+  EXPECT_EQ(sb["summary"]["resumed"], true);
+  EXPECT_EQ(d->terminate(), 0);
+  fs::remove_all(root);
+}
+
 }  // namespace
