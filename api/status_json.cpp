@@ -45,7 +45,8 @@ json progress_json(const Progress& p) {
             {"max_kinematic_viscosity", num(m.max_kinematic_viscosity)},
             {"non_finite", m.non_finite},
             {"left_domain", m.left_domain},
-            {"wall_crossings", m.wall_crossings}}}};
+            {"wall_crossings", m.wall_crossings},
+            {"viscous_dt_ratio", num(m.viscous_dt_ratio)}}}};
 }
 
 json summary_json(const RunSummary& s) {
@@ -66,6 +67,16 @@ json summary_json(const RunSummary& s) {
           {"resume_count", s.resume_count},
           {"checkpoints_written", s.checkpoints_written},
           {"checkpoint_seconds", num(s.checkpoint_seconds)},
+          {"viscosity",
+           {{"rheology", s.viscosity.rheology},
+            {"min", num(s.viscosity.min)},
+            {"max", num(s.viscosity.max)},
+            {"cap", num(s.viscosity.cap)},
+            {"unit", "Pa s"},
+            {"max_capped_particles", s.viscosity.max_capped},
+            {"viscous_dt_min", num(s.viscosity.viscous_dt_min)},
+            {"other_dt_min", num(s.viscosity.other_dt_min)},
+            {"viscous_limited_steps", s.viscosity.viscous_limited_steps}}},
           {"modules", modules}};
 }
 
