@@ -57,6 +57,8 @@ CaseSpec parse_case(const std::string& json_text) {
     doc = json::parse(json_text);
   } catch (const json::parse_error& e) {
     throw ValidationError({{"", "syntax", syntax_message(e)}});
+  } catch (const json::out_of_range& e) {  // a number such as 1e999 that no double holds
+    throw ValidationError({{"", "syntax", std::string("malformed JSON: ") + e.what()}});
   }
   return parse_document(doc, json_text, material_order(json_text));
 }

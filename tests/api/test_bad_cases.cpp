@@ -167,6 +167,18 @@ TEST(BadCases, SyntaxErrorNamesLineAndColumn) {
   }
 }
 
+// A number no double can hold is a syntax error too, not an escaping library exception.
+TEST(BadCases, OverflowingNumberIsASyntaxError) {
+  try {
+    liqsph::api::parse_case(std::string(R"({"name": "x", "spacing": 1e999})"));
+    FAIL() << "accepted 1e999";
+  } catch (const ValidationError& e) {
+    ASSERT_EQ(e.violations().size(), 1u);
+    EXPECT_EQ(e.violations()[0].rule, "syntax");
+    EXPECT_NE(e.violations()[0].message.find("1e999"), std::string::npos) << e.violations()[0].message;
+  }
+}
+
 TEST(BadCases, AllSchemaViolationsReported) {
   auto doc = json::parse(kBase);
   doc["spacing"] = -1;
