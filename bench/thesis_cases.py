@@ -38,16 +38,20 @@ G = 9.81
 # brackets; every shortening is reported in the output.
 END = {
     "gravity": 2.0,          # [5 s]
-    "poiseuille": 0.5,       # [case file: 1 s; steady to < 1e-4 well before 0.5 s]
+    "poiseuille": 0.5,       # [case file: 1 s] caps 10, 30 mu_B
+    "poiseuille_cap300": 0.5,  # caps 100, 300 mu_B: dt = 3.5e-6, 1.2e-6 s (0.15, 0.44 M steps per 0.5 s)
     "mudflow": 5.0,          # [10 s; arrest by 8 s]  eps = 0.001 run
     "mudflow_variant": 2.0,  # the other XSPH / artificial-viscosity variants
-    "lateral": 3.0,          # [12 s] dt = 1e-4 runs
+    "lateral": 2.0,          # [12 s] dt = 1e-4 runs
     "lateral_fine": 0.3,     # [12 s] dt = 1e-5 runs (10x the steps per second)
-    "thickness": 1.5,        # [until the velocity peaks]
-    "pile": 4.0,             # [12 s]
+    "thickness": 1.0,        # [until the velocity peaks]
+    "pile": 4.0,             # [12 s] the shipped files (they stop early, see the report)
+    "pile_c10": 2.0,         # [12 s] c = 10 m/s variant
+    "pile_recovery_adaptive": 0.5,  # [12 s] c = 10 m/s, adaptive dt, recovery
 }
-THESIS_END = {"gravity": 5.0, "poiseuille": 1.0, "mudflow": 10.0, "mudflow_variant": 10.0,
-              "lateral": 12.0, "lateral_fine": 12.0, "thickness": float("nan"), "pile": 12.0}
+THESIS_END = {"gravity": 5.0, "poiseuille": 1.0, "poiseuille_cap300": 1.0, "mudflow": 10.0, "mudflow_variant": 10.0,
+              "lateral": 12.0, "lateral_fine": 12.0, "thickness": float("nan"), "pile": 12.0,
+              "pile_c10": 12.0, "pile_recovery_adaptive": 12.0}
 
 
 def load_case(name):
@@ -92,7 +96,7 @@ def variants_poiseuille(s):
         mu = rheology(c)["plastic_viscosity"]
         rheology(c)["regularisation"] = {"kind": "bilinear", "max_viscosity": k * mu}
         c["numerics"]["time_step"] = {"mode": "adaptive", "viscous": 0.125}
-        set_end(c, END["poiseuille"] * s)
+        set_end(c, (END["poiseuille"] if k < 100 else END["poiseuille_cap300"]) * s)
         out["poiseuille-cap%d" % k] = c
     return out
 
@@ -178,6 +182,16 @@ def variants_pile(s):
     out = {}
     for key, file in (("norecovery", "pile-flow"), ("recovery", "pile-flow-recovery")):
         out["pile-" + key] = set_end(load_case(file), END["pile"] * s)
+    # The shipped cases stop early (see the report): c = 1 m/s is passed by the accelerating flow
+    # (density monitor), and the recovery law's eta_y = B gamma + C grows past the cap that the
+    # fixed dt carries (viscous monitor). Variants that run: c = 10 m/s; adaptive dt for recovery.
+    c = set_end(load_case("pile-flow"), END["pile_c10"] * s, extra_snapshots=(0.5,))
+    next(iter(c["materials"].values()))["sound_speed"] = 10.0
+    out["pile-norecovery-c10"] = c
+    c = set_end(load_case("pile-flow-recovery"), END["pile_recovery_adaptive"] * s, extra_snapshots=(0.5,))
+    next(iter(c["materials"].values()))["sound_speed"] = 10.0
+    c["numerics"]["time_step"] = {"mode": "adaptive"}
+    out["pile-recovery-c10-adaptive"] = c
     return out
 
 
@@ -265,7 +279,13 @@ class Run:
     def status(self):
         s = self.outcome
         if self.outcome != "completed":
-            s += " (%s) at t = %.3g s" % (self.reason, self.t_end)
+            a = self.f["run"].attrs if "run" in self.f else {}
+            mon = str(a.get("monitor", ""))
+            if mon:
+                s += " (%s %.4g > %.4g)" % (mon, float(a.get("value", float("nan"))), float(a.get("limit", float("nan"))))
+            else:
+                s += " (%s)" % self.reason
+            s += " at t = %.3g s" % self.t_end
         return s
 
     def probe(self, name, q):
@@ -423,16 +443,27 @@ def report_poiseuille(runs, scale):
         l2 = math.sqrt(np.mean((u - ua) ** 2) / np.mean(ua ** 2))
         dt = r.t_end / r.steps if r.steps > 0 else float("nan")
         muq = g["effective_viscosity"][()][m] if "effective_viscosity" in g else None
-        rows.append(["%d μ_B = %g Pa s" % (k, k * mu), "%.2f" % (100 * linf), "%.2f" % (100 * l2),
-                     "%.2f" % (100 * eplug), "%.3g" % dt, "%d" % r.steps, "%.1f" % r.wall,
+        # Aitken extrapolation of the centre-line speed to t -> infinity (samples 0.1 s apart)
+        tc, vc = r.probe("centre", "velocity")
+        vc = np.asarray(vc)[:, 0]
+        u3 = [float(np.interp(tc[-1] - d, tc, vc)) for d in (0.2, 0.1, 0.0)]
+        d1, d2 = u3[1] - u3[0], u3[2] - u3[1]
+        rr = d2 / d1 if d1 != 0 else 0.0
+        uinf = u3[2] + d2 * rr / (1 - rr) if 0 < rr < 1 else float("nan")
+        rows.append(["%d μ_B = %g Pa s" % (k, k * mu), "%.2f" % t, "%.2f" % (100 * linf), "%.2f" % (100 * l2),
+                     "%+.2f" % (100 * (np.mean(u[plug]) - umax) / umax), "%+.2f" % (100 * (uinf - umax) / umax),
+                     "%.3g" % dt, "%d" % r.steps, "%.1f" % r.wall,
                      fmt(float(muq.max()) / mu if muq is not None else None), r.status()])
     s = ["### Bingham Poiseuille: the regularisation cap against wall time", "",
          "cases/bingham-poiseuille.json (not in the thesis; analytic plug flow) with the bilinear cap "
          "swept, adaptive dt (viscous factor 0.125). Errors of the final snapshot's fluid particles "
          "against u = ρF/(2μ_B)(L² − s²) − τ_y/μ_B (L − |s|) outside the plug |s| < τ_y/(ρF) = 0.15 mm "
          "and flat inside, relative to the analytic plug speed. " + shortened("poiseuille", runs, scale) +
-         " (the slowest mode decays as exp(−π²νt/W²), e-folding time 0.1 s).", "",
-         table(["cap", "L_inf (%)", "L2 (%)", "plug L_inf (%)", "mean dt (s)", "steps", "wall (s)",
+         ". The plug is still speeding up at the end (a stiffer plug approaches its steady speed "
+         "more slowly), so the centre-line speed is also extrapolated to t → ∞ from its last three "
+         "samples 0.1 s apart (Aitken).", "",
+         table(["cap", "t (s)", "L_inf (%)", "L2 (%)", "plug speed error (%)",
+                "centre speed extrapolated to steady (%)", "mean dt (s)", "steps", "wall (s)",
                 "max μ_eff / μ_B", "outcome"], rows)]
     return "\n".join(s)
 
@@ -445,7 +476,7 @@ def front_at(t, x, tq):
 
 def report_mudflow(runs, scale):
     H, a = 0.1, 2.0
-    Ts = (5, 10, 20, 40)
+    Ts = (2, 5, 10, 15)
     times = (1.0, 2.0, 5.0, 8.0)
     rows, rows2 = [], []
     for name, r in runs.items():
@@ -538,7 +569,7 @@ def report_lateral(runs, scale):
          " The dt = 1e-5 s runs: %s; they are compared with the dt = 1e-4 s run over the same horizon."
          % shortened("lateral_fine", {k: v for k, v in runs.items() if "1e-5" in k}, scale), ""]
     rows, rows2, rows3, rows4 = [], [], [], []
-    thesis_g21 = {"case1": "> 40 %", "case3": "< 20 %"}
+    thesis_g21 = {"case1": "> 40 % (12 s)", "case3": "< 20 % (12 s)"}
     for key, _, _ in LAT_CASES:
         for dtk in ("dt1e-4", "dt1e-5"):
             r = runs.get("lat-%s-%s" % (key, dtk))
@@ -551,7 +582,8 @@ def report_lateral(runs, scale):
                 continue
             lab = "%s, %s" % (key, dtk.replace("dt", "dt = "))
             rows.append([lab, "%.2f" % (100 * d["peak"]), "7.0", pct_err(100 * d["peak"], 7.0),
-                         "%.2f" % d["tpeak"], "%.3g" % d["gd_peak"], "0.28", "%.3g" % d["mu_peak"],
+                         ("%.2f" % d["tpeak"]) + (" (end of run: still rising)" if d["tpeak"] >= d["t_end"] - 0.015 else ""),
+                         "%.3g" % d["gd_peak"], "0.28", "%.3g" % d["mu_peak"],
                          "%.0f" % MU_TABLE41, r.status(), "%d" % r.steps, "%.0f" % r.wall])
             rows2.append([lab, "%.2f" % d["t_end"]] +
                          ["%.2f / %.2f" % (100 * d["v_" + l], 100 * d["u_" + l]) for l, _ in DEPTHS] +
@@ -583,7 +615,10 @@ def report_lateral(runs, scale):
             dc = lateral_figures(rc, horizon=df["t_end"])
         except Exception:
             continue
-        cmp_rows.append([key, "%.2f" % df["t_end"], "%.3f / %.3f" % (100 * dc["peak"], 100 * df["peak"]),
+        hz = "%.2f" % df["t_end"]
+        if rc.t_end < df["t_end"] - 1e-6:
+            hz += " (the 1e-4 run stopped at %.3g s)" % rc.t_end
+        cmp_rows.append([key, hz, "%.3f / %.3f" % (100 * dc["peak"], 100 * df["peak"]),
                          "%.3f / %.3f" % (100 * dc["u_3cm"], 100 * df["u_3cm"]),
                          "%.3f / %.3f" % (100 * dc["u_21cm"], 100 * df["u_21cm"]),
                          "%.2f / %.2f" % (100 * dc["g_21cm"], 100 * df["g_21cm"]),
@@ -650,7 +685,7 @@ def report_pile(runs, scale):
     rows, rows2 = [], []
     thesis = {"norecovery": {"A@0.5": "0.012", "E@end": "0.085 (12 s)", "strain": "47 %"},
               "recovery": {"A@0.5": "—", "E@end": "max 1 cm/s at 3 s, halved by 12 s", "strain": "25 %"}}
-    for key in ("norecovery", "recovery"):
+    for key in ("norecovery", "recovery", "norecovery-c10", "recovery-c10-adaptive"):
         r = runs.get("pile-" + key)
         if r is None:
             continue
@@ -668,8 +703,9 @@ def report_pile(runs, scale):
                 mx[(p, tq)] = (float(spd.max()), float(t[j]))
         for tq in (0.5, te):
             cells.append(" / ".join("%.4f" % mx[(p, tq)][0] for p in "ABCDEF"))
-        rows.append([key, "t = %.2f" % mx[("A", 0.5)][1], cells[1], thesis[key]["A@0.5"],
-                     "t = %.2f" % mx[("A", te)][1], cells[2], thesis[key]["E@end"], r.status(),
+        th = thesis[key.split("-")[0]]
+        rows.append([key, "t = %.2f" % mx[("A", 0.5)][1], cells[1], th["A@0.5"],
+                     "t = %.2f" % mx[("A", te)][1], cells[2], th["E@end"], r.status(),
                      "%d" % r.steps, "%.0f" % r.wall])
         for k in r.snaps():
             tt, g = r.snap(k)
@@ -680,12 +716,13 @@ def report_pile(runs, scale):
             rows2.append([key, "%.2f" % tt, fmt(float(np.mean(y > 0.5)) if y is not None else None),
                           "%.1f" % (100 * float(si.max())) if si is not None else "—",
                           "%.1f" % (100 * float(np.median(si))) if si is not None else "—",
-                          "%.4f" % float(v.max()), thesis[key]["strain"] if abs(tt - te) < 1e-6 else ""])
+                          "%.4f" % float(v.max()), th["strain"] if abs(tt - te) < 1e-6 else ""])
     s = ["### Flow around a pile (§4.5, Table 4.5)", "",
          "Max speed (m/s) along paths A–F (line probes; samples with kernel support < 0.5, i.e. inside "
          "the pile, left out) at t = 0.5 s and at the end. " + shortened("pile", runs, scale) + ".", "",
          table(["run", "", "A / B / C / D / E / F at 0.5 s", "thesis A", "", "A / B / C / D / E / F at end",
                 "thesis E", "outcome", "steps", "wall (s)"], rows), "",
+         "(norecovery / recovery: the shipped files; -c10: sound speed 10 m/s; -adaptive: adaptive dt.)", "",
          "Snapshots: fraction of yielded particles, strain invariant γ (max, median), max speed:", "",
          table(["run", "t (s)", "yielded fraction", "max γ (%)", "median γ (%)", "max speed (m/s)",
                 "thesis max γ at 12 s"], rows2)]
