@@ -1,4 +1,20 @@
-# `liqsph`: the command-line front end (run, validate).
-add_executable(liqsph main.cpp progress_printer.cpp)
-target_link_libraries(liqsph PRIVATE liqsph_api liqsph_io liqsph_core)
+# `liqsph`: the command-line front end: run and validate locally; submit, status, watch and
+# fetch against a liqsphd daemon over HTTP (Boost.Beast, headers only).
+find_package(Boost 1.74 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Everything but main(), so that the unit tests link the same code (tests/clients).
+add_library(liqsph_cli_lib STATIC
+  progress_printer.cpp
+  url.cpp
+  sse_parser.cpp
+  http_client.cpp
+  download.cpp
+  remote_commands.cpp
+  watch_command.cpp)
+target_include_directories(liqsph_cli_lib PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(liqsph_cli_lib PUBLIC liqsph_core nlohmann_json::nlohmann_json Boost::boost Threads::Threads)
+
+add_executable(liqsph main.cpp)
+target_link_libraries(liqsph PRIVATE liqsph_cli_lib liqsph_api liqsph_io liqsph_core)
 install(TARGETS liqsph RUNTIME DESTINATION bin)

@@ -2,6 +2,7 @@
 //   liqsph run CASE.json [--out DIR] [--threads N] [--quiet]
 //              [--checkpoint FILE [--checkpoint-every SECONDS] [--resume]]
 //   liqsph validate CASE.json
+//   liqsph submit | status | watch | fetch ...   a liqsphd daemon (remote_commands.hpp)
 // With --checkpoint, SIGINT/SIGTERM suspend the run after a checkpoint (exit 5); --resume
 // goes on from that checkpoint (core/sim/CHECKPOINTS.md).
 // Exit codes: 0 success, 1 usage or I/O error, 2 invalid case, 3 unstable run, 4 cancelled,
@@ -16,7 +17,9 @@
 
 #include "api/case_parser.hpp"
 #include "api/validation_error.hpp"
+#include "clients/cli/exit_codes.hpp"
 #include "clients/cli/progress_printer.hpp"
+#include "clients/cli/remote_commands.hpp"
 #include "core/error.hpp"
 #include "core/io/hdf5_writer.hpp"
 #include "core/sim/checkpoint.hpp"
@@ -24,8 +27,7 @@
 
 namespace {
 
-constexpr int kExitOk = 0, kExitUsage = 1, kExitBadCase = 2, kExitUnstable = 3, kExitCancelled = 4,
-              kExitSuspended = 5;
+using namespace liqsph::cli;  // exit codes
 
 volatile std::sig_atomic_t g_suspend = 0;
 extern "C" void request_suspend(int) { g_suspend = 1; }
@@ -35,6 +37,7 @@ int usage() {
                "usage: liqsph run CASE.json [--out DIR] [--threads N] [--quiet]\n"
                "                  [--checkpoint FILE [--checkpoint-every SECONDS] [--resume]]\n"
                "       liqsph validate CASE.json\n"
+               "       liqsph submit|status|watch|fetch ...   (liqsph submit -h for the remote commands)\n"
                "exit codes: 0 ok, 1 usage/io error, 2 invalid case, 3 unstable run, 4 cancelled,\n"
                "            5 suspended (SIGINT/SIGTERM with --checkpoint; go on with --resume)\n");
   return kExitUsage;
@@ -61,6 +64,7 @@ int report_invalid(const std::string& path, const liqsph::api::ValidationError& 
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc >= 2 && liqsph::cli::is_remote_command(argv[1])) return liqsph::cli::run_remote_command(argc, argv);
   if (argc < 3) return usage();
   const std::string command = argv[1], path = argv[2];
   std::string out_dir, text;

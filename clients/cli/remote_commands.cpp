@@ -1,0 +1,228 @@
+#include "clients/cli/remote_commands.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "clients/cli/download.hpp"
+#include "clients/cli/exit_codes.hpp"
+#include "clients/cli/remote_options.hpp"
+#include "clients/cli/url.hpp"
+
+namespace liqsph::cli {
+
+using nlohmann::json;
+
+namespace {
+
+// A string member, or "" when it is absent or not a string (json::value would throw on null).
+std::string text(const json& j, const char* key) {
+  return j.is_object() && j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : std::string();
+}
+
+int remote_usage() {
+  std::fprintf(stderr,
+               "usage: liqsph submit CASE.json [--idempotency-key K] [--server URL] [--token T]\n"
+               "       liqsph status ID [--json] [--server URL] [--token T]\n"
+               "       liqsph watch ID [--quiet] [--last-event-id N] [--server URL] [--token T]\n"
+               "       liqsph fetch ID [--out DIR] [--server URL] [--token T]\n"
+               "server: --server, else $LIQSPH_SERVER, else http://127.0.0.1:8080; token: --token, else $LIQSPH_TOKEN\n"
+               "exit codes: 0 ok, 1 usage/connection/server error, 2 invalid case (submit),\n"
+               "            3 job unstable, 4 job dismissed or cancelled (watch)\n");
+  return kExitUsage;
+}
+
+void print_problem(const HttpResponse& r) { std::fprintf(stderr, "error: %s\n", describe_problem(r.status, r.body).c_str()); }
+
+int submit(const RemoteOptions& o) {
+  std::ifstream in(o.id_or_case, std::ios::binary);
+  if (!in) {
+    std::fprintf(stderr, "%s: cannot read the case file\n", o.id_or_case.c_str());
+    return kExitUsage;
+  }
+  std::stringstream case_text;
+  case_text << in.rdbuf();
+  Headers headers{{"Content-Type", "application/json"}};
+  if (!o.idempotency_key.empty()) headers.emplace_back("Idempotency-Key", o.idempotency_key);
+  const HttpResponse r = make_client(o).request("POST", "/jobs", case_text.str(), headers);
+  if (r.status != 201 && r.status != 200) {
+    print_problem(r);
+    return r.status == 400 || r.status == 422 ? kExitBadCase : kExitUsage;
+  }
+  const json j = json::parse(r.body, nullptr, false);
+  std::string id = text(j, "jobID");
+  if (id.empty()) {  // fall back on Location: /jobs/{id}
+    const std::string loc = r.header("location");
+    id = loc.substr(loc.rfind('/') + 1);
+  }
+  if (id.empty()) {
+    std::fprintf(stderr, "error: the server accepted the case but named no job\n");
+    return kExitUsage;
+  }
+  std::printf("%s\n", id.c_str());
+  if (r.header("idempotent-replayed") == "true")
+    std::fprintf(stderr, "(the job submitted earlier with this Idempotency-Key)\n");
+  return kExitOk;
+}
+
+int status(const RemoteOptions& o) {
+  const HttpResponse r = make_client(o).request("GET", job_path(o.id_or_case));
+  if (r.status != 200) {
+    print_problem(r);
+    return kExitUsage;
+  }
+  if (o.json) {
+    std::printf("%s\n", r.body.c_str());
+    return kExitOk;
+  }
+  const json j = json::parse(r.body, nullptr, false);
+  if (!j.is_object()) {
+    std::fprintf(stderr, "error: the server's answer is not JSON\n");
+    return kExitUsage;
+  }
+  const double progress = j.contains("progress") && j["progress"].is_number() ? j["progress"].get<double>() : 0.0;
+  std::printf("%s  %s  %.0f%%", text(j, "jobID").c_str(), text(j, "status").c_str(), progress);
+  if (j.contains("run") && j["run"].is_object()) {
+    const Progress p = progress_from_json(j["run"]);
+    std::printf("  t = %.5g / %.5g s  step %ld  ETA %.0f s", p.time, p.end_time, p.step, p.eta_s);
+  }
+  if (const std::string m = text(j, "message"); !m.empty()) std::printf("  %s", m.c_str());
+  std::printf("\n");
+  return kExitOk;
+}
+
+int fetch(const RemoteOptions& o) {
+  const HttpClient client = make_client(o);
+  std::error_code ec;
+  std::filesystem::create_directories(o.out_dir, ec);
+  if (ec) {
+    std::fprintf(stderr, "error: cannot create %s: %s\n", o.out_dir.c_str(), ec.message().c_str());
+    return kExitUsage;
+  }
+  struct Failed {
+    int status;
+  };
+  for (const char* name : {"results.h5", "results.xdmf"}) {
+    const std::filesystem::path dest = std::filesystem::path(o.out_dir) / name;
+    try {
+      const auto r = download_file(client, job_path(o.id_or_case) + "/results/" + name, dest, 5,
+                                   [](const HttpResponse& res, const std::string&) {
+                                     print_problem(res);
+                                     throw Failed{res.status};
+                                   });
+      std::printf("%s  %llu bytes", dest.string().c_str(), static_cast<unsigned long long>(r.bytes));
+      if (r.resumed > 0) std::printf("  (resumed after %llu bytes)", static_cast<unsigned long long>(r.resumed));
+      std::printf("\n");
+    } catch (const Failed&) {
+      return kExitUsage;
+    }
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+HttpClient make_client(const RemoteOptions& o) {
+  std::string error;
+  const auto url = parse_url(o.server, error);
+  if (!url) throw std::invalid_argument(o.server + ": " + error);
+  return HttpClient(*url, o.token);
+}
+
+std::string job_path(const std::string& id) { return "/jobs/" + encode_path_segment(id); }
+
+bool is_remote_command(const std::string& name) {
+  return name == "submit" || name == "status" || name == "watch" || name == "fetch";
+}
+
+int run_remote_command(int argc, char** argv) {
+  if (argc < 3 || !std::strcmp(argv[2], "-h") || !std::strcmp(argv[2], "--help")) return remote_usage();
+  const std::string command = argv[1];
+  RemoteOptions o;
+  o.id_or_case = argv[2];
+  const char* server = nullptr;
+  for (int i = 3; i < argc; ++i) {
+    auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
+    const char* a = argv[i];
+    const char* v = nullptr;
+    if (!std::strcmp(a, "--server") && (v = value())) server = v;
+    else if (!std::strcmp(a, "--token") && (v = value())) o.token = v;
+    else if (command == "submit" && !std::strcmp(a, "--idempotency-key") && (v = value())) o.idempotency_key = v;
+    else if (command == "status" && !std::strcmp(a, "--json")) o.json = true;
+    else if (command == "watch" && !std::strcmp(a, "--quiet")) o.quiet = true;
+    else if (command == "watch" && !std::strcmp(a, "--last-event-id") && (v = value())) o.last_event_id = v;
+    else if (command == "fetch" && !std::strcmp(a, "--out") && (v = value())) o.out_dir = v;
+    else return remote_usage();
+  }
+  o.server = default_server(server);
+  if (o.token.empty())
+    if (const char* t = std::getenv("LIQSPH_TOKEN")) o.token = t;
+  try {
+    if (command == "submit") return submit(o);
+    if (command == "status") return status(o);
+    if (command == "watch") return watch_job(o);
+    if (command == "fetch") return fetch(o);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitUsage;
+  }
+  return remote_usage();
+}
+
+int exit_code_for(const json& j) {
+  const std::string status = text(j, "status");
+  if (status == "successful") return kExitOk;
+  if (status == "dismissed") return kExitCancelled;
+  std::string outcome;
+  if (j.is_object() && j.contains("summary")) outcome = text(j["summary"], "outcome");
+  if (outcome == "unstable") return kExitUnstable;
+  if (outcome == "cancelled") return kExitCancelled;
+  // A failed job without a summary: the daemon's message says "unstable: ..." for a monitor.
+  if (text(j, "message").rfind("unstable", 0) == 0) return kExitUnstable;
+  return kExitUsage;
+}
+
+Progress progress_from_json(const json& j) {
+  auto num = [&](const json& o, const char* k) { return o.contains(k) && o[k].is_number() ? o[k].get<double>() : 0.0; };
+  Progress p;
+  p.time = num(j, "time");
+  p.end_time = num(j, "end_time");
+  p.dt = num(j, "dt");
+  p.step = static_cast<long>(num(j, "step"));
+  p.elapsed_s = num(j, "elapsed_s");
+  p.eta_s = num(j, "eta_s");
+  p.particle_steps_per_second = num(j, "particle_steps_per_second");
+  if (j.contains("monitors") && j["monitors"].is_object()) {
+    const json& m = j["monitors"];
+    p.monitors.max_density_deviation = num(m, "max_density_deviation");
+    p.monitors.max_speed = num(m, "max_speed");
+    p.monitors.max_acceleration = num(m, "max_acceleration");
+    p.monitors.max_sound_speed = num(m, "max_sound_speed");
+    p.monitors.max_kinematic_viscosity = num(m, "max_kinematic_viscosity");
+    p.monitors.non_finite = static_cast<long>(num(m, "non_finite"));
+    p.monitors.left_domain = static_cast<long>(num(m, "left_domain"));
+    p.monitors.wall_crossings = static_cast<long>(num(m, "wall_crossings"));
+  }
+  return p;
+}
+
+std::string describe_problem(int status, const std::string& body) {
+  const json j = json::parse(body, nullptr, false);
+  std::string out = std::to_string(status);
+  if (!j.is_object()) return body.empty() ? out : out + " " + body.substr(0, 500);
+  if (const auto t = text(j, "title"); !t.empty()) out += " " + t;
+  if (const auto d = text(j, "detail"); !d.empty()) out += ": " + d;
+  if (j.contains("violations") && j["violations"].is_array())
+    for (const auto& v : j["violations"]) {
+      if (!v.is_object()) continue;
+      const std::string ptr = text(v, "pointer");
+      out += "\n  " + (ptr.empty() ? std::string("(root)") : ptr) + ": [" + text(v, "rule") + "] " + text(v, "message");
+    }
+  return out;
+}
+
+}  // namespace liqsph::cli
