@@ -38,6 +38,8 @@ std::optional<int> handle(const SseEvent& e, const RemoteOptions& o) {
     if (!o.quiet && data.is_object())
       std::printf("snapshot %d at t = %.6g s (step %ld)\n", data.value("index", 0), data.value("time", 0.0),
                   data.value("step", 0L));
+  } else if (e.event == "status") {
+    if (!o.quiet && !text(data, "status").empty()) std::printf("job %s %s\n", o.id_or_case.c_str(), text(data, "status").c_str());
   } else if (e.event == "end") {
     const std::string status = text(data, "status"), message = text(data, "message");
     std::printf("job %s %s%s%s\n", o.id_or_case.c_str(), status.empty() ? "ended" : status.c_str(),
@@ -45,7 +47,7 @@ std::optional<int> handle(const SseEvent& e, const RemoteOptions& o) {
     return exit_code_for(data);
   }
   std::fflush(stdout);
-  return std::nullopt;  // probe samples and unknown events are not printed
+  return std::nullopt;  // probe samples, the run header and unknown events are not printed
 }
 
 }  // namespace

@@ -1,0 +1,255 @@
+"""The Python client (clients/python/liqsph_client.py) against a stub server made with
+http.server, which answers as liqsphd does (server/routes_*.cpp on the service branch):
+statusInfo and 201 + Location on submit, problem+json errors, Retry-After on polling, SSE
+with ids and retry, downloads with ETag and byte ranges. The stub cuts a stream and a
+download short on purpose to check that the client resumes. Run by ctest
+(python_client_test) with PYTHONPATH=clients/python."""
+
+import http.server
+import json
+import os
+import shutil
+import sys
+import tempfile
+import threading
+import unittest
+
+from liqsph_client import Client, LiqsphError, SseParser
+
+FILE_V1 = bytes((i * 7) % 251 for i in range(300000))
+FILE_V2 = b"second version " * 1000
+
+
+class Stub(http.server.BaseHTTPRequestHandler):
+    # HTTP/1.0: a body without Content-Length runs to the close, as an SSE stream does here.
+    protocol_version = "HTTP/1.0"
+    state = None  # set per test
+
+    def log_message(self, *args):
+        pass
+
+    def _send(self, code, body, ctype="application/json", headers=()):
+        data = body if isinstance(body, bytes) else json.dumps(body).encode()
+        self.send_response(code)
+        self.send_header("Content-Type", ctype)
+        self.send_header("Content-Length", str(len(data)))
+        for k, v in headers:
+            self.send_header(k, v)
+        self.end_headers()
+        self.wfile.write(data)
+
+    def _problem(self, code, title, detail="", **extra):
+        self._send(code, dict(type="about:blank", title=title, status=code, detail=detail, **extra),
+                   "application/problem+json")
+
+    # Request headers are recorded with lower-case names (urllib sends "Last-event-id").
+    def do_POST(self):
+        s = self.state
+        s["requests"].append(("POST", self.path, {k.lower(): v for k, v in self.headers.items()}))
+        body = self.rfile.read(int(self.headers.get("Content-Length", 0)))
+        if self.headers.get("Authorization") != "Bearer tok":
+            return self._problem(401, "Unauthorized")
+        case = json.loads(body)
+        if not isinstance(case.get("name"), str):
+            return self._problem(422, "The case does not satisfy the case schema", "1 problem found",
+                                 violations=[{"pointer": "/name", "rule": "type", "message": "must be a string"}])
+        s["submitted"] = case
+        self._send(201, {"jobID": "j1", "status": "accepted", "progress": 0, "links": []},
+                   headers=[("Location", "/jobs/j1")])
+
+    def do_GET(self):
+        s = self.state
+        s["requests"].append(("GET", self.path, {k.lower(): v for k, v in self.headers.items()}))
+        if self.path == "/jobs/j1":
+            status = s["statuses"].pop(0) if len(s["statuses"]) > 1 else s["statuses"][0]
+            return self._send(200, {"jobID": "j1", "status": status, "progress": 100 if status == "successful" else 40},
+                              headers=[("Retry-After", "0")])
+        if self.path == "/jobs/j1/events":
+            s["streams"] += 1
+            self.send_response(200)
+            self.send_header("Content-Type", "text/event-stream")
+            self.end_headers()
+            if s["streams"] == 1:  # two events and half of a third, then the line drops
+                self.wfile.write(b"retry: 10\n\nid: 1\nevent: progress\ndata: {\"time\": 0.1}\n\n"
+                                 b": heartbeat\n\nid: 2\nevent: snapshot\r\ndata: {\"index\": 0}\r\n\r\nid: 3\nevent: pro")
+            elif self.headers.get("Last-Event-ID") == "2":
+                self.wfile.write(b"id: 3\nevent: end\ndata: {\"status\": \"successful\"}\n\n")
+            else:
+                self.wfile.write(b"id: 99\nevent: end\ndata: {\"status\": \"wrong Last-Event-ID\"}\n\n")
+            return
+        if self.path == "/jobs/j1/results/results.h5":
+            return self._download()
+        return self._problem(404, "No such job", "no job with id '%s'" % self.path.split("/")[2])
+
+    def _download(self):
+        s = self.state
+        body, etag = s["file"]
+        rng, if_range = self.headers.get("Range"), self.headers.get("If-Range")
+        if rng and (if_range is None or if_range == etag):
+            first = int(rng[len("bytes="):].rstrip("-"))
+            if first >= len(body):
+                self.send_response(416)
+                self.send_header("Content-Range", "bytes */%d" % len(body))
+                self.send_header("Content-Length", "0")
+                self.end_headers()
+                return
+            self.send_response(206)
+            self.send_header("Content-Range", "bytes %d-%d/%d" % (first, len(body) - 1, len(body)))
+            self.send_header("Content-Length", str(len(body) - first))
+            self.send_header("ETag", etag)
+            self.end_headers()
+            self.wfile.write(body[first:])
+            return
+        self.send_response(200)
+        self.send_header("Content-Length", str(len(body)))
+        self.send_header("ETag", etag)
+        self.end_headers()
+        if s["cut_first_download"]:
+            s["cut_first_download"] = False
+            self.wfile.write(body[: len(body) // 3])  # and close: the client sees IncompleteRead
+            return
+        self.wfile.write(body)
+
+
+class ClientTest(unittest.TestCase):
+    def setUp(self):
+        Stub.state = {"requests": [], "statuses": ["accepted", "running", "running", "successful"], "streams": 0,
+                      "file": (FILE_V1, '"v1"'), "cut_first_download": True}
+        self.server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), Stub)
+        self.thread = threading.Thread(target=self.server.serve_forever, daemon=True)
+        self.thread.start()
+        self.client = Client("http://127.0.0.1:%d" % self.server.server_address[1], token="tok", timeout=10)
+        self.dir = tempfile.mkdtemp(prefix="liqsph-pyclient-")
+
+    def tearDown(self):
+        self.server.shutdown()
+        self.server.server_close()
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+    def test_submit_sends_case_token_and_key_and_returns_the_job(self):
+        info = self.client.submit({"name": "tiny", "dimension": 2}, idempotency_key="k-1")
+        self.assertEqual(info["jobID"], "j1")
+        self.assertEqual(Stub.state["submitted"], {"name": "tiny", "dimension": 2})
+        method, path, headers = Stub.state["requests"][0]
+        self.assertEqual((method, path), ("POST", "/jobs"))
+        self.assertEqual(headers["idempotency-key"], "k-1")
+        self.assertEqual(headers["authorization"], "Bearer tok")
+        self.assertEqual(headers["content-type"], "application/json")
+
+    def test_errors_carry_status_and_problem(self):
+        with self.assertRaises(LiqsphError) as e:
+            self.client.submit('{"name": 1}')
+        self.assertEqual(e.exception.status, 422)
+        self.assertEqual(e.exception.problem["violations"][0]["pointer"], "/name")
+        self.assertIn("/name: [type] must be a string", str(e.exception))
+        with self.assertRaises(LiqsphError) as e:
+            self.client.status("missing")
+        self.assertEqual(e.exception.status, 404)
+        self.assertIn("No such job", str(e.exception))
+        with self.assertRaises(LiqsphError) as e:
+            Client("http://127.0.0.1:1", timeout=2).status("j1")
+        self.assertIsNone(e.exception.status)
+
+    def test_wait_polls_until_terminal(self):
+        seen = []
+        info = self.client.wait("j1", timeout=10, on_status=lambda i: seen.append(i["status"]))
+        self.assertEqual(info["status"], "successful")
+        self.assertEqual(seen, ["accepted", "running", "running", "successful"])
+
+    def test_events_resume_with_last_event_id(self):
+        events = list(self.client.events("j1"))
+        self.assertEqual([(e.id, e.event) for e in events], [("1", "progress"), ("2", "snapshot"), ("3", "end")])
+        self.assertEqual(events[0].data, {"time": 0.1})
+        self.assertEqual(events[2].data["status"], "successful")
+        self.assertEqual(Stub.state["streams"], 2)
+        second = [r for r in Stub.state["requests"] if r[1] == "/jobs/j1/events"][1]
+        self.assertEqual(second[2]["last-event-id"], "2")
+
+    def test_download_resumes_a_cut_transfer_with_range(self):
+        dest = os.path.join(self.dir, "results.h5")
+        self.assertEqual(self.client.download("j1", "results.h5", dest), dest)
+        with open(dest, "rb") as f:
+            self.assertEqual(f.read(), FILE_V1)
+        gets = [r for r in Stub.state["requests"] if r[1].endswith("results.h5")]
+        self.assertEqual(len(gets), 2)
+        self.assertNotIn("range", gets[0][2])
+        self.assertEqual(gets[1][2]["range"], "bytes=%d-" % (len(FILE_V1) // 3))
+        self.assertEqual(gets[1][2]["if-range"], '"v1"')
+        self.assertFalse(os.path.exists(dest + ".part"))
+        self.assertFalse(os.path.exists(dest + ".part.etag"))
+
+    def test_download_of_a_changed_file_starts_over_and_a_complete_part_is_kept(self):
+        dest = os.path.join(self.dir, "r.h5")
+        with open(dest + ".part", "wb") as f:
+            f.write(FILE_V1[:1000])
+        with open(dest + ".part.etag", "w") as f:
+            f.write('"v1"')
+        Stub.state["file"] = (FILE_V2, '"v2"')  # If-Range "v1" no longer matches: 200, whole
+        Stub.state["cut_first_download"] = False
+        self.client.download("j1", "results.h5", dest)
+        with open(dest, "rb") as f:
+            self.assertEqual(f.read(), FILE_V2)
+        with open(dest + ".part", "wb") as f:  # every byte already there: 416, kept as is
+            f.write(FILE_V2)
+        with open(dest + ".part.etag", "w") as f:
+            f.write('"v2"')
+        os.remove(dest)
+        self.client.download("j1", "results.h5", dest)
+        with open(dest, "rb") as f:
+            self.assertEqual(f.read(), FILE_V2)
+
+
+class SseParserTest(unittest.TestCase):
+    def test_any_chunking_and_line_ends(self):
+        stream = "id: 7\r\nevent: probe\r\ndata: a\r\ndata: b\r\n\r\nid: 8\rdata:c\r\r: hb\n\n"
+        for cut in range(len(stream) + 1):
+            p = SseParser()
+            events = p.feed(stream[:cut]) + p.feed(stream[cut:])
+            self.assertEqual([(e.id, e.event, e.data) for e in events], [("7", "probe", "a\nb"), ("8", "message", "c")])
+
+    def test_retry_bom_and_bad_fields(self):
+        p = SseParser()
+        events = p.feed("\ufeffretry: 1500\nretry: soon\nweird: x\ndata: 1\n\n")
+        self.assertEqual(p.retry_ms, 1500)
+        self.assertEqual(events[0].data, 1)  # JSON is parsed
+
+
+@unittest.skipUnless(all(__import__("importlib").util.find_spec(m) for m in ("h5py", "matplotlib", "numpy")),
+                     "h5py/matplotlib not installed")
+class PlotProbeExampleTest(unittest.TestCase):
+    def test_redraws_a_probe_history_as_png(self):
+        import h5py
+        import numpy as np
+
+        sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "clients", "python", "examples"))
+        import plot_probe
+
+        d = tempfile.mkdtemp(prefix="liqsph-plot-")
+        try:
+            h5 = os.path.join(d, "results.h5")
+            with h5py.File(h5, "w") as f:  # the layout of core/io/LAYOUT.md
+                f.attrs["case_name"] = "tiny"
+                g = f.create_group("probes/toe")
+                g.attrs["kind"] = "particle"
+                g["time"] = np.linspace(0, 1, 11)
+                g["velocity"] = np.stack([np.linspace(0, 1, 11), np.zeros(11)], axis=1)
+                g["velocity"].attrs["unit"] = "m/s"
+                line = f.create_group("probes/profile")
+                line.attrs["kind"] = "line"
+                line["coordinates"] = np.array([[0, y, 0] for y in np.linspace(0, 1, 5)])
+                line["time"] = np.array([0.0, 0.5])
+                line["density"] = np.ones((2, 5))
+            png = os.path.join(d, "toe.png")
+            self.assertEqual(plot_probe.plot(h5, "toe", None, png), 11)
+            with open(png, "rb") as f:
+                self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+            self.assertEqual(plot_probe.plot(h5, "profile", "density", os.path.join(d, "p.png")), 2)
+            with self.assertRaises(SystemExit) as e:
+                plot_probe.plot(h5, "nope", None, png)
+            self.assertIn("probes: profile, toe", str(e.exception))
+        finally:
+            shutil.rmtree(d, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    unittest.main()
