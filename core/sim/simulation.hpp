@@ -42,7 +42,10 @@ class ModuleClock {
     ++timing_.calls;
   }
   const ModuleTiming& timing() const { return timing_; }
-  void restore(const ModuleTiming& t) { timing_.seconds = t.seconds, timing_.calls = t.calls; }
+  void restore(const ModuleTiming& t) {  // a resumed run's clock goes on from its checkpoint
+    timing_.seconds = t.seconds;
+    timing_.calls = t.calls;
+  }
 
  private:
   ModuleTiming timing_;
