@@ -13,6 +13,7 @@ add_library(liqsph_core STATIC
   sim/probes.cpp
   sim/simulation_state.cpp
   sim/checkpoint.cpp
+  sim/checkpoint_reader.cpp
   sim/run.cpp
 )
 target_include_directories(liqsph_core PUBLIC ${PROJECT_SOURCE_DIR})

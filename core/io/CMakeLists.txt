@@ -4,6 +4,7 @@ add_library(liqsph_io STATIC
   hdf5_primitives.cpp
   probe_recorder.cpp
   xdmf_writer.cpp
+  snapshot_index.cpp
   hdf5_writer.cpp)
 target_include_directories(liqsph_io PUBLIC ${PROJECT_SOURCE_DIR})
 # checkpoint() and resume() go through the core's checkpoint files (core/sim/checkpoint.hpp).
