@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <stdexcept>
 
 #include "core/error.hpp"
@@ -20,10 +21,9 @@ namespace {
 template <int D>
 class SnapshotBuilder {
  public:
-  explicit SnapshotBuilder(const CaseSpec& spec) {
+  SnapshotBuilder(const CaseSpec& spec, const Simulation<D>& sim) {
     fields_ = spec.output.snapshot_fields;
-    if (fields_.empty())
-      for (const auto& f : available_fields()) fields_.emplace_back(f.name);
+    if (fields_.empty()) fields_ = sim.default_snapshot_fields();
     fields_.erase(std::remove(fields_.begin(), fields_.end(), "position"), fields_.end());
     fields_.insert(fields_.begin(), "position");
   }
@@ -67,7 +67,7 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
   Simulation<D> sim(spec);
   // The probes pick their particles from the state at t = 0, so before any resume.
   ProbeRecorder<D> probes(spec, sim);
-  SnapshotBuilder<D> snapshots(spec);
+  SnapshotBuilder<D> snapshots(spec, sim);
 
   RunHeader header;
   header.case_name = spec.name;
@@ -86,6 +86,12 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
   double next_probe = 0.0;
   double earlier_wall_s = 0.0;  // wall time of the sessions before this one
   RunSummary summary;
+  ViscosityReport& vr = summary.viscosity;
+  vr.rheology = sim.has_rheology();
+  vr.cap = sim.viscosity_cap();
+  vr.min = sim.viscosity_range().min;
+  vr.max = sim.viscosity_range().max;
+  vr.viscous_dt_min = vr.other_dt_min = std::numeric_limits<double>::infinity();
 
   std::vector<ProbeSample> pending;
   auto flush_probes = [&] {
@@ -112,6 +118,15 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
     }
   };
   auto wall_so_far = [&] { return earlier_wall_s + std::chrono::duration<double>(clock::now() - t_start).count(); };
+  // Where the run ended and what it cost, for every way out of the loop.
+  auto close_summary = [&] {
+    summary.time = sim.time();
+    summary.steps = sim.steps();
+    summary.wall_seconds = wall_so_far();
+    summary.particle_steps_per_second =
+        summary.wall_seconds > 0 ? double(sim.fluid_count()) * summary.steps / summary.wall_seconds : 0.0;
+    summary.modules = sim.module_timings();
+  };
 
   // Everything the loop below reads from its earlier iterations, plus the sink's own
   // state; taken between two steps, after that step's outputs.
@@ -126,6 +141,12 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
     out.put("run.peak_speed", summary.peak_speed);
     out.put("run.wall_seconds", wall_so_far());
     out.put("run.resume_count", static_cast<std::int64_t>(summary.resume_count));
+    out.put("run.viscosity.min", vr.min);
+    out.put("run.viscosity.max", vr.max);
+    out.put("run.viscosity.max_capped", static_cast<std::int64_t>(vr.max_capped));
+    out.put("run.viscosity.viscous_dt_min", vr.viscous_dt_min);
+    out.put("run.viscosity.other_dt_min", vr.other_dt_min);
+    out.put("run.viscosity.viscous_limited_steps", static_cast<std::int64_t>(vr.viscous_limited_steps));
     out.put_array("run.probe_particle_ids", probes.tracked_ids());
     sink.checkpoint(out);
     out.commit();
@@ -149,6 +170,12 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
     summary.peak_speed = in.get_f64("run.peak_speed");
     earlier_wall_s = in.get_f64("run.wall_seconds");
     summary.resume_count = static_cast<long>(in.get_i64("run.resume_count")) + 1;
+    vr.min = in.get_f64("run.viscosity.min");
+    vr.max = in.get_f64("run.viscosity.max");
+    vr.max_capped = static_cast<long>(in.get_i64("run.viscosity.max_capped"));
+    vr.viscous_dt_min = in.get_f64("run.viscosity.viscous_dt_min");
+    vr.other_dt_min = in.get_f64("run.viscosity.other_dt_min");
+    vr.viscous_limited_steps = static_cast<long>(in.get_i64("run.viscosity.viscous_limited_steps"));
     summary.resumed = true;
     summary.resumed_from_time = sim.time();
     summary.resumed_from_step = sim.steps();
@@ -179,12 +206,7 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
         summary.outcome = RunOutcome::Suspended;
         summary.reason = "suspended at t = " + std::to_string(sim.time()) + " s (step " +
                          std::to_string(sim.steps()) + "), checkpoint " + control.checkpoint_path.string();
-        summary.time = sim.time();
-        summary.steps = sim.steps();
-        summary.wall_seconds = wall_so_far();
-        summary.particle_steps_per_second =
-            summary.wall_seconds > 0 ? double(sim.fluid_count()) * summary.steps / summary.wall_seconds : 0.0;
-        summary.modules = sim.module_timings();
+        close_summary();
         return summary;  // no finish(): the run goes on from the checkpoint
       }
     }
@@ -196,6 +218,18 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
     auto stop = sim.step();
     summary.peak_density_deviation = std::max(summary.peak_density_deviation, sim.monitors().max_density_deviation);
     summary.peak_speed = std::max(summary.peak_speed, sim.monitors().max_speed);
+    {
+      const auto& range = sim.viscosity_range();
+      if (vr.rheology) {
+        vr.min = std::min(vr.min, range.min);
+        vr.max = std::max(vr.max, range.max);
+        vr.max_capped = std::max(vr.max_capped, range.capped);
+      }
+      const double dv = sim.last_viscous_dt_bound(), other = sim.last_other_dt_bound();
+      vr.viscous_dt_min = std::min(vr.viscous_dt_min, dv);
+      vr.other_dt_min = std::min(vr.other_dt_min, other);
+      if (spec.time_step.adaptive ? dv < other : sim.last_dt() > dv) ++vr.viscous_limited_steps;
+    }
     if (stop) {
       summary.outcome = RunOutcome::Unstable;
       summary.reason = stop->message;
@@ -228,12 +262,7 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
     }
   }
   flush_probes();
-  summary.time = sim.time();
-  summary.steps = sim.steps();
-  summary.wall_seconds = wall_so_far();
-  summary.particle_steps_per_second =
-      summary.wall_seconds > 0 ? double(sim.fluid_count()) * summary.steps / summary.wall_seconds : 0.0;
-  summary.modules = sim.module_timings();
+  close_summary();
   sink.finish(summary);
   return summary;
 }

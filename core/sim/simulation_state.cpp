@@ -21,7 +21,7 @@ namespace liqsph {
 
 namespace {
 // A new monitor must be saved and loaded below: this fails to compile until it is.
-static_assert(sizeof(MonitorValues) == 5 * sizeof(double) + 3 * sizeof(long),
+static_assert(sizeof(MonitorValues) == 6 * sizeof(double) + 3 * sizeof(long),
               "MonitorValues changed: update save_state/load_state in simulation_state.cpp");
 
 template <int D>
@@ -51,6 +51,7 @@ void Simulation<D>::save_state(CheckpointWriter& out) const {
   out.put("sim.monitors.non_finite", static_cast<std::int64_t>(m.non_finite));
   out.put("sim.monitors.left_domain", static_cast<std::int64_t>(m.left_domain));
   out.put("sim.monitors.wall_crossings", static_cast<std::int64_t>(m.wall_crossings));
+  out.put("sim.monitors.viscous_dt_ratio", m.viscous_dt_ratio);
   out.put("sim.wall_crossing.particle_id", static_cast<std::int64_t>(last_crossing_.particle_id));
   out.put("sim.wall_crossing.count", static_cast<std::int64_t>(last_crossing_.count));
 
@@ -96,6 +97,7 @@ void Simulation<D>::load_state(const CheckpointReader& in) {
   m.non_finite = static_cast<long>(in.get_i64("sim.monitors.non_finite"));
   m.left_domain = static_cast<long>(in.get_i64("sim.monitors.left_domain"));
   m.wall_crossings = static_cast<long>(in.get_i64("sim.monitors.wall_crossings"));
+  m.viscous_dt_ratio = in.has("sim.monitors.viscous_dt_ratio") ? in.get_f64("sim.monitors.viscous_dt_ratio") : 0.0;
   last_crossing_.particle_id = static_cast<std::int32_t>(in.get_i64("sim.wall_crossing.particle_id"));
   last_crossing_.count = static_cast<long>(in.get_i64("sim.wall_crossing.count"));
 
@@ -103,12 +105,14 @@ void Simulation<D>::load_state(const CheckpointReader& in) {
   grid_.build(P_.x);
 
   ModuleClock* clocks[] = {&kick_drift_, &neighbours_, summation_ ? &*summation_ : nullptr,
-                           strain_ ? &*strain_ : nullptr, &eos_, &pair_,
+                           strain_ ? &*strain_ : nullptr, &eos_, rheology_ ? &*rheology_ : nullptr,
+                           strain_history_ ? &*strain_history_ : nullptr, &pair_,
                            wall_clock_ ? &*wall_clock_ : nullptr,
                            wall_pressure_ ? &*wall_pressure_ : nullptr, &kick_, &monitor_clock_};
   for (ModuleClock* c : clocks) {
     if (!c) continue;
-    const std::string key = "sim.clock." + c->timing().name;
+    const std::string& full = c->timing().name;  // saved without any "[...]" suffix
+    const std::string key = "sim.clock." + full.substr(0, full.find('['));
     // A clock the checkpoint does not know (a module added since) starts from zero.
     if (in.has(key + ".seconds"))
       c->restore({c->timing().name, in.get_f64(key + ".seconds"), static_cast<long>(in.get_i64(key + ".calls"))});
