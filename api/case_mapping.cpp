@@ -76,6 +76,7 @@ RheologySpec map_rheology(const json& r, const std::string& pointer) {
     rec.B = rc.at("B").get<double>();
     rec.C = rc.at("C").get<double>();
     rec.continuous = value_or<std::string>(rc, "law", "thesis") == "continuous";
+    rec.max_viscosity = value_or(rc, "max_viscosity", 0.0);
     out.recovery = rec;
   }
   out.initial_viscosity = value_or(r, "initial_viscosity", 0.0);

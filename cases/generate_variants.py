@@ -4,8 +4,9 @@
     python3 cases/generate_variants.py      # rewrites cases/lateral-spreading/ and cases/thickness-slope/
 
 - lateral-spreading/: Cases 1-3 (Table 4.2) x {no recovery, Model 1, Model 2} (Table 4.4) at
-  dt = 1e-4 s (bilinear cap 1000 Pa s), and the same nine at dt = 1e-5 s (cap 1e4 Pa s: the
-  cap a 10x smaller step carries, 0.125 h^2 rho / dt).
+  dt = 1e-4 s (bilinear cap 1000 Pa s, recovered eta_y bounded at 300 Pa s), and the same nine
+  at dt = 1e-5 s (1e4 and 3000 Pa s): together they stay under the viscous limit each dt
+  carries (about 0.15 h^2 rho / dt), which the thesis's unbounded law crosses (section 4.3.4).
 - thickness-slope/: section 4.4's ten runs, H = 16, 25, 33, 42, 50 cm on slopes of 3 % and 5 %,
   eta = 1 Pa s, tau_min from eq. 4.1 at mid-depth with the run's own slope, no recovery.
 """
@@ -47,7 +48,9 @@ def lateral_spreading():
     for case in ("case1", "case2", "case3"):
         base = load("lateral-spreading-" + case)
         for recovery in ("none", "model1", "model2"):
-            for dt, cap in ((1e-4, 1000), (1e-5, 10000)):
+            # cap: the bilinear rigid branch; eta_max bounds the recovered eta_y so that the
+            # sum stays under the viscous limit the dt carries (~0.15 h^2 rho / dt)
+            for dt, cap, eta_max in ((1e-4, 1000, 300), (1e-5, 10000, 3000)):
                 c = copy.deepcopy(base)
                 rheology = c["materials"]["liquefied-sand"]["rheology"]
                 rheology["regularisation"]["max_viscosity"] = cap
@@ -56,9 +59,10 @@ def lateral_spreading():
                 text = " No recovery of rigidity." if recovery == "none" else (
                     " Recovery of rigidity, %s of Table 4.4 (eq. 4.4)." % recovery.replace("model", "Model "))
                 if recovery != "none":
-                    rheology["recovery"] = MODELS[recovery]
+                    rheology["recovery"] = dict(MODELS[recovery], max_viscosity=eta_max)
                 c["description"] = base["description"].split(" Recovery of rigidity")[0] + text + (
-                    " Variant: dt = %g s, bilinear cap %g Pa s (cases/generate_variants.py)." % (dt, cap))
+                    " Variant: dt = %g s, bilinear cap %g Pa s%s (cases/generate_variants.py)." % (
+                        dt, cap, "" if recovery == "none" else ", recovered eta_y bounded at %g Pa s" % eta_max))
                 write("lateral-spreading", "lateral-spreading-%s%s-dt%s" % (case, tag, "1e-4" if dt == 1e-4 else "1e-5"), c)
 
 

@@ -50,6 +50,10 @@ struct RecoverySpec {
   double B = 0.0;                // Pa s (per unit strain)
   double C = 0.0;                // Pa s
   bool continuous = false;
+  // Upper bound on eta_y, Pa s; 0 = none (the thesis's law). The line grows without
+  // bound with the strain, and a fixed dt carries only so much viscosity (0.125 h^2 rho/dt):
+  // cases that must run at the thesis's dt bound it there, and say so.
+  double max_viscosity = 0.0;
 };
 
 // A material's constitutive law, selected by name from core/rheology's registry.

@@ -71,7 +71,14 @@ class Bingham final : public RheologyModel {
     return tau > 0.0 && tau >= (cap_ - r_.plastic_viscosity) * q.shear_rate;
   }
   double viscosity_cap() const override {
-    if (r_.recovery) return std::numeric_limits<double>::infinity();  // eta_y(gamma) is not capped
+    if (r_.recovery) {  // eta_y(gamma) is not bounded by the regularisation, only by its own cap
+      if (!(r_.recovery->max_viscosity > 0)) return std::numeric_limits<double>::infinity();
+      const double eta_max = std::max(r_.recovery->max_viscosity, r_.recovery->A);
+      if (r_.regularisation == Regularisation::Bilinear) return eta_max + cap_ - r_.plastic_viscosity;
+      if (r_.regularisation == Regularisation::Papanastasiou && r_.yield_stress.ratio == 0)
+        return eta_max + r_.papanastasiou_exponent * r_.yield_stress.constant;
+      return std::numeric_limits<double>::infinity();
+    }
     switch (r_.regularisation) {
       case Regularisation::Bilinear: return cap_;
       case Regularisation::Papanastasiou:

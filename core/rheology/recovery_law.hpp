@@ -8,6 +8,7 @@
 // ~0) just past gamma_c and climbs back above A within A/B of strain (9e-6 for Model 1).
 // The continuous variant removes that dip. A line that would go negative (possible with
 // other B, C) is floored at 0: a negative viscosity would feed energy into the flow.
+// An optional max_viscosity bounds the line (the law itself is unbounded).
 #include <algorithm>
 
 #include "core/case_spec.hpp"
@@ -16,8 +17,9 @@ namespace liqsph::rheology {
 
 inline double recovered_viscosity(const RecoverySpec& r, double strain) {
   if (strain <= r.critical_strain) return r.A;
-  const double line = std::max(0.0, r.B * strain + r.C);
-  return r.continuous ? std::max(r.A, line) : line;
+  double line = std::max(0.0, r.B * strain + r.C);
+  if (r.continuous) line = std::max(r.A, line);
+  return r.max_viscosity > 0 ? std::min(line, r.max_viscosity) : line;
 }
 
 }  // namespace liqsph::rheology

@@ -108,6 +108,11 @@ TEST(Rheology, RecoveryLawOfEq44AndItsContinuousVariant) {
   m1c.continuous = true;
   EXPECT_DOUBLE_EQ(recovered_viscosity(m1c, 0.100001), 0.1);
   EXPECT_NEAR(recovered_viscosity(m1c, 0.2), 1100.0, 1e-9);
+  // an optional bound caps the line
+  RecoverySpec bounded = m2;
+  bounded.max_viscosity = 1000.0;
+  EXPECT_DOUBLE_EQ(recovered_viscosity(bounded, 0.2), 1000.0);
+  EXPECT_NEAR(recovered_viscosity(bounded, 0.105), 550.0, 1e-9);
   // a line that would go negative is floored at 0
   RecoverySpec neg{0.1, 0.1, 1.0, -1.0, false};
   EXPECT_DOUBLE_EQ(recovered_viscosity(neg, 0.5), 0.0);

@@ -82,6 +82,7 @@ CaseSpec steep_recovery() {
   r.recovery->B = 1.1e5;
   r.recovery->C = -1.1e4;
   r.recovery->critical_strain = 0.002;
+  r.recovery->max_viscosity = 0.0;  // the thesis's unbounded law
   shorten(spec, 0.6);
   return spec;
 }
