@@ -156,6 +156,8 @@ void map_physics(const json& physics, CaseSpec& spec) {
     const auto form = value_or<std::string>(section(physics, "viscosity"), "form", "morris");
     spec.viscosity = form == "stress" ? ViscosityForm::Stress : ViscosityForm::Morris;
     spec.viscosity_eta_factor = value_or(section(physics, "viscosity"), "eta_factor", 0.1);
+    if (section(physics, "viscosity").contains("mean"))
+      spec.viscosity_harmonic_mean = section(physics, "viscosity")["mean"].get<std::string>() == "harmonic";
   }
   if (physics.contains("artificial_viscosity")) {
     const json& av = physics["artificial_viscosity"];

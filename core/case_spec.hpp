@@ -188,6 +188,10 @@ struct CaseSpec {
   // h = 1.05 dx that weakens the viscous term by ~0.7 % (the Poiseuille case shows it),
   // while particles never come closer than ~dx/2: cases that need accuracy set 0.01.
   double viscosity_eta_factor = 0.1;
+  // Pair viscosity of the Morris term: the harmonic mean suits viscosities that jump
+  // (a Bingham plug next to sheared soil); unset = harmonic when a rheology runs, else
+  // arithmetic (the same for a constant viscosity, and one division per pair cheaper).
+  std::optional<bool> viscosity_harmonic_mean;
   std::optional<ArtificialViscositySpec> artificial_viscosity;
   std::optional<XsphSpec> xsph;
   WallSpec walls;

@@ -10,6 +10,10 @@
 //   continuity      drho_i += m_j v_ij . grad W                                    eq. 3.20
 //   viscosity.morris  a_i += m_j (mu_i + mu_j) (x_ij . grad W) v_ij   (walls: mu_j = mu_i)
 //                          / (rho_i rho_j (r^2 + eta^2))              Morris et al. 1997 eq. 8
+//     +harmonic: mu_i + mu_j becomes 4 mu_i mu_j / (mu_i + mu_j), twice the harmonic mean
+//       (the inter-particle viscosity of Hu & Adams 2006, as for conduction across a
+//       jump in Cleary & Monaghan 1999): equal for equal mu, but across a Bingham yield
+//       surface the stiff plug no longer drags the sheared zone (bench/RESULTS.md)
 //     +no_slip: for a wall neighbour B, v_AB = beta (v_A - v_B) with
 //       beta = min(beta_max, 1 + d_B/d_A), d = distance to the wall surface: Morris et al.
 //       1997's extrapolated boundary velocity, which puts the no-slip plane on the surface
@@ -40,16 +44,20 @@ enum PairTerm : unsigned {
   kArtificialViscosity = 1u << 3,
   kXsph = 1u << 4,
   kMorrisNoSlip = 1u << 5,  // with a viscosity: no-slip by extrapolated wall velocities
+  kHarmonicMean = 1u << 6,  // with the Morris form: pair viscosity from the harmonic mean
 };
-inline constexpr unsigned kPairTermMaskCount = 1u << 6;
+inline constexpr unsigned kPairTermMaskCount = 1u << 7;
 inline constexpr bool valid_pair_mask(unsigned m) {
-  return !((m & kViscMorris) && (m & kViscStress)) && (!(m & kMorrisNoSlip) || (m & (kViscMorris | kViscStress)));
+  return !((m & kViscMorris) && (m & kViscStress)) && (!(m & kMorrisNoSlip) || (m & (kViscMorris | kViscStress))) &&
+         (!(m & kHarmonicMean) || (m & kViscMorris));
 }
 
 inline std::vector<std::string> pair_term_names(unsigned mask) {
   std::vector<std::string> names{"pressure"};
   if (mask & kContinuity) names.push_back("continuity");
-  if (mask & kViscMorris) names.push_back(mask & kMorrisNoSlip ? "viscosity.morris+no_slip" : "viscosity.morris");
+  if (mask & kViscMorris)
+    names.push_back(std::string("viscosity.morris") + (mask & kHarmonicMean ? "+harmonic" : "") +
+                    (mask & kMorrisNoSlip ? "+no_slip" : ""));
   if (mask & kViscStress) names.push_back(mask & kMorrisNoSlip ? "viscosity.stress+no_slip" : "viscosity.stress");
   if (mask & kArtificialViscosity) names.push_back("artificial_viscosity");
   if (mask & kXsph) names.push_back("xsph");
@@ -134,7 +142,9 @@ void pair_forces(PairContext<D>& c) {
             // a wall carries the fluid particle's own viscosity: with a rheology, mu_i is
             // the local effective viscosity, and the wall's material value means nothing
             const double muj = Kind[j] == ParticleKind::Wall ? mui : Mu[j];
-            acc += (beta * mj * (mui + muj) * xij.dot(gw) / (rhoi * rhoj * (r2 + eta2))) * vij;
+            double mu_pair = mui + muj;
+            if constexpr ((Mask & kHarmonicMean) != 0) mu_pair = 4.0 * mui * muj / mu_pair;
+            acc += (beta * mj * mu_pair * xij.dot(gw) / (rhoi * rhoj * (r2 + eta2))) * vij;
           }
           if constexpr ((Mask & kArtificialViscosity) != 0) {
             const double vx = vij.dot(xij);

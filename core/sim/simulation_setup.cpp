@@ -197,6 +197,10 @@ void Simulation<D>::compile_pipeline() {
 
   need_strain_ = (pair_mask_ & kViscStress) != 0;
   compile_rheology();
+  if ((pair_mask_ & kViscMorris) && spec_.viscosity_harmonic_mean.value_or(rheology_.has_value())) {
+    pair_mask_ |= kHarmonicMean;
+    pair_fn_ = find_pair_forces<D>(spec_.kernel, pair_mask_);
+  }
   if (need_strain_) {
     P_.strain_rate.assign(P_.size(), Mat<D>::Zero());
     P_.shear_rate.assign(P_.size(), 0.0);

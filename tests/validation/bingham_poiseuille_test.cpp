@@ -50,7 +50,7 @@ TEST(BinghamPoiseuille, SteadyProfileMatchesTheAnalyticPlugFlow) {
   const double e = linf_error(sim, b);
   std::printf("Bingham Poiseuille, cap %g mu_B: L_inf = %.2f %% of the plug speed after %ld steps\n",
               spec.materials[0].rheology->max_viscosity / b.mu_b, 100 * e, sim.steps());
-  EXPECT_LT(e, 0.05);
+  EXPECT_LT(e, 0.03);
   // The yielded zones carry tau = tau_y + mu_B gamma-dot: at the walls the shear stress is
   // rho F L (the force balance), and mu_eff there is mu_B + tau_y / gamma-dot.
   const auto& P = sim.particles();
@@ -64,6 +64,20 @@ TEST(BinghamPoiseuille, SteadyProfileMatchesTheAnalyticPlugFlow) {
   EXPECT_NEAR(tau_wall_max, tau_wall, 0.15 * tau_wall);
   // the plug centre sits on the rigid branch: mu_eff at the cap
   EXPECT_DOUBLE_EQ(plug_mu_min, spec.materials[0].rheology->max_viscosity);
+}
+
+// The arithmetic pair viscosity mu_i + mu_j (Morris et al. 1997) lets the capped plug drag
+// the sheared zone next to it: the same run is several times further off. This pins why
+// rheology runs default to the harmonic mean.
+TEST(BinghamPoiseuille, ArithmeticPairViscosityIsWorseAcrossTheYieldSurface) {
+  CaseSpec spec = testing::load_case("bingham-poiseuille.json");
+  const BinghamCase b = parameters(spec);
+  spec.viscosity_harmonic_mean = false;
+  Simulation<2> sim(spec);
+  run_to(sim, 1.0);
+  const double e = linf_error(sim, b);
+  std::printf("arithmetic pair viscosity: L_inf = %.2f %% of the plug speed\n", 100 * e);
+  EXPECT_GT(e, 0.03);
 }
 
 // Without a yield stress the same channel is Newtonian Poiseuille: the rheology layer
