@@ -116,28 +116,23 @@ def variants_mudflow(s):
     return out
 
 
-LAT_CASES = (("case1", "lateral-spreading-case1", None),
-             ("case2", "lateral-spreading-case2", None),
-             ("case3", "lateral-spreading-case3", None),
-             ("case3-model1", "lateral-spreading-case3-model1", None),
-             ("case3-model2", "lateral-spreading-case3-model1", (1.1e5, -1.1e4)))
+# The shipped variant files (cases/generate_variants.py): Cases 1-3 x {no recovery,
+# Model 1, Model 2} x {dt = 1e-4 s, dt = 1e-5 s}, each with the caps its dt carries.
+LAT_CASES = tuple("case%d%s" % (n, m) for n in (1, 2, 3) for m in ("", "-model1", "-model2"))
 
 
 def variants_lateral(s):
     out = {}
-    for key, file, model2 in LAT_CASES:
+    for key in LAT_CASES:
         for fine in (False, True):
-            c = load_case(file)
-            if model2:
-                rheology(c)["recovery"]["B"], rheology(c)["recovery"]["C"] = model2
+            dt = "dt1e-5" if fine else "dt1e-4"
+            c = load_case("lateral-spreading/lateral-spreading-%s-%s" % (key, dt))
             if fine:
-                c["numerics"]["time_step"] = {"mode": "fixed", "dt": 1e-5}
-                rheology(c)["regularisation"]["max_viscosity"] = 1e4
                 set_end(c, END["lateral_fine"] * s)
                 c["output"]["probe_interval"] = 0.01
             else:
                 set_end(c, END["lateral"] * s)
-            out["lat-%s-%s" % (key, "dt1e-5" if fine else "dt1e-4")] = c
+            out["lat-%s-%s" % (key, dt)] = c
     return out
 
 
@@ -563,14 +558,15 @@ def report_lateral(runs, scale):
          "Central section x = 1.5 m, particle probes starting at depths 3, 12, 21, 28 cm; x-sections "
          "at 0.5, 1.5, 2.5 m (line probes, 15 samples; top = the sample 1 cm under the initial "
          "surface, mid = 15 cm). Table 4.1 EFM-3: peak surface velocity 7.0 cm/s, γ̇ 0.28 1/s, μ 3.4 "
-         "gf·s/cm² = %.0f Pa s, γ_c 0.23. dt = 1e-4 s runs have the shipped cap 1000 Pa s; dt = 1e-5 s "
-         "runs a 1e4 Pa s cap. %s." % (MU_TABLE41, shortened("lateral", {k: v for k, v in runs.items()
+         "gf·s/cm² = %.0f Pa s, γ_c 0.23. The runs are the shipped files cases/lateral-spreading/*.json: "
+         "dt = 1e-4 s with the bilinear cap 1000 Pa s and recovered η_y bounded at 300 Pa s; dt = 1e-5 s "
+         "with 1e4 and 3000 Pa s. %s." % (MU_TABLE41, shortened("lateral", {k: v for k, v in runs.items()
                                                                    if "1e-4" in k}, scale)) +
          " The dt = 1e-5 s runs: %s; they are compared with the dt = 1e-4 s run over the same horizon."
          % shortened("lateral_fine", {k: v for k, v in runs.items() if "1e-5" in k}, scale), ""]
     rows, rows2, rows3, rows4 = [], [], [], []
     thesis_g21 = {"case1": "> 40 % (12 s)", "case3": "< 20 % (12 s)"}
-    for key, _, _ in LAT_CASES:
+    for key in LAT_CASES:
         for dtk in ("dt1e-4", "dt1e-5"):
             r = runs.get("lat-%s-%s" % (key, dtk))
             if r is None:
@@ -606,7 +602,7 @@ def report_lateral(runs, scale):
           table(["run", "γ̇ (1/s)", "μ_eff (Pa s)", "samples at cap"], rows4)]
     # same-horizon comparison dt = 1e-5 vs 1e-4
     cmp_rows = []
-    for key, _, _ in LAT_CASES:
+    for key in LAT_CASES:
         rf, rc = runs.get("lat-%s-dt1e-5" % key), runs.get("lat-%s-dt1e-4" % key)
         if rf is None or rc is None:
             continue
@@ -624,7 +620,7 @@ def report_lateral(runs, scale):
                          "%.2f / %.2f" % (100 * dc["g_21cm"], 100 * df["g_21cm"]),
                          "%.0f / %.0f" % (rc.wall * df["t_end"] / max(rc.t_end, 1e-9), rf.wall)])
     if cmp_rows:
-        s += ["", "dt = 1e-4 s (cap 1000) / dt = 1e-5 s (cap 1e4) over the same horizon:", "",
+        s += ["", "dt = 1e-4 s (caps 1000 / 300) against dt = 1e-5 s (caps 1e4 / 3000) over the same horizon:", "",
               table(["case", "horizon (s)", "peak speed 3 cm (cm/s)", "u at 3 cm (cm)", "u at 21 cm (cm)",
                      "γ at 21 cm (%)", "wall (s; 1e-4 prorated)"], cmp_rows)]
     return "\n".join(s)

@@ -63,7 +63,8 @@ void fill_circle(const CircleShape& c, int layers, double dx, std::vector<Filled
         FilledParticle p;
         p.x = {c.center[0] + x, c.center[1] + y, 0.0};
         if (r > 0) p.normal = {x / r, y / r, 0.0};
-        else p.normal = {1.0, 0.0, 0.0};
+        else p.normal = {0.0, 0.0, 0.0};  // the centre has no surface direction: no wall
+                                          // crossing can be judged against it
         p.depth = c.radius - r;
         out.push_back(p);
       }

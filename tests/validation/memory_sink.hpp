@@ -18,12 +18,14 @@ class MemorySink : public ResultSink {
   std::vector<ProbeSample> samples;
   bool finished = false;
   long non_finite_values = 0;  // NaN/Inf anywhere in a snapshot field or probe sample
+  std::map<std::string, std::vector<double>> last_fields;  // every field of the last snapshot
 
   void begin(const RunHeader& h) override { header = h; }
   void snapshot(const SnapshotView& s) override {
     snapshot_times.push_back(s.time);
     for (const auto& f : s.fields) {
       if (f.name == "position") snapshot_positions.emplace_back(f.data, f.data + f.count * 3);
+      last_fields[f.name].assign(f.data, f.data + f.count * static_cast<std::size_t>(f.components));
       for (std::size_t k = 0; k < f.count * static_cast<std::size_t>(f.components); ++k)
         if (!std::isfinite(f.data[k])) ++non_finite_values;
     }
