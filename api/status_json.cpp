@@ -12,16 +12,6 @@ namespace {
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 }  // namespace
 
-const char* outcome_name(RunOutcome outcome) {
-  switch (outcome) {
-    case RunOutcome::Completed: return "completed";
-    case RunOutcome::Unstable: return "unstable";
-    case RunOutcome::Cancelled: return "cancelled";
-    case RunOutcome::Suspended: return "suspended";
-  }
-  return "unknown";
-}
-
 int progress_percent(const Progress& p) {
   if (!(p.end_time > 0)) return 0;
   return std::clamp(static_cast<int>(std::floor(100.0 * p.time / p.end_time)), 0, 100);

@@ -12,7 +12,6 @@
 
 namespace liqsph::api {
 
-const char* outcome_name(RunOutcome outcome);  // "completed" | "unstable" | "cancelled" | "suspended"
 
 // 0..100 from simulated time over end time (steps are capped separately, time is what a
 // user waits for).

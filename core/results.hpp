@@ -65,6 +65,17 @@ struct ModuleTiming {
 // sink's finish() is not called (the run is not over).
 enum class RunOutcome { Completed, Unstable, Cancelled, Suspended };
 
+// The outcome as results and the service spell it.
+inline const char* outcome_name(RunOutcome outcome) {
+  switch (outcome) {
+    case RunOutcome::Completed: return "completed";
+    case RunOutcome::Unstable: return "unstable";
+    case RunOutcome::Cancelled: return "cancelled";
+    case RunOutcome::Suspended: return "suspended";
+  }
+  return "unknown";
+}
+
 // What the viscosity (a rheology's mu_eff, or a constant mu) did to the run: its range,
 // and how far its viscous time-step bound (viscous h^2/nu_max, Morris et al. 1997) sat
 // below the other bounds (CFL, force): the time the regularisation cap costs.

@@ -16,16 +16,6 @@ namespace {
 
 constexpr int kFormatVersion = 1;
 
-const char* outcome_name(RunOutcome outcome) {
-  switch (outcome) {
-    case RunOutcome::Completed: return "completed";
-    case RunOutcome::Unstable: return "unstable";
-    case RunOutcome::Cancelled: return "cancelled";
-    case RunOutcome::Suspended: return "suspended";
-  }
-  return "unknown";
-}
-
 std::string snapshot_name(std::size_t index) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%06zu", index);

@@ -143,7 +143,8 @@ void pair_forces(PairContext<D>& c) {
             // the local effective viscosity, and the wall's material value means nothing
             const double muj = Kind[j] == ParticleKind::Wall ? mui : Mu[j];
             double mu_pair = mui + muj;
-            if constexpr ((Mask & kHarmonicMean) != 0) mu_pair = 4.0 * mui * muj / mu_pair;
+            // (two inviscid particles, e.g. eq. 4.4's dip to 0 under no yield stress, give 0/0)
+            if constexpr ((Mask & kHarmonicMean) != 0) mu_pair = mu_pair > 0.0 ? 4.0 * mui * muj / mu_pair : 0.0;
             acc += (beta * mj * mu_pair * xij.dot(gw) / (rhoi * rhoj * (r2 + eta2))) * vij;
           }
           if constexpr ((Mask & kArtificialViscosity) != 0) {
