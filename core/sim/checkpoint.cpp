@@ -105,6 +105,17 @@ void CheckpointWriter::fail(const std::string& what) const {
   throw CheckpointError("checkpoint '" + path_.string() + "': " + what);
 }
 
+void CheckpointWriter::flush_buffer() {
+  std::size_t done = 0;
+  while (done < buffer_.size()) {
+    const ssize_t w = ::write(fd_, buffer_.data() + done, buffer_.size() - done);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) fail("write failed: " + errno_text());
+    done += static_cast<std::size_t>(w);
+  }
+  buffer_.clear();
+}
+
 void CheckpointWriter::write(const void* data, std::size_t n) {
   sum_.update(data, n);
   offset_ += n;
@@ -114,17 +125,7 @@ void CheckpointWriter::write(const void* data, std::size_t n) {
     buffer_.insert(buffer_.end(), p, p + take);
     p += take;
     n -= take;
-    if (buffer_.size() == kBufferBytes) {
-      // flush the full buffer
-      std::size_t done = 0;
-      while (done < buffer_.size()) {
-        const ssize_t w = ::write(fd_, buffer_.data() + done, buffer_.size() - done);
-        if (w < 0 && errno == EINTR) continue;
-        if (w <= 0) fail("write failed: " + errno_text());
-        done += static_cast<std::size_t>(w);
-      }
-      buffer_.clear();
-    }
+    if (buffer_.size() == kBufferBytes) flush_buffer();
   }
 }
 
@@ -205,14 +206,7 @@ void CheckpointWriter::commit() {
   const auto* c = reinterpret_cast<const unsigned char*>(&checksum);
   buffer_.insert(buffer_.end(), c, c + 8);
   offset_ += kTrailerBytes;
-  std::size_t done = 0;
-  while (done < buffer_.size()) {
-    const ssize_t w = ::write(fd_, buffer_.data() + done, buffer_.size() - done);
-    if (w < 0 && errno == EINTR) continue;
-    if (w <= 0) fail("write failed: " + errno_text());
-    done += static_cast<std::size_t>(w);
-  }
-  buffer_.clear();
+  flush_buffer();
   // Data on disk before the name points at it (rename(2) is atomic, but only fsync makes
   // the bytes durable), then the directory entry itself.
   if (::fsync(fd_) != 0) fail("fsync failed: " + errno_text());

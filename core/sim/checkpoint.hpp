@@ -126,6 +126,7 @@ class CheckpointWriter {
                          checkpoint_detail::Scalar scalar, std::uint32_t components,
                          std::uint64_t count, std::uint64_t bytes);
   void write(const void* data, std::size_t n);
+  void flush_buffer();  // writes all of buffer_ to the file (retrying short writes), empties it
   [[noreturn]] void fail(const std::string& what) const;
 
   std::filesystem::path path_, tmp_;

@@ -193,14 +193,12 @@ void Simulation<D>::compile_pipeline() {
     pair_mask_ |= kMorrisNoSlip;
   if (spec_.artificial_viscosity) pair_mask_ |= kArtificialViscosity;
   if (spec_.xsph && spec_.xsph->epsilon > 0) pair_mask_ |= kXsph;
-  pair_fn_ = find_pair_forces<D>(spec_.kernel, pair_mask_);
 
   need_strain_ = (pair_mask_ & kViscStress) != 0;
-  compile_rheology();
-  if ((pair_mask_ & kViscMorris) && spec_.viscosity_harmonic_mean.value_or(rheology_.has_value())) {
+  compile_rheology();  // before the lookup: a rheology selects the harmonic pair viscosity
+  if ((pair_mask_ & kViscMorris) && spec_.viscosity_harmonic_mean.value_or(rheology_.has_value()))
     pair_mask_ |= kHarmonicMean;
-    pair_fn_ = find_pair_forces<D>(spec_.kernel, pair_mask_);
-  }
+  pair_fn_ = find_pair_forces<D>(spec_.kernel, pair_mask_);
   if (need_strain_) {
     P_.strain_rate.assign(P_.size(), Mat<D>::Zero());
     P_.shear_rate.assign(P_.size(), 0.0);
