@@ -37,39 +37,38 @@ class Bingham final : public RheologyModel {
     return r_.recovery ? recovered_viscosity(*r_.recovery, strain) : r_.plastic_viscosity;
   }
 
-  double viscosity(const RheologyPoint& q) const override {
+  RheologyState evaluate(const RheologyPoint& q) const override {
     const double eta = plastic_viscosity(q.strain);
-    const double tau = yield_stress(q.pressure);
+    const double tau = yield_stress_at(r_.yield_stress, q.pressure);
     const double gd = q.shear_rate;
+    RheologyState out{eta, tau, false};
+    if (tau <= 0.0) return out;  // no strength (e.g. R p with p <= 0): eta_y alone
     switch (r_.regularisation) {
       case Regularisation::Bilinear: {
         // the cap bounds the yield term: eta_y + min(tau/gd, mu_max - mu_B); without
         // recovery (eta_y = mu_B) that is min(mu_max, mu_B + tau/gd)
         const double room = cap_ - r_.plastic_viscosity;
-        if (tau <= 0.0) return eta;  // no strength (e.g. R p with p <= 0)
         // tau / gd >= room <=> gd <= tau / room: tested without dividing by 0
-        return eta + (tau >= room * gd ? room : tau / gd);
+        out.rigid = tau >= room * gd;
+        out.viscosity = eta + (out.rigid ? room : tau / gd);
+        break;
       }
       case Regularisation::Papanastasiou: {
         const double m = r_.papanastasiou_exponent;
         const double x = m * gd;
         // (1 - e^{-x}) / gd = m (1 - e^{-x}) / x; -expm1 keeps it exact for small x
         const double f = x > 1e-8 ? -std::expm1(-x) / gd : m * (1.0 - 0.5 * x);
-        return eta + tau * f;
+        out.viscosity = eta + tau * f;
+        break;
       }
       case Regularisation::None:
-        return eta + tau / std::max(gd, kShearRateFloor);
+        out.viscosity = eta + tau / std::max(gd, kShearRateFloor);
+        break;
     }
-    return eta;
+    return out;
   }
-  double yield_stress(double pressure) const override { return yield_stress_at(r_.yield_stress, pressure); }
   bool has_yield_stress() const override { return true; }
   bool needs_strain() const override { return r_.recovery.has_value(); }
-  bool on_rigid_branch(const RheologyPoint& q) const override {
-    if (r_.regularisation != Regularisation::Bilinear) return false;
-    const double tau = yield_stress(q.pressure);
-    return tau > 0.0 && tau >= (cap_ - r_.plastic_viscosity) * q.shear_rate;
-  }
   double viscosity_cap() const override {
     if (r_.recovery) {  // eta_y(gamma) is not bounded by the regularisation, only by its own cap
       if (!(r_.recovery->max_viscosity > 0)) return std::numeric_limits<double>::infinity();

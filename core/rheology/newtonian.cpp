@@ -9,7 +9,7 @@ namespace {
 class Newtonian final : public RheologyModel {
  public:
   explicit Newtonian(double mu) : mu_(mu) {}
-  double viscosity(const RheologyPoint&) const override { return mu_; }
+  RheologyState evaluate(const RheologyPoint&) const override { return {mu_, 0.0, false}; }
   double viscosity_cap() const override { return mu_; }
   std::string describe() const override { return "newtonian"; }
 

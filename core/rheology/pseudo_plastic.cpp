@@ -11,7 +11,9 @@ namespace {
 class PseudoPlastic final : public RheologyModel {
  public:
   PseudoPlastic(double eta0, double rate_ref) : eta0_(eta0), inv_rate_ref_(1.0 / rate_ref) {}
-  double viscosity(const RheologyPoint& q) const override { return eta0_ / (1.0 + q.shear_rate * inv_rate_ref_); }
+  RheologyState evaluate(const RheologyPoint& q) const override {
+    return {eta0_ / (1.0 + q.shear_rate * inv_rate_ref_), 0.0, false};
+  }
   double viscosity_cap() const override { return eta0_; }
   std::string describe() const override { return "pseudo_plastic"; }
 

@@ -19,22 +19,30 @@ struct RheologyPoint {
   double strain = 0.0;      // accumulated strain invariant gamma = sqrt(1/2 eps:eps), eq. 4.3
 };
 
+// What a law gives for one particle, computed in one go (the yield stress enters both the
+// viscosity and the rigid-branch test).
+struct RheologyState {
+  double viscosity = 0.0;     // effective (secant) viscosity tau / gamma-dot, Pa s; finite
+  double yield_stress = 0.0;  // tau_min at this pressure, Pa (0 for laws without one)
+  bool rigid = false;         // the regularisation holds mu_eff on its rigid (capped) branch
+};
+
 class RheologyModel {
  public:
   virtual ~RheologyModel() = default;
-  // Effective (secant) viscosity tau / gamma-dot, Pa s; finite for every input.
-  virtual double viscosity(const RheologyPoint& q) const = 0;
-  // Yield stress tau_min at this pressure, Pa (0 for models without one).
-  virtual double yield_stress(double /*pressure*/) const { return 0.0; }
+  virtual RheologyState evaluate(const RheologyPoint& q) const = 0;
   virtual bool has_yield_stress() const { return false; }
   // True when the law reads the accumulated strain (recovery of rigidity).
   virtual bool needs_strain() const { return false; }
-  // True where the regularisation holds mu_eff on its rigid (capped) branch.
-  virtual bool on_rigid_branch(const RheologyPoint& /*q*/) const { return false; }
   // The largest viscosity the law can return, Pa s (infinity when unbounded).
   virtual double viscosity_cap() const { return std::numeric_limits<double>::infinity(); }
   // Short description for the module list, e.g. "bingham[bilinear,yield=pressure]".
   virtual std::string describe() const = 0;
+
+  // Conveniences over evaluate().
+  double viscosity(const RheologyPoint& q) const { return evaluate(q).viscosity; }
+  double yield_stress(double pressure) const { return evaluate({0.0, pressure, 0.0}).yield_stress; }
+  bool on_rigid_branch(const RheologyPoint& q) const { return evaluate(q).rigid; }
 };
 
 // Builds the model a material names. Throws CaseError (with the rheology's JSON pointer)

@@ -20,10 +20,11 @@ ViscosityRange update_viscosity(RheologyPassContext<D>& c) {
     const auto i = fluid[k];
     const RheologyModel* model = c.by_material[static_cast<std::size_t>(P.material[i])];
     if (model) {
-      RheologyPoint q{P.shear_rate[i], P.p[i], history ? tensor_invariant(P.strain[i]) : 0.0};
-      P.mu[i] = model->viscosity(q);
-      if (store_yield) P.yield_stress[i] = model->yield_stress(q.pressure);
-      if (model->on_rigid_branch(q)) ++capped;
+      const RheologyState r =
+          model->evaluate({P.shear_rate[i], P.p[i], history ? tensor_invariant(P.strain[i]) : 0.0});
+      P.mu[i] = r.viscosity;
+      if (store_yield) P.yield_stress[i] = r.yield_stress;
+      if (r.rigid) ++capped;
     }
     lo = std::min(lo, P.mu[i]);
     hi = std::max(hi, P.mu[i]);
