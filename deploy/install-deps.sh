@@ -3,7 +3,7 @@
 # Idempotent: packages already present are left alone. Run as root (or with sudo).
 set -euo pipefail
 packages=(
-  build-essential cmake pkg-config git
+  build-essential cmake pkg-config git ccache
   libeigen3-dev nlohmann-json3-dev libvalijson-dev
   libhdf5-dev hdf5-tools
   libboost-dev libboost-system-dev
