@@ -1,11 +1,10 @@
 // liqsphd: the liqsph simulation service.
 //   liqsphd [--config FILE] [--KEY VALUE ...]      (keys: deploy/liqsphd.conf)
 // Exit codes: 0 after a clean drain (SIGTERM/SIGINT), 2 bad configuration, 3 the data
-// directory is in use by another liqsphd, 1 anything else.
-#include <fcntl.h>
-#include <sys/file.h>
-#include <unistd.h>
-
+// directory is in use by another liqsphd, 4 the data directory or its database cannot be
+// used (read-only, no permission, damaged, job folders without their database), 1 anything
+// else. Once it serves, no request and no fault of a job makes it exit: handlers that throw
+// are caught where they run, and the I/O threads go on.
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/signal_set.hpp>
 
@@ -17,18 +16,13 @@
 #include "server/config.hpp"
 #include "server/http_server.hpp"
 #include "server/service.hpp"
+#include "server/startup.hpp"
 
 #ifndef LIQSPH_DEFAULT_CASES_DIR
 #define LIQSPH_DEFAULT_CASES_DIR "cases"
 #endif
 
 namespace {
-
-// One daemon per data directory: two would both "recover" each other's running jobs.
-bool lock_data_dir(const std::filesystem::path& dir) {
-  const int fd = ::open((dir / "liqsphd.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  return fd >= 0 && ::flock(fd, LOCK_EX | LOCK_NB) == 0;  // held until the process exits
-}
 
 void write_port_file(const std::string& path, unsigned short port) {
   const std::string tmp = path + ".tmp";
@@ -39,10 +33,27 @@ void write_port_file(const std::string& path, unsigned short port) {
   std::filesystem::rename(tmp, path);  // readers never see a half-written file
 }
 
+// One I/O thread: an exception escaping a handler (std::bad_alloc while building a reply,
+// say) costs that one connection, never the process.
+void serve(boost::asio::io_context& ioc, double db_patience_s) {
+  liqsphd::JobStore::Patience patience(db_patience_s);
+  for (;;) {
+    try {
+      ioc.run();
+      return;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "liqsphd: request handler failed: %s\n", e.what());
+    } catch (...) {
+      std::fprintf(stderr, "liqsphd: request handler failed\n");
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::signal(SIGPIPE, SIG_IGN);
+  std::signal(SIGXFSZ, SIG_IGN);  // a file-size limit makes write() fail (EFBIG), not kill us
   liqsphd::Config config;
   try {
     config = liqsphd::load_config(argc, argv);
@@ -52,16 +63,23 @@ int main(int argc, char** argv) {
   }
   if (config.cases_dir.empty()) config.cases_dir = LIQSPH_DEFAULT_CASES_DIR;
   try {
-    std::filesystem::create_directories(config.data_dir / "jobs");
-    if (!lock_data_dir(config.data_dir)) {
-      std::fprintf(stderr, "liqsphd: %s is in use by another liqsphd\n", config.data_dir.c_str());
-      return 3;
+    liqsphd::prepare_data_dir(config.data_dir);
+    std::unique_ptr<liqsphd::Service> owned;
+    try {
+      owned = std::make_unique<liqsphd::Service>(config);
+      liqsphd::check_database(owned->store, config.data_dir);
+    } catch (const liqsphd::DbError& e) {
+      throw liqsphd::StartupError(
+          "cannot open the database " + (config.data_dir / "liqsphd.sqlite").string() + ": " + e.what() +
+              (e.corrupt() ? " (it is damaged: restore it from a backup, or move it and jobs/ aside)" : ""),
+          4);
     }
-    liqsphd::Service svc(config);
+    auto& svc = *owned;
     // Crash recovery: whatever was running when the last process died goes back to the
-    // queue (its lease died with it: this process holds the directory's lock).
-    if (const int n = svc.store.requeue_all_running("daemon restarted; re-queued"); n > 0)
-      std::fprintf(stderr, "liqsphd: re-queued %d job(s) that were running\n", n);
+    // queue, or fails as a poison job. On a full disk this may have to wait: the workers
+    // retry it before they claim anything, and reads are served meanwhile.
+    svc.workers.recover_interrupted();
+    if (const auto why = svc.disk.refusal(); !why.empty()) std::fprintf(stderr, "liqsphd: %s\n", why.c_str());
 
     boost::asio::io_context ioc(svc.config.http_threads);
     liqsphd::HttpServer server(ioc, svc);
@@ -88,12 +106,16 @@ int main(int argc, char** argv) {
     });
 
     std::vector<std::thread> threads;
-    for (int i = 1; i < svc.config.http_threads; ++i) threads.emplace_back([&] { ioc.run(); });
-    ioc.run();
+    for (int i = 1; i < svc.config.http_threads; ++i)
+      threads.emplace_back([&] { serve(ioc, svc.config.db_patience_s); });
+    serve(ioc, svc.config.db_patience_s);
     for (auto& t : threads) t.join();
     if (drainer.joinable()) drainer.join();
     std::fprintf(stderr, "liqsphd: stopped\n");
     return 0;
+  } catch (const liqsphd::StartupError& e) {
+    std::fprintf(stderr, "liqsphd: %s\n", e.what());
+    return e.exit_code();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "liqsphd: %s\n", e.what());
     return 1;

@@ -118,12 +118,36 @@ Reply case_file(Ctx& c, const std::string& raw) {
   return r;
 }
 
+// What an operator (or a load balancer) needs at a glance: whether the database answers,
+// whether work is taken and, if not, why. 200 while reads are served (even when work is
+// refused: a full disk, a drain); 503 when the database itself does not answer.
 Reply health(Ctx& c) {
-  auto counts = c.svc.store.count_by_status();  // also proves the database answers
-  return json_reply({{"status", c.svc.draining ? "draining" : "ok"},
-                     {"workers", c.svc.config.workers},
-                     {"running", c.svc.workers.running()},
-                     {"queued", counts["accepted"]}});
+  json reasons = json::array();
+  json database = {{"state", "ok"}};
+  std::map<std::string, std::int64_t> counts;
+  try {
+    counts = c.svc.store.count_by_status();
+  } catch (const std::exception& e) {
+    database = {{"state", "error"}, {"detail", e.what()}};
+    reasons.push_back(std::string("the database does not answer: ") + e.what());
+  }
+  const auto refusal = c.svc.disk.refusal();
+  if (!refusal.empty()) reasons.push_back(refusal);
+  if (c.svc.draining) reasons.push_back("draining: the daemon is shutting down");
+  const bool db_ok = database["state"] == "ok";
+  const char* status = !db_ok ? "unavailable" : c.svc.draining ? "draining" : refusal.empty() ? "ok" : "degraded";
+  const auto free = c.svc.disk.free_bytes();
+  json disk = {{"min_free_bytes", c.svc.disk.min_free_bytes()}};
+  if (free != UINT64_MAX) disk["free_bytes"] = free;
+  json body = {{"status", status},
+               {"accepting_jobs", db_ok && refusal.empty() && !c.svc.draining},
+               {"reasons", reasons},
+               {"database", database},
+               {"disk", disk},
+               {"workers", c.svc.config.workers},
+               {"running", c.svc.workers.running()}};
+  if (db_ok) body["queued"] = counts["accepted"];
+  return json_reply(body, db_ok ? http::status::ok : http::status::service_unavailable);
 }
 
 Reply metrics_text(Ctx& c) {

@@ -3,6 +3,7 @@
 #include <atomic>
 
 #include "server/config.hpp"
+#include "server/disk_guard.hpp"
 #include "server/event_hub.hpp"
 #include "server/job_store.hpp"
 #include "server/metrics.hpp"
@@ -14,9 +15,12 @@ struct Service {
   explicit Service(Config c)
       : config(std::move(c)),
         store((config.data_dir / "liqsphd.sqlite").string()),
-        workers(config, store, hub, metrics) {}
+        disk(config.data_dir, config.min_free_bytes),
+        hub(config.limits.max_event_bytes),
+        workers(config, store, hub, metrics, disk) {}
   Config config;
   JobStore store;
+  DiskGuard disk;
   EventHub hub;
   Metrics metrics;
   WorkerPool workers;

@@ -6,9 +6,10 @@ Db::Db(const std::string& path, int busy_timeout_ms) {
   if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX,
                       nullptr) != SQLITE_OK) {
     std::string msg = db_ ? sqlite3_errmsg(db_) : "out of memory";
+    const int code = db_ ? sqlite3_errcode(db_) : SQLITE_NOMEM;
     sqlite3_close(db_);
     db_ = nullptr;
-    throw DbError("cannot open " + path + ": " + msg);
+    throw DbError("cannot open " + path + ": " + msg, code);
   }
   sqlite3_busy_timeout(db_, busy_timeout_ms);
   exec("PRAGMA journal_mode=WAL");
@@ -20,14 +21,16 @@ Db::~Db() { sqlite3_close(db_); }
 
 void Db::exec(const char* sql) {
   char* err = nullptr;
-  if (sqlite3_exec(db_, sql, nullptr, nullptr, &err) != SQLITE_OK) {
+  if (const int rc = sqlite3_exec(db_, sql, nullptr, nullptr, &err); rc != SQLITE_OK) {
     std::string msg = err ? err : "unknown error";
     sqlite3_free(err);
-    throw DbError(std::string(sql).substr(0, 60) + ": " + msg);
+    throw DbError(std::string(sql).substr(0, 60) + ": " + msg, rc);
   }
 }
 
-void Db::fail(const char* what) { throw DbError(std::string(what) + ": " + sqlite3_errmsg(db_)); }
+void Db::fail(const char* what) {
+  throw DbError(std::string(what) + ": " + sqlite3_errmsg(db_), sqlite3_errcode(db_));
+}
 
 Stmt::Stmt(Db& db, std::string_view sql) : db_(db) {
   if (sqlite3_prepare_v2(db.raw(), sql.data(), static_cast<int>(sql.size()), &s_, nullptr) != SQLITE_OK)

@@ -13,9 +13,20 @@
 
 namespace liqsphd {
 
+// Carries SQLite's primary result code, so callers can tell a transient condition (another
+// connection or process holds the write lock) from a full disk or a damaged file.
 class DbError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit DbError(const std::string& what, int code = SQLITE_ERROR) : std::runtime_error(what), code_(code & 0xff) {}
+  int code() const { return code_; }
+  bool busy() const { return code_ == SQLITE_BUSY || code_ == SQLITE_LOCKED; }
+  // SQLITE_FULL is SQLite's word for ENOSPC; a quota (EDQUOT) or file-size limit (EFBIG)
+  // comes back as an I/O error on write, which is the same thing to an operator.
+  bool full() const { return code_ == SQLITE_FULL; }
+  bool corrupt() const { return code_ == SQLITE_CORRUPT || code_ == SQLITE_NOTADB; }
+
+ private:
+  int code_;
 };
 
 class Db;
@@ -56,7 +67,9 @@ class Db {
   // Opens (creating) the file and applies the per-connection settings: WAL,
   // synchronous=NORMAL (durable across a process crash; a power loss may lose the last
   // commits), busy_timeout, foreign_keys=ON.
-  explicit Db(const std::string& path, int busy_timeout_ms = 5000);
+  // busy_timeout is SQLite's own wait for a lock, per statement; JobStore retries on top of
+  // it with backoff, so keep it short enough for the retry loop to log and give up in time.
+  explicit Db(const std::string& path, int busy_timeout_ms = 1000);
   ~Db();
   Db(const Db&) = delete;
   Db& operator=(const Db&) = delete;

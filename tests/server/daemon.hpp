@@ -3,6 +3,7 @@
 // writes the port it got to a file), a fresh temporary data directory, one worker on one
 // thread. The binaries' paths come from CMake (LIQSPHD_BIN, LIQSPH_CLI).
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -46,7 +47,9 @@ inline nlohmann::json tiny_case(double end_time) {
 
 class Daemon {
  public:
-  explicit Daemon(fs::path root, std::vector<std::string> extra = {}) : root_(std::move(root)), extra_(std::move(extra)) {
+  // address_space_bytes > 0: the daemon runs under that RLIMIT_AS (what `prlimit --as` sets).
+  explicit Daemon(fs::path root, std::vector<std::string> extra = {}, rlim_t address_space_bytes = 0)
+      : root_(std::move(root)), extra_(std::move(extra)), as_limit_(address_space_bytes) {
     start();
   }
   ~Daemon() {
@@ -72,6 +75,10 @@ class Daemon {
       const auto log = (root_ / "daemon.log").string();
       freopen(log.c_str(), "a", stderr);
       ::setenv("OMP_NUM_THREADS", "1", 1);
+      if (as_limit_ > 0) {
+        const rlimit lim{as_limit_, as_limit_};
+        ::setrlimit(RLIMIT_AS, &lim);
+      }
       ::execv(argv[0], argv.data());
       _exit(127);
     }
@@ -80,6 +87,7 @@ class Daemon {
       int status = 0;
       if (::waitpid(pid_, &status, WNOHANG) == pid_) {
         pid_ = -1;
+        last_exit_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
         throw std::runtime_error("liqsphd exited at start-up: " + read_text(root_ / "daemon.log"));
       }
       if (std::chrono::steady_clock::now() > deadline) throw std::runtime_error("liqsphd did not start");
@@ -111,7 +119,19 @@ class Daemon {
     pid_ = -1;
   }
 
-  bool alive() const { return pid_ > 0 && ::kill(pid_, 0) == 0; }
+  // Reaps the daemon if it has exited, so a crashed one (a zombie until reaped) is not alive.
+  bool alive() const {
+    if (pid_ <= 0) return false;
+    int status = 0;
+    if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+      pid_ = -1;
+      last_exit_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      return false;
+    }
+    return true;
+  }
+  int last_exit() const { return last_exit_; }  // of a start() that threw: the daemon's exit code
+  std::string log() const { return read_text(root_ / "daemon.log"); }
   int port() const { return port_; }
   fs::path data_dir() const { return root_ / "var"; }
 
@@ -138,8 +158,10 @@ class Daemon {
  private:
   fs::path root_;
   std::vector<std::string> extra_;
-  pid_t pid_ = -1;
+  rlim_t as_limit_ = 0;
+  mutable pid_t pid_ = -1;
   int port_ = 0;
+  mutable int last_exit_ = 0;
 };
 
 // Runs the liqsph CLI on a case; returns its exit code.
