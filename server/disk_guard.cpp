@@ -1,6 +1,8 @@
 #include "server/disk_guard.hpp"
 
+#include <fcntl.h>
 #include <sys/statvfs.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <limits>
@@ -19,6 +21,23 @@ std::string DiskGuard::refusal() const {
   if (free >= min_free_) return "";
   return "the data folder has " + human_bytes(free) + " free, below min-free-bytes = " + human_bytes(min_free_) +
          "; no new work is taken until space is freed";
+}
+
+void DiskGuard::keep_reserve() {
+  if (min_free_ == 0) return;
+  const auto path = dir_ / "liqsphd.reserve";
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) || free_bytes() < min_free_ + 2 * kReserveBytes) return;
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0600);
+  if (fd < 0) return;
+  const bool ok = ::posix_fallocate(fd, 0, static_cast<off_t>(kReserveBytes)) == 0;
+  ::close(fd);
+  if (!ok) std::filesystem::remove(path, ec);
+}
+
+bool DiskGuard::release_reserve() {
+  std::error_code ec;
+  return std::filesystem::remove(dir_ / "liqsphd.reserve", ec);
 }
 
 std::string human_bytes(std::uint64_t b) {

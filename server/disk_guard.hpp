@@ -22,6 +22,14 @@ class DiskGuard {
   // "" while the folder has room; otherwise why work is refused, for /health and 507s.
   std::string refusal() const;
 
+  // A disk at 100 % leaves SQLite no room even to open the database (WAL needs its -shm
+  // file), which would make a restart exit. So while the floor is set and there is room the
+  // daemon keeps a small reserve file (liqsphd.reserve), and gives it up at start-up when
+  // the disk is (nearly) full: the database opens, reads are served, refusals recorded.
+  static constexpr std::uint64_t kReserveBytes = 4u << 20;
+  void keep_reserve();     // creates it when absent and free space allows (cheap otherwise)
+  bool release_reserve();  // true when it existed and was removed
+
  private:
   std::filesystem::path dir_;
   std::uint64_t min_free_;

@@ -66,7 +66,16 @@ int main(int argc, char** argv) {
     liqsphd::prepare_data_dir(config.data_dir);
     std::unique_ptr<liqsphd::Service> owned;
     try {
-      owned = std::make_unique<liqsphd::Service>(config);
+      liqsphd::DiskGuard disk(config.data_dir, config.min_free_bytes);
+      if (disk.free_bytes() < 2 * liqsphd::DiskGuard::kReserveBytes && disk.release_reserve())
+        std::fprintf(stderr, "liqsphd: the disk is full: released the space reserve to open the database\n");
+      try {
+        owned = std::make_unique<liqsphd::Service>(config);
+      } catch (const liqsphd::DbError&) {
+        if (!disk.release_reserve()) throw;
+        std::fprintf(stderr, "liqsphd: released the space reserve to open the database\n");
+        owned = std::make_unique<liqsphd::Service>(config);
+      }
       liqsphd::check_database(owned->store, config.data_dir);
     } catch (const liqsphd::DbError& e) {
       throw liqsphd::StartupError(

@@ -239,7 +239,7 @@ TEST(Faults, FreeSpaceFloorStopsTheJobBeforeTheDiskFills) {
 
 TEST(Faults, StartUpOnAFullDiskServesReadsAndSaysWhyItRefusesWork) {
   auto root = make_temp_dir("fullstart");
-  Tmpfs disk(root / "var", 16 << 20);
+  Tmpfs disk(root / "var", 32 << 20);
   const std::uint64_t floor = 8 << 20;
   std::vector<std::string> flags{"--min-free-bytes", std::to_string(floor)};
   std::string a;
@@ -251,11 +251,13 @@ TEST(Faults, StartUpOnAFullDiskServesReadsAndSaysWhyItRefusesWork) {
   }
   const auto filler = root / "var" / "filler";
   if (disk.ok()) {
-    // Leave less than the floor free.
+    // Fill it to the last byte: even SQLite's -shm file has no room.
+    EXPECT_TRUE(fs::exists(root / "var" / "liqsphd.reserve"));
     std::ofstream out(filler, std::ios::binary);
-    const std::string block(1 << 20, 'f');
-    while (free_bytes(root / "var") > floor / 2 && out.write(block.data(), block.size())) {
+    const std::string block(64 << 10, 'f');
+    while (out.write(block.data(), block.size())) {
     }
+    EXPECT_LT(free_bytes(root / "var"), std::uint64_t{64} << 10);
   } else {
     // Fallback without tmpfs: a floor above what the real disk has free.
     flags = {"--min-free-bytes", std::to_string(free_bytes(root) + (std::uint64_t{1} << 40))};
