@@ -2,9 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <string>
+#include <type_traits>
 
 #include "api/json_pointer.hpp"
+#include "api/validation_error.hpp"
 
 namespace liqsph::api::detail {
 
@@ -23,10 +27,41 @@ const json& section(const json& obj, const char* key) {
   return it == obj.end() ? empty_object() : *it;
 }
 
+// Non-integer members only: integers go through int_or, which checks their range.
 template <class T>
 T value_or(const json& obj, const char* key, T fallback) {
+  static_assert(!std::is_integral_v<T> || std::is_same_v<T, bool>, "read integers with int_or");
   auto it = obj.find(key);
   return it == obj.end() ? fallback : it->get<T>();
+}
+
+// Integer member `key` of `obj` (at `parent`), range-checked against T before it is
+// narrowed: nlohmann's get<int>() truncates 2^32 + 1 to 1 without a word. The schema's
+// maxima refuse such values first; this is the guard for every path that skips it.
+template <class T>
+T int_or(const json& obj, const char* key, T fallback, const std::string& parent) {
+  static_assert(std::is_integral_v<T> && !std::is_same_v<T, bool>);
+  auto it = obj.find(key);
+  if (it == obj.end()) return fallback;
+  const json& v = *it;
+  constexpr auto lo = std::numeric_limits<T>::min();
+  constexpr auto hi = std::numeric_limits<T>::max();
+  bool fits = false;
+  if (v.is_number_unsigned())
+    fits = v.get<std::uint64_t>() <= static_cast<std::uint64_t>(hi);
+  else if (v.is_number_integer())
+    fits = v.get<std::int64_t>() >= static_cast<std::int64_t>(lo) && v.get<std::int64_t>() <= static_cast<std::int64_t>(hi);
+  else if (v.is_number_float()) {
+    const double d = v.get<double>();  // compared as doubles: no cast of a huge value
+    fits = std::isfinite(d) && d == std::floor(d) && d >= static_cast<double>(lo) && d <= static_cast<double>(hi);
+  } else {
+    return v.get<T>();  // not a number: nlohmann's type error, as for any other member
+  }
+  if (!fits)
+    throw ValidationError({{child_pointer(parent, key), "range",
+                            "integer " + v.dump() + " is out of range [" + std::to_string(lo) + ", " +
+                                std::to_string(hi) + "]"}});
+  return v.is_number_float() ? static_cast<T>(v.get<double>()) : v.get<T>();
 }
 
 std::vector<std::string> string_list(const json& obj, const char* key,
@@ -109,7 +144,7 @@ BodySpec map_body(const json& b, std::size_t index) {
   out.name = value_or<std::string>(b, "name", "body" + std::to_string(index));
   out.kind = b.at("kind").get<std::string>() == "wall" ? BodyKind::Wall : BodyKind::Fluid;
   out.material = value_or<std::string>(b, "material", "");
-  out.layers = value_or(b, "layers", 1);
+  out.layers = int_or(b, "layers", 1, out.json_pointer);
   if (b.contains("velocity")) out.velocity = to_point(b["velocity"]);
   if (b.contains("box")) {
     BoxShape box;
@@ -178,8 +213,8 @@ void map_physics(const json& physics, CaseSpec& spec) {
     LennardJonesSpec out;
     out.strength = lj.at("strength").get<double>();
     out.cutoff = value_or(lj, "cutoff", 0.0);
-    out.n1 = value_or(lj, "n1", out.n1);
-    out.n2 = value_or(lj, "n2", out.n2);
+    out.n1 = int_or(lj, "n1", out.n1, "/physics/walls/lennard_jones");
+    out.n2 = int_or(lj, "n2", out.n2, "/physics/walls/lennard_jones");
     spec.walls.lennard_jones = out;
   }
   spec.walls.sph_interaction = value_or(walls, "sph_interaction", true);
@@ -214,9 +249,9 @@ void map_numerics(const json& n, CaseSpec& spec) {
   }
   spec.time_step = ts;
   spec.end_time = n.at("end_time").get<double>();
-  spec.max_steps = value_or<long>(n, "max_steps", 100000000L);
-  spec.threads = value_or(n, "threads", 0);
-  spec.max_particles = value_or<long>(n, "max_particles", 2000000L);
+  spec.max_steps = int_or<long>(n, "max_steps", 100000000L, "/numerics");
+  spec.threads = int_or(n, "threads", 0, "/numerics");
+  spec.max_particles = int_or<long>(n, "max_particles", 2000000L, "/numerics");
 }
 
 ProbeKind probe_kind(const std::string& type) {
@@ -234,7 +269,7 @@ ProbeSpec map_probe(const json& p, std::size_t index) {
   if (p.contains("position")) out.position = to_point(p["position"]);
   if (p.contains("from")) out.from = to_point(p["from"]);
   if (p.contains("to")) out.to = to_point(p["to"]);
-  out.samples = value_or(p, "samples", 50);
+  out.samples = int_or(p, "samples", 50, out.json_pointer);
   out.wall_x = value_or(p, "wall_x", 0.0);
   out.strip_width = value_or(p, "strip_width", 0.0);
   if (out.kind == ProbeKind::Particle)
@@ -255,7 +290,7 @@ Point to_point(const json& array) {
 CaseSpec map_case(const json& doc, const std::vector<std::string>& material_order) {
   CaseSpec spec;
   spec.name = doc.at("name").get<std::string>();
-  spec.dimension = value_or(doc, "dimension", 2);
+  spec.dimension = int_or(doc, "dimension", 2, "");
   spec.spacing = doc.at("spacing").get<double>();
 
   const json& domain = doc.at("domain");

@@ -11,6 +11,7 @@
 #include "api/json_pointer.hpp"
 #include "core/error.hpp"
 #include "core/fields.hpp"
+#include "core/kernels/kernels.hpp"
 #include "core/rheology/rheology.hpp"
 
 namespace liqsph::api::detail {
@@ -29,18 +30,13 @@ std::string known_fields() {
   return out;
 }
 
-double distance(const Point& a, const Point& b) {
-  double s = 0;
-  for (int d = 0; d < 3; ++d) s += (a[d] - b[d]) * (a[d] - b[d]);
-  return std::sqrt(s);
-}
-
 class Checker {
  public:
   Checker(const json& doc, const CaseSpec& spec) : doc_(doc), spec_(spec), dim_(spec.dimension) {}
 
   std::vector<Violation> run() {
     domain();
+    grid();
     bodies();
     physics();
     time_step();
@@ -111,6 +107,16 @@ class Checker {
     }
   }
 
+  // The engine's neighbour grids are dense over the domain and indexed with int.
+  void grid() {
+    if (!domain_ok_) return;
+    const double cells = estimate_grid_cells(spec_);
+    if (!(cells <= 2147483647.0))
+      add("/domain", "grid_size",
+          "the neighbour grid over this domain needs " + approx_count(cells) +
+              " cells (domain / half a kernel support, per axis), more than 2147483647: shrink the domain or raise spacing");
+  }
+
   void bodies() {
     std::set<std::string> materials;
     for (const auto& m : spec_.materials) materials.insert(m.name);
@@ -131,12 +137,11 @@ class Checker {
       if (shape(body, at)) estimate += estimate_particles(body, dim_, spec_.spacing);
     }
     if (!any_fluid) add("/bodies", "fluid_required", "the case needs at least one fluid body");
-    if (estimate > static_cast<double>(spec_.max_particles)) {
-      std::ostringstream msg;
-      msg << "the bodies need about " << std::llround(estimate)
-          << " particles (fluid + wall), more than max_particles = " << spec_.max_particles;
-      add("/numerics/max_particles", "particle_cap", msg.str());
-    }
+    // !(<=): an estimate that is NaN is refused as well.
+    if (!(estimate <= static_cast<double>(spec_.max_particles)))
+      add("/numerics/max_particles", "particle_cap",
+          "the bodies need " + approx_count(estimate) + " particles (fluid + wall), more than max_particles = " +
+              std::to_string(spec_.max_particles));
   }
 
   // Checks one body's shape; true when it is well formed (so its size can be estimated).
@@ -266,23 +271,66 @@ class Checker {
 
 }  // namespace
 
+// All in doubles, never cast to an integer: a spacing of 5e-324 or a radius of 1e300 gives
+// +inf (or NaN, treated the same by the callers' !(n <= cap)), not a wrapped-around count.
+// The counts follow core/scene/fill.cpp: rows rounded per axis or segment, and a
+// layers x layers wedge at every left turn of a polyline.
 double estimate_particles(const BodySpec& body, int dimension, double spacing) {
   const double layers = std::max(1, body.layers);
   if (const auto* box = std::get_if<BoxShape>(&body.shape)) {
     double n = 1;
-    for (int d = 0; d < dimension; ++d) n *= std::max(0.0, box->max[d] - box->min[d]) / spacing;
+    for (int d = 0; d < dimension; ++d) n *= std::round(std::max(0.0, box->max[d] - box->min[d]) / spacing);
     return n;
   }
   if (const auto* c = std::get_if<CircleShape>(&body.shape)) {
-    if (c->filled) return std::numbers::pi * c->radius * c->radius / (spacing * spacing);
-    return 2 * std::numbers::pi * c->radius / spacing * layers;
+    if (c->filled) return std::numbers::pi * (c->radius / spacing) * (c->radius / spacing);
+    return std::max(3.0, 2 * std::numbers::pi * c->radius / spacing) * layers;
   }
   const auto& line = std::get<PolylineShape>(body.shape);
-  double length = 0;
-  for (std::size_t k = 1; k < line.points.size(); ++k)
-    length += distance(line.points[k - 1], line.points[k]);
-  if (line.closed && line.points.size() > 2) length += distance(line.points.back(), line.points.front());
-  return length / spacing * layers;
+  std::vector<Point> pts = line.points;
+  if (line.closed && pts.size() > 2) pts.push_back(pts.front());
+  double n = 0;
+  const std::size_t segs = pts.empty() ? 0 : pts.size() - 1;
+  auto dir = [&](std::size_t s) {
+    const double ex = pts[s + 1][0] - pts[s][0], ey = pts[s + 1][1] - pts[s][1];
+    const double len = std::hypot(ex, ey);
+    return std::array<double, 3>{ex / len, ey / len, len};
+  };
+  for (std::size_t s = 0; s < segs; ++s) {
+    const auto [tx, ty, len] = dir(s);
+    if (!(len > 0)) continue;
+    n += std::max(1.0, std::round(len / spacing)) * layers;
+    if (s + 1 >= segs && !(line.closed && line.points.size() > 2)) continue;
+    const auto [ux, uy, len2] = dir((s + 1) % segs);
+    if (len2 > 0 && tx * uy - ty * ux > 1e-9) n += layers * layers;
+  }
+  return n;
+}
+
+double estimate_grid_cells(const CaseSpec& spec) {
+  // core/neighbours/cell_grid.hpp: 2 cells per search radius along each axis; the wall
+  // grid's radius is max(Lennard-Jones cut-off or dx, 1.5 dx).
+  auto cells = [&](double radius) {
+    double n = 1;
+    for (int d = 0; d < spec.dimension; ++d)
+      n *= std::max(1.0, std::floor((spec.domain_max[d] - spec.domain_min[d]) * 2 / radius));
+    return n;
+  };
+  const double h = spec.smoothing_ratio * spec.spacing;
+  double n = cells(kernels::kernel_support(spec.kernel) * h);
+  const bool walls = std::any_of(spec.bodies.begin(), spec.bodies.end(),
+                                 [](const BodySpec& b) { return b.kind == BodyKind::Wall; });
+  if (walls) {
+    const auto& lj = spec.walls.lennard_jones;
+    const double r0 = lj && lj->cutoff > 0 ? lj->cutoff : spec.spacing;
+    n += cells(std::max(r0, 1.5 * spec.spacing));
+  }
+  return n;
+}
+
+std::string approx_count(double n) {
+  if (!(n <= 1e18)) return "more than 1e18";
+  return "about " + std::to_string(std::llround(n));
 }
 
 std::vector<Violation> semantic_checks(const json& doc, const CaseSpec& spec) {

@@ -79,6 +79,11 @@ void apply(Config& c, const std::string& key, const std::string& v) {
   else if (key == "max-particles") L.max_particles = to_double(key, v, 1, 1e9);
   else if (key == "max-end-time") L.max_end_time = to_double(key, v, 1e-6, 1e9);
   else if (key == "max-steps") L.max_steps = to_long(key, v, 1, 1L << 40);
+  else if (key == "max-probe-samples") L.max_probe_samples = to_long(key, v, 2, 1000000);
+  else if (key == "max-probes") L.max_probes = to_long(key, v, 0, 100000);
+  else if (key == "max-snapshot-values") L.max_snapshot_values = to_double(key, v, 1, 1e13);
+  else if (key == "max-result-bytes") L.max_result_bytes = to_double(key, v, 1024, 1e15);
+  else if (key == "max-grid-cells") L.max_grid_cells = to_double(key, v, 1, 2147483647.0);
   else if (key == "max-streams") L.max_streams = static_cast<int>(to_long(key, v, 0, 100000));
   else if (key == "max-queued") L.max_queued = static_cast<int>(to_long(key, v, 1, 10000000));
   else if (key == "request-timeout") L.request_timeout_s = to_double(key, v, 0.1, 3600);

@@ -19,6 +19,17 @@ struct Limits {
   double max_particles = 500000;          // estimated from the bodies before any work
   double max_end_time = 3600;             // simulated seconds
   long max_steps = 10000000;
+  // Result caps (issue 8), checked at submission. Memory: a probe record holds at most
+  // (max_probe_samples + max_probes) x ~30 values ~ 5 MB; the attack's 1e4 probes cost
+  // ~63 KB RSS each, so 1000 probes stay under ~65 MB. Disk: max_result_bytes per job.
+  // A real case stays far below: 500k particles x 16 values x 250 snapshots = 2e9 values.
+  long max_probe_samples = 20000;          // line-probe sample points, all line probes together
+  long max_probes = 1000;
+  double max_snapshot_values = 2e9;        // stored values: field components x particles x snapshots
+  double max_result_bytes = 17179869184.0; // 16 GiB: snapshots + probe histories, estimated
+  // The neighbour grids are dense over the domain, 8 bytes a cell: 5e7 cells = 400 MB. A
+  // tank of 2000 x 2000 cells (a 2D domain 1000 supports wide) needs 4e6.
+  double max_grid_cells = 5e7;
   int max_streams = 64;                   // open SSE/NDJSON streams, all jobs together
   int max_queued = 1000;                  // accepted jobs waiting
   // Whole request (headers + body), and the wait for the next request on a kept-alive

@@ -117,6 +117,13 @@ void WorkerPool::run_job(const Claim& claim) {
       return control->stop.load() == kRun || (resume_mode && control->stop.load() == kRequeue);
     };
     liqsph::RunControl rc;
+    // DELETE (kDismiss), a drain without checkpoints, a low disk: run_case stops within one
+    // solver step or one snapshot write, set-up and outputs included (core/sim/cancel.hpp),
+    // where the progress callback above runs only between steps.
+    rc.cancel_requested = [&control, resume_mode] {
+      const int s = control->stop.load(std::memory_order_relaxed);
+      return s != kRun && !(resume_mode && s == kRequeue);
+    };
     if (resume_mode) {
       rc.checkpoint_path = checkpoint;
       rc.checkpoint_every_s = config_.checkpoint_every_s;

@@ -34,7 +34,13 @@ class CellGrid {
     std::size_t total = 1;
     for (int d = 0; d < D; ++d) {
       periodic_[d] = periodic[d];
-      n_[d] = std::max(1, static_cast<int>(std::floor(length_[d] * kSub / radius)));
+      // Cells are dense over the box: counted as doubles first, so a huge box over a tiny
+      // radius is refused (the api refuses it before, see estimate_grid_cells) rather than
+      // wrapped around in an int.
+      const double along = std::floor(length_[d] * kSub / radius);
+      if (!(along * static_cast<double>(total) <= 2147483647.0))
+        throw std::length_error("the neighbour grid would need more than 2^31 cells: the domain is too large for the spacing");
+      n_[d] = std::max(1, static_cast<int>(along));
       if (periodic_[d] && n_[d] < 2 * kSub + 1)
         throw std::invalid_argument("periodic axis " + std::to_string(d) +
                                     " is shorter than 2.5 kernel supports");

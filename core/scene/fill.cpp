@@ -5,12 +5,17 @@
 #include <numbers>
 
 #include "core/error.hpp"
+#include "core/sim/cancel.hpp"
 
 namespace liqsph {
 namespace {
 
+// Rows along one axis or segment. Compared as a double first: a count past int (which the
+// api's particle estimate refuses long before) is a CaseError, never a wrapped int.
 int cells(double length, double dx) {
-  return std::max(0, static_cast<int>(std::lround(length / dx)));
+  const double n = std::round(length / dx);
+  if (!(n <= 1e9)) throw CaseError("/spacing", "a body spans more than 1e9 particle spacings");
+  return std::max(0, static_cast<int>(n));
 }
 
 void fill_box(const BoxShape& b, int dim, double dx, const std::array<bool, 3>& periodic,
@@ -35,7 +40,8 @@ void fill_box(const BoxShape& b, int dim, double dx, const std::array<bool, 3>& 
     step[d] = n[d] > 0 ? (b.max[d] - b.min[d]) / n[d] : 0.0;
   }
   for (int k = 0; k < n[2]; ++k)
-    for (int j = 0; j < n[1]; ++j)
+    for (int j = 0; j < n[1]; ++j) {
+      poll_cancel();  // once a row
       for (int i = 0; i < n[0]; ++i) {
         FilledParticle p;
         const int idx[3] = {i, j, k};
@@ -51,12 +57,14 @@ void fill_box(const BoxShape& b, int dim, double dx, const std::array<bool, 3>& 
         p.depth = best < 1e300 ? best : 0.5 * dx;
         out.push_back(p);
       }
+    }
 }
 
 void fill_circle(const CircleShape& c, int layers, double dx, std::vector<FilledParticle>& out) {
   if (c.filled) {
-    const int n = static_cast<int>(std::ceil(c.radius / dx));
-    for (int j = -n; j <= n; ++j)
+    const int n = cells(c.radius, dx) + 1;
+    for (int j = -n; j <= n; ++j) {
+      poll_cancel();  // once a row
       for (int i = -n; i <= n; ++i) {
         const double x = i * dx, y = j * dx, r = std::hypot(x, y);
         if (r > c.radius - 0.5 * dx + 1e-12 * dx) continue;
@@ -68,12 +76,14 @@ void fill_circle(const CircleShape& c, int layers, double dx, std::vector<Filled
         p.depth = c.radius - r;
         out.push_back(p);
       }
+    }
     return;
   }
   for (int k = 0; k < layers; ++k) {
+    poll_cancel();  // once a ring
     const double r = c.radius - (k + 0.5) * dx;
     if (r <= 0) break;
-    const int n = std::max(3, static_cast<int>(std::lround(2.0 * std::numbers::pi * r / dx)));
+    const int n = std::max(3, cells(2.0 * std::numbers::pi * r, dx));
     for (int i = 0; i < n; ++i) {
       const double t = 2.0 * std::numbers::pi * i / n;
       FilledParticle p;
@@ -99,7 +109,8 @@ void fill_polyline(const PolylineShape& pl, int layers, double dx, std::vector<F
     if (!(len > 0)) continue;
     const double rx = ty, ry = -tx;  // right-hand normal: where the wall material is
     const int n = std::max(1, cells(len, dx));
-    for (int k = 0; k < layers; ++k)
+    for (int k = 0; k < layers; ++k) {
+      poll_cancel();  // once a row
       for (int i = 0; i < n; ++i) {
         const double a = (i + 0.5) * len / n, off = (k + 0.5) * dx;
         FilledParticle p;
@@ -108,6 +119,7 @@ void fill_polyline(const PolylineShape& pl, int layers, double dx, std::vector<F
         p.depth = off;
         out.push_back(p);
       }
+    }
     // Corner at the end of this segment: when the path turns left, the right-hand rows of
     // the two segments leave a wedge open; fill it with the rows' intersections.
     // (On a closed path the last segment's end is the first vertex, followed by segment 0.)
@@ -117,7 +129,8 @@ void fill_polyline(const PolylineShape& pl, int layers, double dx, std::vector<F
     const auto [ux, uy, len2] = dir((s + 1) % segs);
     if (!(len2 > 0) || tx * uy - ty * ux <= 1e-9) continue;
     const double sx = uy, sy = -ux;
-    for (int a = 0; a < layers; ++a)
+    for (int a = 0; a < layers; ++a) {
+      poll_cancel();  // once a row of the wedge
       for (int b = 0; b < layers; ++b) {
         FilledParticle p;
         const double oa = (a + 0.5) * dx, ob = (b + 0.5) * dx;
@@ -127,6 +140,7 @@ void fill_polyline(const PolylineShape& pl, int layers, double dx, std::vector<F
         p.depth = std::min(oa, ob);
         out.push_back(p);
       }
+    }
   }
 }
 

@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "core/fields.hpp"
 #include "core/kernels/kernels.hpp"
+#include "core/sim/cancel.hpp"
 
 namespace liqsph {
 
@@ -45,6 +46,7 @@ ProbeRecorder<D>::ProbeRecorder(const CaseSpec& spec, const Simulation<D>& sim) 
   const auto& P = sim.particles();
   static const char* axes[] = {"_x", "_y", "_z"};
   for (const auto& ps : spec.probes) {
+    poll_cancel();  // a particle probe scans every fluid particle
     ProbeLayout layout;
     layout.name = ps.name;
     Tracked t;
@@ -73,6 +75,7 @@ ProbeRecorder<D>::ProbeRecorder(const CaseSpec& spec, const Simulation<D>& sim) 
         layout.kind = "line";
         const int n = std::max(2, ps.samples);
         for (int s = 0; s < n; ++s) {
+          if ((s & 4095) == 4095) poll_cancel();
           Vec<D> p;
           for (int d = 0; d < D; ++d) p[d] = ps.from[d] + (ps.to[d] - ps.from[d]) * s / (n - 1);
           t.points.push_back(p);
@@ -109,6 +112,7 @@ template <int D>
 void ProbeRecorder<D>::sample(const Simulation<D>& sim, std::vector<ProbeSample>& out) const {
   const auto& P = sim.particles();
   for (std::size_t k = 0; k < tracked_.size(); ++k) {
+    poll_cancel();
     const Tracked& t = tracked_[k];
     ProbeSample s;
     s.probe = k;
@@ -129,6 +133,7 @@ void ProbeRecorder<D>::sample(const Simulation<D>& sim, std::vector<ProbeSample>
           const double radius2 = std::pow(K::support() * h, 2);
           std::vector<double> value;
           for (std::size_t s_i = 0; s_i < n; ++s_i) {
+            if ((s_i & 1023) == 1023) poll_cancel();
             sim.grid().for_each_neighbour(t.points[s_i], radius2, P.x,
                                           [&](std::uint32_t j, const Vec<D>&, double r2) {
               if (P.kind[j] != ParticleKind::Fluid) return;

@@ -5,11 +5,14 @@
 #include <algorithm>
 #include <chrono>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include "core/error.hpp"
 #include "core/fields.hpp"
+#include "core/sim/cancel.hpp"
 #include "core/sim/checkpoint.hpp"
+#include "core/sim/finite_guard.hpp"
 #include "core/sim/probes.hpp"
 #include "core/sim/simulation.hpp"
 
@@ -34,6 +37,7 @@ class SnapshotBuilder {
     SnapshotView snap{sim.time(), sim.steps(), {}};
     std::vector<double> value;
     for (std::size_t f = 0; f < fields_.size(); ++f) {
+      poll_cancel();  // one field of every particle between two polls
       const FieldInfo* info = find_field(fields_[f]);
       const int comps = info->vector ? 3 : 1;
       auto& buf = buffers_[f];
@@ -80,6 +84,11 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
   header.modules = sim.module_names();
   header.probes = probes.layouts();
 
+  // Time tolerances: 1e-12 s, or half the smallest step where steps are smaller than that
+  // (the schema allows 1e-15 s), so a femtosecond run still takes its steps and outputs.
+  const double step_dt = spec.time_step.adaptive ? spec.time_step.dt_min : spec.time_step.fixed_dt;
+  const double min_dt = std::min(1e-12, step_dt);
+  const double end_tol = std::min(1e-12 * std::max(1.0, spec.end_time), 0.5 * step_dt);
   std::vector<double> snap_times = spec.output.snapshot_times;
   std::sort(snap_times.begin(), snap_times.end());
   std::size_t next_snap = 0;
@@ -93,19 +102,31 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
   vr.max = sim.viscosity_range().max;
   vr.viscous_dt_min = vr.other_dt_min = std::numeric_limits<double>::infinity();
 
+  // Probe records wait here for one sink call; flushed at 256 records or 1 Mi values
+  // (8 MiB), whichever comes first, so wide line probes do not pile up in memory.
   std::vector<ProbeSample> pending;
+  std::size_t pending_values = 0;
   auto flush_probes = [&] {
     if (!pending.empty()) sink.probe_samples(pending);
     pending.clear();
+    pending_values = 0;
   };
-  auto take_outputs = [&](bool force_snapshot) {
+  // Takes the outputs due at the current time. A snapshot or probe record holding a
+  // non-finite value is not written: the reason comes back and the run stops as unstable.
+  auto take_outputs = [&](bool force_snapshot) -> std::optional<StopReason> {
     const double t = sim.time();
-    const double tol = 0.5 * std::max(sim.last_dt(), 1e-12);
+    const double tol = 0.5 * std::max(sim.last_dt(), min_dt);
     if (t >= next_probe - tol) {
-      probes.sample(sim, pending);
+      std::vector<ProbeSample> fresh;  // whole records only reach `pending`
+      probes.sample(sim, fresh);
+      if (auto bad = non_finite_in(fresh, header.probes, sim.steps())) return bad;
+      for (auto& f : fresh) {
+        pending_values += f.values.size();
+        pending.push_back(std::move(f));
+      }
       next_probe = spec.output.probe_interval > 0 ? next_probe + spec.output.probe_interval : t;
       while (spec.output.probe_interval > 0 && next_probe <= t - tol) next_probe += spec.output.probe_interval;
-      if (pending.size() >= 256) flush_probes();
+      if (pending.size() >= 256 || pending_values >= (std::size_t{1} << 20)) flush_probes();
     }
     bool snapped = false;
     while (next_snap < snap_times.size() && t >= snap_times[next_snap] - tol) {
@@ -114,8 +135,18 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
     }
     if (snapped || force_snapshot) {
       flush_probes();
-      sink.snapshot(snapshots.build(sim));
+      const SnapshotView snap = snapshots.build(sim);
+      if (auto bad = non_finite_in(snap)) return bad;
+      sink.snapshot(snap);
     }
+    return std::nullopt;
+  };
+  auto stop_unstable = [&](const StopReason& r) {
+    summary.outcome = RunOutcome::Unstable;
+    summary.reason = r.message;
+    summary.monitor = r.monitor;
+    summary.value = r.value;
+    summary.limit = r.limit;
   };
   auto wall_so_far = [&] { return earlier_wall_s + std::chrono::duration<double>(clock::now() - t_start).count(); };
   // Where the run ended and what it cost, for every way out of the loop.
@@ -183,14 +214,24 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
     sink.resume(header, in);
   } else {
     sink.begin(header);
-    take_outputs(false);
   }
+  // From here on the sink is open: a cancellation ends the run with finish().
+  try {
+  if (control.resume_from.empty())
+    if (auto bad = take_outputs(false)) {
+      stop_unstable(*bad);
+      flush_probes();
+      close_summary();
+      sink.finish(summary);
+      return summary;
+    }
 
   auto last_report = clock::now();
   auto last_checkpoint = clock::now();
   const long first_step = sim.steps();
   const double end = spec.end_time;
-  while (sim.time() < end - 1e-12 * std::max(1.0, end) && sim.steps() < spec.max_steps) {
+  while (sim.time() < end - end_tol && sim.steps() < spec.max_steps) {
+    poll_cancel();
     if (checkpoints) {
       const bool suspend = control.suspend_requested && control.suspend_requested();
       const bool due_steps = control.checkpoint_every_steps > 0 && sim.steps() > first_step &&
@@ -231,17 +272,17 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
       if (spec.time_step.adaptive ? dv < other : sim.last_dt() > dv) ++vr.viscous_limited_steps;
     }
     if (stop) {
-      summary.outcome = RunOutcome::Unstable;
-      summary.reason = stop->message;
-      summary.monitor = stop->monitor;
-      summary.value = stop->value;
-      summary.limit = stop->limit;
+      stop_unstable(*stop);
       // Keep the state that failed for inspection, unless it holds NaNs: a result file
-      // never carries non-finite numbers.
-      if (stop->monitor != "non_finite") take_outputs(true);
+      // never carries non-finite numbers (take_outputs refuses them too).
+      if (stop->monitor != "non_finite")
+        if (auto bad = take_outputs(true)) summary.reason += "; the last snapshot is not written: " + bad->message;
       break;
     }
-    take_outputs(false);
+    if (auto bad = take_outputs(false)) {
+      stop_unstable(*bad);
+      break;
+    }
     if (progress && std::chrono::duration<double>(clock::now() - last_report).count() >= period) {
       last_report = clock::now();
       Progress p;
@@ -256,10 +297,15 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
       if (!progress(p)) {
         summary.outcome = RunOutcome::Cancelled;
         summary.reason = "cancelled at t = " + std::to_string(sim.time()) + " s";
-        take_outputs(true);
+        take_outputs(true);  // a non-finite state is simply not written
         break;
       }
     }
+  }
+  } catch (const RunCancelled&) {
+    // Asked to stop in an output or before a step: nothing more is written.
+    summary.outcome = RunOutcome::Cancelled;
+    summary.reason = "cancelled at t = " + std::to_string(sim.time()) + " s";
   }
   flush_probes();
   close_summary();
@@ -271,8 +317,17 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
 
 RunSummary run_case(const CaseSpec& spec, ResultSink& sink, const ProgressFn& progress, double period,
                     const RunControl& control) {
-  if (spec.dimension == 2) return run_dim<2>(spec, sink, progress, period, control);
-  if (spec.dimension == 3) return run_dim<3>(spec, sink, progress, period, control);
+  CancelScope scope(control.cancel_requested);
+  try {
+    if (spec.dimension == 2) return run_dim<2>(spec, sink, progress, period, control);
+    if (spec.dimension == 3) return run_dim<3>(spec, sink, progress, period, control);
+  } catch (const RunCancelled&) {
+    // Cancelled in the set-up, before the sink heard of the run.
+    RunSummary summary;
+    summary.outcome = RunOutcome::Cancelled;
+    summary.reason = "cancelled during set-up";
+    return summary;
+  }
   throw CaseError("/dimension", "dimension must be 2 or 3");
 }
 

@@ -3,8 +3,10 @@
 // Compiles the case, streams snapshots and probe samples to the sink as they are made,
 // reports progress, and stops at end_time, at max_steps, on a tripped stability monitor
 // (after a last snapshot, so the state that failed can be looked at) or when the progress
-// callback asks it to; with a RunControl it also writes checkpoints, suspends on request
-// and resumes from a checkpoint (core/sim/CHECKPOINTS.md).
+// callback or RunControl::cancel_requested asks it to; with a RunControl it also writes
+// checkpoints, suspends on request and resumes from a checkpoint (core/sim/CHECKPOINTS.md).
+// No non-finite value ever reaches the sink: such a state stops the run as unstable
+// (monitor "non_finite", core/sim/finite_guard.hpp).
 #include <filesystem>
 #include <functional>
 
@@ -37,6 +39,13 @@ struct RunControl {
   // A checkpoint of this same case to go on from; empty: start at t = 0. Throws
   // CheckpointError when it is unreadable, damaged or of another case.
   std::filesystem::path resume_from;
+  // Polled (keep it cheap: an atomic load) before every step and, through poll_cancel()
+  // (core/sim/cancel.hpp), every few thousand particles of the set-up (fill, placement),
+  // every probe set up or sampled and every snapshot field gathered. When it returns true,
+  // run_case returns RunOutcome::Cancelled without writing anything more: a run stops
+  // within one solver step or one snapshot write of the request, not only between steps.
+  // Cancelled in its set-up, the run has not called the sink at all (no begin, no finish).
+  std::function<bool()> cancel_requested;
 };
 
 RunSummary run_case(const CaseSpec& spec, ResultSink& sink, const ProgressFn& progress = {},

@@ -7,6 +7,7 @@
 #include "core/fields.hpp"
 #include "core/kernels/kernels.hpp"
 #include "core/scene/fill.hpp"
+#include "core/sim/cancel.hpp"
 #include "core/sim/simulation.hpp"
 
 namespace liqsph {
@@ -98,7 +99,9 @@ void Simulation<D>::build_particles() {
     auto height = [&](const FilledParticle& fp) { return g_norm > 0 ? -to_vec<D>(fp.x).dot(g) / g_norm : 0.0; };
     double top = -1e300;
     for (const auto& fp : filled) top = std::max(top, height(fp) + 0.5 * dx_);
+    std::size_t placed = 0;
     for (const auto& fp : filled) {
+      if ((++placed & 4095) == 0) poll_cancel();
       if (!wall && inside_wall(fp.x)) continue;
       if (wall) {
         walls.x.push_back(to_vec<D>(fp.x));
@@ -119,6 +122,7 @@ void Simulation<D>::build_particles() {
   P_.resize(main_set.size());
   const double volume = std::pow(dx_, D);
   for (std::size_t i = 0; i < main_set.size(); ++i) {
+    if ((i & 4095) == 4095) poll_cancel();
     const auto& s = main_set[i];
     const MaterialSpec& mat = spec_.materials[static_cast<std::size_t>(s.material)];
     P_.x[i] = to_vec<D>(s.p.x);
@@ -152,6 +156,8 @@ void Simulation<D>::build_particles() {
     }
   } catch (const std::invalid_argument& e) {
     throw CaseError("/domain/periodic", e.what());
+  } catch (const std::length_error& e) {
+    throw CaseError("/domain", e.what());
   }
   reorder_by_cell();
 }

@@ -68,7 +68,7 @@ const std::vector<BadCase>& corpus() {
       {"malformed_json", R"({"name": "x", "spacing": 0.01,, })", "", "syntax", true},
       {"root_not_object", "[1, 2]", "", "type", true},
       {"wrong_type", R"([{"op": "replace", "path": "/spacing", "value": "fine"}])", "/spacing", "type"},
-      {"negative_spacing", R"([{"op": "replace", "path": "/spacing", "value": -0.01}])", "/spacing", "exclusiveMinimum"},
+      {"negative_spacing", R"([{"op": "replace", "path": "/spacing", "value": -0.01}])", "/spacing", "minimum"},
       {"missing_name", R"([{"op": "remove", "path": "/name"}])", "", "required"},
       {"missing_nested", R"([{"op": "remove", "path": "/domain/max"}])", "/domain", "required"},
       {"unknown_top_key", R"([{"op": "add", "path": "/colour", "value": "red"}])", "/colour", "additionalProperties"},
@@ -96,7 +96,7 @@ const std::vector<BadCase>& corpus() {
       {"both_viscosities", R"([{"op": "add", "path": "/materials/water/dynamic_viscosity", "value": 0.001},
         {"op": "add", "path": "/materials/water/kinematic_viscosity", "value": 1e-6}])", "/materials/water", "not"},
       {"fixed_dt_missing", R"([{"op": "remove", "path": "/numerics/time_step/dt"}])", "/numerics/time_step", "required"},
-      {"fixed_dt_zero", R"([{"op": "replace", "path": "/numerics/time_step/dt", "value": 0}])", "/numerics/time_step/dt", "exclusiveMinimum"},
+      {"fixed_dt_zero", R"([{"op": "replace", "path": "/numerics/time_step/dt", "value": 0}])", "/numerics/time_step/dt", "minimum"},
       {"fixed_with_cfl", R"([{"op": "add", "path": "/numerics/time_step/cfl", "value": 0.3}])", "/numerics/time_step/cfl", "additionalProperties"},
       {"line_probe_with_position", R"([{"op": "add", "path": "/probes/-", "value":
         {"name": "l", "type": "line", "from": [0, 0], "to": [1, 1], "position": [0, 0]}}])", "/probes/1/position", "additionalProperties"},
@@ -190,7 +190,7 @@ TEST(BadCases, AllSchemaViolationsReported) {
   doc["shade"] = "dark";
   const auto vs = liqsph::api::schema_violations(doc);
   const std::vector<std::pair<std::string, std::string>> expected = {
-      {"/spacing", "exclusiveMinimum"},
+      {"/spacing", "minimum"},
       {"/numerics/kernel", "enum"},
       {"/numerics", "required"},
       {"/bodies/0/box/extra", "additionalProperties"},
@@ -242,7 +242,7 @@ TEST(BadCases, MessagesAreReadable) {
   doc["numerics"]["max_particles"] = 10;
   auto vs = liqsph::api::schema_violations(doc);
   ASSERT_EQ(vs.size(), 1u);
-  EXPECT_EQ(vs[0].message, "must be > 0 (got -0.5)");
+  EXPECT_EQ(vs[0].message, "must be >= 1e-06 (got -0.5)");
   doc["spacing"] = 0.01;
   try {
     liqsph::api::parse_case(doc);

@@ -3,6 +3,7 @@
 // stored before the corpus is intact. Plus slowloris and idle connections.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <set>
 
 #include "daemon.hpp"
@@ -44,6 +45,18 @@ std::vector<Case> corpus(const std::string& id, const std::string& tiny_text) {
   json many_unknown = tiny;
   for (int i = 0; i < 300; ++i) many_unknown["unknown_" + std::to_string(i)] = i;
   const std::string J = "/jobs/" + id;
+  // issue 8 section 2: bounded inputs
+  auto line_probe = [](long samples) {
+    return json{{"name", "profile"}, {"type", "line"}, {"from", {0.0, 0.05}}, {"to", {0.1, 0.05}}, {"samples", samples}};
+  };
+  json many_probes = tiny;
+  for (int i = 0; i < 1001; ++i) many_probes["probes"].push_back({{"name", "f" + std::to_string(i)}, {"type", "surge_front"}});
+  // ~449k particles x 8 values x 601 snapshots = 2.2e9 values (cap 2e9)
+  json many_snapshots = with(tiny, "/spacing", 0.00015);
+  many_snapshots["output"]["snapshot_times"] = json::array();
+  for (int i = 0; i < 600; ++i) many_snapshots["output"]["snapshot_times"].push_back(i * 0.00025);
+  // 1e6 steps x a 20000-sample line probe every step: ~480 GB of history (cap 16 GiB)
+  json huge_history = with(with(with(tiny, "/numerics/end_time", 100), "/output/probe_interval", 0), "/probes/-", line_probe(20000));
   std::string overflow = tiny.dump();
   overflow.replace(overflow.find("\"spacing\":0.005"), 15, "\"spacing\":1e999");
   return {
@@ -121,13 +134,36 @@ std::vector<Case> corpus(const std::string& id, const std::string& tiny_text) {
       {"300 unknown members", reqj("POST", "/jobs", many_unknown), 422, "/problems/invalid-case"},
       {"negative probe interval", reqj("POST", "/jobs", with(tiny, "/output/probe_interval", -1)), 422,
        "/problems/invalid-case"},
-      {"absurd end time", reqj("POST", "/jobs", with(with(tiny, "/numerics/end_time", 1e300), "/output/snapshot_times", json::array({0}))),
+      {"absurd end time", reqj("POST", "/jobs", with(with(tiny, "/numerics/end_time", 1e6), "/output/snapshot_times", json::array({0}))),
        422, "/problems/limit-exceeded"},
       {"too many steps", reqj("POST", "/jobs", with(tiny, "/numerics/time_step/dt", 1e-12)), 422,
        "/problems/limit-exceeded"},
       {"too many particles",
        reqj("POST", "/jobs", with(with(tiny, "/spacing", 0.0001), "/numerics/max_particles", 100000000)), 422,
        "/problems/limit-exceeded"},
+      // issue 8 section 2: bounded inputs
+      {"line probe of 1e6 samples", reqj("POST", "/jobs", with(tiny, "/probes/-", line_probe(1000000))), 422,
+       "/problems/limit-exceeded"},
+      {"line probe of 1e9 samples", reqj("POST", "/jobs", with(tiny, "/probes/-", line_probe(1000000000))), 422,
+       "/problems/invalid-case"},
+      {"1001 surge_front probes", reqj("POST", "/jobs", many_probes), 422, "/problems/limit-exceeded"},
+      {"snapshot values past the cap", reqj("POST", "/jobs", many_snapshots), 422, "/problems/limit-exceeded"},
+      {"result size past the cap", reqj("POST", "/jobs", huge_history), 422, "/problems/limit-exceeded"},
+      {"neighbour grid past the cap", reqj("POST", "/jobs", with(tiny, "/domain/max", json::array({10000, 0.3}))), 422,
+       "/problems/limit-exceeded"},
+      {"wall layers 2^32+1", reqj("POST", "/jobs", with(tiny, "/bodies/1/layers", 4294967297ULL)), 422,
+       "/problems/invalid-case"},
+      {"wall layers 2^31", reqj("POST", "/jobs", with(tiny, "/bodies/1/layers", 2147483648ULL)), 422,
+       "/problems/invalid-case"},
+      {"spacing 4.9e-324", reqj("POST", "/jobs", with(tiny, "/spacing", 4.9e-324)), 422, "/problems/invalid-case"},
+      {"radius 1e300", reqj("POST", "/jobs", with(tiny, "/bodies/-", json::parse(R"({"kind": "wall",
+         "circle": {"center": [0.2, 0.1], "radius": 1e300}})"))), 422, "/problems/invalid-case"},
+      {"gravity 1e308", reqj("POST", "/jobs", with(tiny, "/physics/gravity/1", -1e308)), 422, "/problems/invalid-case"},
+      {"sound speed 1e-300", reqj("POST", "/jobs", with(tiny, "/materials/water/sound_speed", 1e-300)), 422,
+       "/problems/invalid-case"},
+      {"sound speed 1e300", reqj("POST", "/jobs", with(tiny, "/materials/water/sound_speed", 1e300)), 422,
+       "/problems/invalid-case"},
+      {"end time 1e300", reqj("POST", "/jobs", with(tiny, "/numerics/end_time", 1e300)), 422, "/problems/invalid-case"},
       {"text/plain body", req("POST", "/jobs", tiny_text, {{"Content-Type", "text/plain"}}), 415,
        "/problems/unsupported-media-type"},
       {"bad idempotency key", req("POST", "/jobs", tiny_text, {{"Idempotency-Key", "has spaces in it"}}), 400,
@@ -230,6 +266,46 @@ TEST(BadInput, SlowlorisAndIdleConnectionsAreCutOff) {
   EXPECT_EQ(::recv(idle, &b, 1, 0), 0);  // closed by the server, no bytes
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(), 3.0);
   ::close(idle);
+  EXPECT_EQ(d.terminate(), 0);
+  fs::remove_all(root);
+}
+
+// issue 8 section 2: a DELETE stops a running job within a bounded time, in its set-up
+// too (core/sim/cancel.hpp: polled every fill row, every 4096 particles placed, every probe
+// set up or sampled, every snapshot field, every step). The set-up here would take tens of
+// seconds on one core: 30000 particle probes each pick their particle among 250k.
+TEST(BadInput, DeleteDuringALongSetUpFreesTheWorker) {
+  auto root = make_temp_dir("cancel");
+  Daemon d(root, {"--max-probes", "100000", "--max-body-bytes", "16777216"});
+  auto doc = tiny_case(0.01);
+  doc["spacing"] = 0.0002;  // 500 x 500 fluid particles
+  doc["probes"] = json::array();
+  for (int i = 0; i < 30000; ++i)
+    doc["probes"].push_back({{"name", "p" + std::to_string(i)}, {"type", "particle"},
+                             {"position", {0.001 * (i % 100), 0.05}}, {"fields", {"velocity"}}});
+  auto sub = d.post("/jobs", doc.dump());
+  ASSERT_EQ(sub.status, 201) << sub.body.substr(0, 400);
+  const std::string id = sub.json()["jobID"];
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (d.get("/jobs/" + id).json()["status"] != "running") {
+    ASSERT_LT(std::chrono::steady_clock::now(), deadline) << "the job never started";
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // well inside the set-up
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(d.del("/jobs/" + id).status, 200);
+  // The one worker is free again: a second job runs to the end at once.
+  auto next = d.post("/jobs", tiny_case(0.01).dump());
+  ASSERT_EQ(next.status, 201) << next.body;
+  const auto done = d.wait_done(next.json()["jobID"], 60);
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(done["status"], "successful");
+  // The bound is one solver step or one snapshot write (milliseconds at this size) plus the
+  // second job's own ~0.1 s run; 5 s leaves room for a loaded machine, and is far below
+  // the set-up that a run stopped only between steps would finish first.
+  EXPECT_LT(waited, 5.0);
+  std::printf("DELETE to second job done: %.2f s\n", waited);
+  EXPECT_EQ(d.get("/jobs/" + id).json()["status"], "dismissed");
   EXPECT_EQ(d.terminate(), 0);
   fs::remove_all(root);
 }

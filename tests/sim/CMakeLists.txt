@@ -6,3 +6,8 @@ liqsph_test(sim_checkpoint_file_test LABEL unit
 liqsph_test(sim_resume_test LABEL unit
   SOURCES resume_test.cpp
   LIBS liqsph_io liqsph_core liqsph_api)
+
+# Issue 8: no non-finite value reaches a result; cancellation in set-up and outputs.
+liqsph_test(sim_bounds_test LABEL unit
+  SOURCES bounds_test.cpp
+  LIBS liqsph_core liqsph_api)

@@ -1,0 +1,142 @@
+// The service's own caps on a valid case (server/admission.cpp), each answered by the
+// daemon as 422 limit-exceeded with the pointer of the field to change: line-probe samples,
+// the number of probes, snapshot values, the estimated result size and the neighbour grid.
+// The daemon's answers are covered by tests/server/bad_input_test.cpp.
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "api/case_parser.hpp"
+#include "server/admission.hpp"
+
+namespace {
+
+using liqsph::api::Violation;
+using nlohmann::json;
+
+// 40 x 40 fluid + a 100-particle floor, 10^4 fixed steps.
+const char* kBase = R"({
+  "name": "base", "spacing": 0.01,
+  "domain": {"min": [0, 0], "max": [1, 1]},
+  "materials": {"water": {"density": 1000, "sound_speed": 20}},
+  "bodies": [
+    {"name": "column", "kind": "fluid", "material": "water", "box": {"min": [0, 0], "max": [0.4, 0.4]}},
+    {"name": "floor", "kind": "wall", "polyline": {"points": [[0, 0], [1, 0]]}}
+  ],
+  "physics": {"gravity": [0, -9.81]},
+  "numerics": {"end_time": 1.0, "time_step": {"mode": "fixed", "dt": 1e-4}},
+  "probes": [{"name": "line", "type": "line", "from": [0.1, 0.1], "to": [0.3, 0.1]}],
+  "output": {"snapshot_times": [0.5], "probe_interval": 0.01}
+})";
+
+std::vector<Violation> limits_of(const json& doc, const liqsphd::Limits& limits = {}) {
+  return liqsphd::admission_violations(liqsph::api::parse_case(doc), limits);
+}
+
+std::string show(const std::vector<Violation>& vs) {
+  std::string out;
+  for (const auto& v : vs) out += "\n  '" + v.pointer + "' [" + v.rule + "] " + v.message;
+  return out;
+}
+
+TEST(Admission, TheBaseCaseIsWithinEveryDefault) {
+  const auto vs = limits_of(json::parse(kBase));
+  EXPECT_TRUE(vs.empty()) << show(vs);
+}
+
+TEST(Admission, LineProbeSamplesAreCappedAtTheBiggestProbe) {
+  auto doc = json::parse(kBase);
+  doc["probes"][0]["samples"] = 1000000;  // within the schema's sanity bound, not this server's
+  auto vs = limits_of(doc);
+  ASSERT_EQ(vs.size(), 1u) << show(vs);
+  EXPECT_EQ(vs[0].pointer, "/probes/0/samples");
+  EXPECT_EQ(vs[0].rule, "server_sample_limit");
+  EXPECT_NE(vs[0].message.find("20000"), std::string::npos) << vs[0].message;
+  // The cap is for all line probes together: two of 15000 exceed it, the bigger is named.
+  doc["probes"][0]["samples"] = 15000;
+  doc["probes"].push_back({{"name", "l2"}, {"type", "line"}, {"from", {0.1, 0.2}}, {"to", {0.3, 0.2}}, {"samples", 15001}});
+  vs = limits_of(doc);
+  ASSERT_EQ(vs.size(), 1u) << show(vs);
+  EXPECT_EQ(vs[0].pointer, "/probes/1/samples");
+}
+
+TEST(Admission, NumberOfProbesIsCapped) {
+  auto doc = json::parse(kBase);
+  for (int i = 0; i < 1001; ++i) doc["probes"].push_back({{"name", "f" + std::to_string(i)}, {"type", "surge_front"}});
+  const auto vs = limits_of(doc);
+  ASSERT_EQ(vs.size(), 1u) << show(vs);
+  EXPECT_EQ(vs[0].pointer, "/probes");
+  EXPECT_EQ(vs[0].rule, "server_probe_limit");
+  liqsphd::Limits more;
+  more.max_probes = 2000;
+  EXPECT_TRUE(limits_of(doc, more).empty());
+}
+
+TEST(Admission, SnapshotValuesAreCapped) {
+  auto doc = json::parse(kBase);
+  // 1700 particles x (3 + 3 velocity) values x (N + 1) snapshots
+  doc["output"]["snapshot_fields"] = {"velocity"};
+  doc["output"]["snapshot_times"] = json::array();
+  for (int i = 0; i < 99; ++i) doc["output"]["snapshot_times"].push_back(i * 0.01);
+  liqsphd::Limits limits;
+  limits.max_snapshot_values = 1700.0 * 6 * 100;  // exactly fits
+  EXPECT_TRUE(limits_of(doc, limits).empty()) << show(limits_of(doc, limits));
+  limits.max_snapshot_values -= 1;
+  const auto vs = limits_of(doc, limits);
+  ASSERT_EQ(vs.size(), 1u) << show(vs);
+  EXPECT_EQ(vs[0].pointer, "/output/snapshot_times");
+  EXPECT_EQ(vs[0].rule, "server_snapshot_limit");
+}
+
+TEST(Admission, ResultSizeNamesTheBiggerPart) {
+  auto doc = json::parse(kBase);
+  liqsphd::Limits limits;
+  limits.max_result_bytes = 1 << 20;
+  // Probes every step: 10^4 records of a 50-sample line probe (velocity x, y + support).
+  doc["output"]["probe_interval"] = 0;
+  auto vs = limits_of(doc, limits);
+  ASSERT_EQ(vs.size(), 1u) << show(vs);
+  EXPECT_EQ(vs[0].pointer, "/output/probe_interval");
+  EXPECT_EQ(vs[0].rule, "server_result_size_limit");
+  const auto est = liqsphd::estimate_results(liqsph::api::parse_case(doc), limits.max_steps);
+  EXPECT_NEAR(est.probe_records, 10001, 1);
+  EXPECT_DOUBLE_EQ(est.probe_values, est.probe_records * (1 + 3 * 50));
+  // Snapshots dominate instead.
+  doc["output"]["probe_interval"] = 0.5;
+  doc["output"]["snapshot_times"] = json::array();
+  for (int i = 0; i < 100; ++i) doc["output"]["snapshot_times"].push_back(i * 0.01);
+  vs = limits_of(doc, limits);
+  ASSERT_EQ(vs.size(), 1u) << show(vs);
+  EXPECT_EQ(vs[0].pointer, "/output/snapshot_times");
+}
+
+TEST(Admission, AdaptiveRunsEstimateTheirStepsFromTheCfl) {
+  auto doc = json::parse(kBase);
+  doc["numerics"]["time_step"] = {{"mode", "adaptive"}};
+  doc["output"]["probe_interval"] = 0;
+  // dt <= 0.25 h / c0 = 0.25 x 0.0105 / 20: at least 7620 steps over 1 s
+  const auto est = liqsphd::estimate_results(liqsph::api::parse_case(doc), 10000000);
+  EXPECT_NEAR(est.probe_records, 7620 + 1, 1);
+}
+
+TEST(Admission, NeighbourGridOverAVastDomainIsCapped) {
+  auto doc = json::parse(kBase);
+  // 1700 particles in a 10 km tank: 634920 x 63 fluid-grid cells, 1.3e6 x 133 wall-grid cells
+  doc["domain"]["max"] = {10000, 1};
+  const auto vs = limits_of(doc);
+  ASSERT_EQ(vs.size(), 1u) << show(vs);
+  EXPECT_EQ(vs[0].pointer, "/domain");
+  EXPECT_EQ(vs[0].rule, "server_grid_limit");
+}
+
+TEST(Admission, ParticleCountIsReportedAsAnEstimate) {
+  auto doc = json::parse(kBase);
+  doc["spacing"] = 0.0005;  // 800 x 800 fluid + 2000 floor
+  const auto vs = limits_of(doc);
+  ASSERT_EQ(vs.size(), 1u) << show(vs);
+  EXPECT_EQ(vs[0].pointer, "/bodies");
+  EXPECT_NE(vs[0].message.find("about 642000 particles"), std::string::npos) << vs[0].message;
+}
+
+}  // namespace
