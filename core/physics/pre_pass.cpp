@@ -69,6 +69,9 @@ void wall_pressure(PrePassContext<D>& c, const std::vector<std::uint32_t>& walls
     const double h = c.h, radius2 = std::pow(K::support() * h, 2);
     const double inv_h = 1.0 / h, wn = K::norm(h);
     [[maybe_unused]] const double gn = wn * inv_h;
+    // A copy local to this lambda: clang 14 refuses a reference to the enclosing function's
+    // parameter from the lambda inside the OpenMP region (the fuzzing build, deploy/fuzz.sh).
+    const Vec<D> g = gravity;
     const std::int64_t n = static_cast<std::int64_t>(walls.size());
 #pragma omp parallel for schedule(static)
     for (std::int64_t k = 0; k < n; ++k) {
@@ -79,7 +82,7 @@ void wall_pressure(PrePassContext<D>& c, const std::vector<std::uint32_t>& walls
         const double W = wn * K::shape(std::sqrt(r2) * inv_h);
         sum_w += W;
         sum_p += P.p[j] * W;
-        sum_g += P.rho_eval[j] * gravity.dot(xwj) * W;
+        sum_g += P.rho_eval[j] * g.dot(xwj) * W;
       });
       const double p = sum_w > 0.0 ? std::max(0.0, (sum_p + sum_g) / sum_w) : 0.0;
       P.p[w] = p;
