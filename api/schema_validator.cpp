@@ -203,9 +203,28 @@ class Translator {
     }
   }
 
+  // A keyword inside a oneOf/anyOf branch (yield_stress: a number with a maximum, or an
+  // object): the branch whose "type" the value has.
+  static const json* branch_keyword(const SchemaNodes& nodes, const std::string& rule, const json* value) {
+    if (!value) return nullptr;
+    for (const json* n : nodes)
+      for (const char* combiner : {"oneOf", "anyOf"}) {
+        if (!n->is_object() || !n->contains(combiner) || !(*n)[combiner].is_array()) continue;
+        for (const auto& b : (*n)[combiner]) {
+          if (!b.is_object() || !b.contains(rule) || !b.contains("type")) continue;
+          const std::string t = b["type"].is_string() ? b["type"].get<std::string>() : "";
+          if ((t == "number" && value->is_number()) || (t == "integer" && value->is_number_integer()) ||
+              (t == "array" && value->is_array()) || (t == "string" && value->is_string()))
+            return &b[rule];
+        }
+      }
+    return nullptr;
+  }
+
   std::string explain(const std::string& rule, const std::string& d, const json* value,
                       const SchemaNodes& nodes) const {
     const json* arg = SchemaWalker::find_keyword(nodes, rule.c_str());
+    if (!arg) arg = branch_keyword(nodes, rule, value);
     const std::string got = value ? " (got " + show(*value) + ")" : std::string();
     if (rule == "required") return "missing required member '" + quoted(d) + "'";
     if (rule == "type" && arg && value)

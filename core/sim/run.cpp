@@ -217,91 +217,91 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
   }
   // From here on the sink is open: a cancellation ends the run with finish().
   try {
-  if (control.resume_from.empty())
-    if (auto bad = take_outputs(false)) {
-      stop_unstable(*bad);
-      flush_probes();
-      close_summary();
-      sink.finish(summary);
-      return summary;
-    }
-
-  auto last_report = clock::now();
-  auto last_checkpoint = clock::now();
-  const long first_step = sim.steps();
-  const double end = spec.end_time;
-  while (sim.time() < end - end_tol && sim.steps() < spec.max_steps) {
-    poll_cancel();
-    if (checkpoints) {
-      const bool suspend = control.suspend_requested && control.suspend_requested();
-      const bool due_steps = control.checkpoint_every_steps > 0 && sim.steps() > first_step &&
-                             sim.steps() % control.checkpoint_every_steps == 0;
-      const bool due_wall = control.checkpoint_every_s > 0 &&
-                            std::chrono::duration<double>(clock::now() - last_checkpoint).count() >=
-                                control.checkpoint_every_s;
-      if (suspend || due_steps || due_wall) {
-        write_checkpoint();
-        last_checkpoint = clock::now();
-      }
-      if (suspend) {
-        summary.outcome = RunOutcome::Suspended;
-        summary.reason = "suspended at t = " + std::to_string(sim.time()) + " s (step " +
-                         std::to_string(sim.steps()) + "), checkpoint " + control.checkpoint_path.string();
+    if (control.resume_from.empty())
+      if (auto bad = take_outputs(false)) {
+        stop_unstable(*bad);
+        flush_probes();
         close_summary();
-        return summary;  // no finish(): the run goes on from the checkpoint
+        sink.finish(summary);
+        return summary;
       }
-    }
-    if (spec.time_step.adaptive) {
-      double target = end;
-      if (next_snap < snap_times.size()) target = std::min(target, snap_times[next_snap]);
-      sim.clamp_next_dt(target - sim.time());
-    }
-    auto stop = sim.step();
-    summary.peak_density_deviation = std::max(summary.peak_density_deviation, sim.monitors().max_density_deviation);
-    summary.peak_speed = std::max(summary.peak_speed, sim.monitors().max_speed);
-    {
-      const auto& range = sim.viscosity_range();
-      if (vr.rheology) {
-        vr.min = std::min(vr.min, range.min);
-        vr.max = std::max(vr.max, range.max);
-        vr.max_capped = std::max(vr.max_capped, range.capped);
+
+    auto last_report = clock::now();
+    auto last_checkpoint = clock::now();
+    const long first_step = sim.steps();
+    const double end = spec.end_time;
+    while (sim.time() < end - end_tol && sim.steps() < spec.max_steps) {
+      poll_cancel();
+      if (checkpoints) {
+        const bool suspend = control.suspend_requested && control.suspend_requested();
+        const bool due_steps = control.checkpoint_every_steps > 0 && sim.steps() > first_step &&
+                               sim.steps() % control.checkpoint_every_steps == 0;
+        const bool due_wall = control.checkpoint_every_s > 0 &&
+                              std::chrono::duration<double>(clock::now() - last_checkpoint).count() >=
+                                  control.checkpoint_every_s;
+        if (suspend || due_steps || due_wall) {
+          write_checkpoint();
+          last_checkpoint = clock::now();
+        }
+        if (suspend) {
+          summary.outcome = RunOutcome::Suspended;
+          summary.reason = "suspended at t = " + std::to_string(sim.time()) + " s (step " +
+                           std::to_string(sim.steps()) + "), checkpoint " + control.checkpoint_path.string();
+          close_summary();
+          return summary;  // no finish(): the run goes on from the checkpoint
+        }
       }
-      const double dv = sim.last_viscous_dt_bound(), other = sim.last_other_dt_bound();
-      vr.viscous_dt_min = std::min(vr.viscous_dt_min, dv);
-      vr.other_dt_min = std::min(vr.other_dt_min, other);
-      if (spec.time_step.adaptive ? dv < other : sim.last_dt() > dv) ++vr.viscous_limited_steps;
-    }
-    if (stop) {
-      stop_unstable(*stop);
-      // Keep the state that failed for inspection, unless it holds NaNs: a result file
-      // never carries non-finite numbers (take_outputs refuses them too).
-      if (stop->monitor != "non_finite")
-        if (auto bad = take_outputs(true)) summary.reason += "; the last snapshot is not written: " + bad->message;
-      break;
-    }
-    if (auto bad = take_outputs(false)) {
-      stop_unstable(*bad);
-      break;
-    }
-    if (progress && std::chrono::duration<double>(clock::now() - last_report).count() >= period) {
-      last_report = clock::now();
-      Progress p;
-      p.time = sim.time();
-      p.end_time = end;
-      p.dt = sim.last_dt();
-      p.step = sim.steps();
-      p.elapsed_s = wall_so_far();
-      p.eta_s = p.time > 0 ? p.elapsed_s * (end - p.time) / p.time : 0.0;
-      p.particle_steps_per_second = p.elapsed_s > 0 ? double(sim.fluid_count()) * p.step / p.elapsed_s : 0.0;
-      p.monitors = sim.monitors();
-      if (!progress(p)) {
-        summary.outcome = RunOutcome::Cancelled;
-        summary.reason = "cancelled at t = " + std::to_string(sim.time()) + " s";
-        take_outputs(true);  // a non-finite state is simply not written
+      if (spec.time_step.adaptive) {
+        double target = end;
+        if (next_snap < snap_times.size()) target = std::min(target, snap_times[next_snap]);
+        sim.clamp_next_dt(target - sim.time());
+      }
+      auto stop = sim.step();
+      summary.peak_density_deviation = std::max(summary.peak_density_deviation, sim.monitors().max_density_deviation);
+      summary.peak_speed = std::max(summary.peak_speed, sim.monitors().max_speed);
+      {
+        const auto& range = sim.viscosity_range();
+        if (vr.rheology) {
+          vr.min = std::min(vr.min, range.min);
+          vr.max = std::max(vr.max, range.max);
+          vr.max_capped = std::max(vr.max_capped, range.capped);
+        }
+        const double dv = sim.last_viscous_dt_bound(), other = sim.last_other_dt_bound();
+        vr.viscous_dt_min = std::min(vr.viscous_dt_min, dv);
+        vr.other_dt_min = std::min(vr.other_dt_min, other);
+        if (spec.time_step.adaptive ? dv < other : sim.last_dt() > dv) ++vr.viscous_limited_steps;
+      }
+      if (stop) {
+        stop_unstable(*stop);
+        // Keep the state that failed for inspection, unless it holds NaNs: a result file
+        // never carries non-finite numbers (take_outputs refuses them too).
+        if (stop->monitor != "non_finite")
+          if (auto bad = take_outputs(true)) summary.reason += "; the last snapshot is not written: " + bad->message;
         break;
       }
+      if (auto bad = take_outputs(false)) {
+        stop_unstable(*bad);
+        break;
+      }
+      if (progress && std::chrono::duration<double>(clock::now() - last_report).count() >= period) {
+        last_report = clock::now();
+        Progress p;
+        p.time = sim.time();
+        p.end_time = end;
+        p.dt = sim.last_dt();
+        p.step = sim.steps();
+        p.elapsed_s = wall_so_far();
+        p.eta_s = p.time > 0 ? p.elapsed_s * (end - p.time) / p.time : 0.0;
+        p.particle_steps_per_second = p.elapsed_s > 0 ? double(sim.fluid_count()) * p.step / p.elapsed_s : 0.0;
+        p.monitors = sim.monitors();
+        if (!progress(p)) {
+          summary.outcome = RunOutcome::Cancelled;
+          summary.reason = "cancelled at t = " + std::to_string(sim.time()) + " s";
+          take_outputs(true);  // a non-finite state is simply not written
+          break;
+        }
+      }
     }
-  }
   } catch (const RunCancelled&) {
     // Asked to stop in an output or before a step: nothing more is written.
     summary.outcome = RunOutcome::Cancelled;

@@ -223,6 +223,11 @@ TEST(Magnitude, VelocityComponentPointerAndRheologyBounds) {
   vs = violations(doc);
   EXPECT_TRUE(has(vs, "/materials/water/rheology/plastic_viscosity", "maximum")) << show(vs);
   EXPECT_TRUE(has(vs, "/materials/water/rheology/yield_stress", "maximum")) << show(vs);
+  for (const auto& v : vs) {  // the bound of the number branch, in the schema's own words
+    if (v.rule == "maximum" && v.pointer == "/materials/water/rheology/yield_stress") {
+      EXPECT_NE(v.message.find("must be <= 1000000000"), std::string::npos) << v.message;
+    }
+  }
   doc = base();
   doc["physics"] = {{"slope", {{"g", 1e308}, {"angle_deg", 2}}}};
   vs = violations(doc);
