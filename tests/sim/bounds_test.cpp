@@ -8,6 +8,7 @@
 #include <string>
 
 #include "api/case_parser.hpp"
+#include "core/error.hpp"
 #include "core/sim/finite_guard.hpp"
 #include "core/sim/run.hpp"
 #include "tests/validation/memory_sink.hpp"
@@ -99,6 +100,34 @@ TEST(FiniteGuard, ProbeRecordNamesTheQuantityAndProbe) {
   EXPECT_NE(r->message.find("(step 7)"), std::string::npos) << r->message;
   samples[0].values[4] = 1;
   EXPECT_FALSE(liqsph::non_finite_in(samples, {line}, 7));
+}
+
+// Past the api's checks (a CaseSpec built by hand), the engine still refuses what its
+// int-indexed grid and fill cannot hold, with a CaseError, never a wrapped-around count.
+TEST(EngineGuards, VastDomainAndVanishingSpacingAreCaseErrors) {
+  auto spec = liqsph::api::parse_case(column());
+  spec.domain_min = {-1e7, -1e7, 0};
+  spec.domain_max = {1e7, 1e7, 0};
+  spec.spacing = 1e-6;
+  spec.bodies[0].shape = liqsph::BoxShape{{0, 0, 0}, {1e-5, 1e-5, 0}};
+  spec.bodies.resize(1);
+  spec.probes.clear();
+  MemorySink sink;
+  try {
+    liqsph::run_case(spec, sink);
+    FAIL() << "a 4e25-cell grid was accepted";
+  } catch (const liqsph::CaseError& e) {
+    EXPECT_EQ(e.where(), "/domain");
+  }
+  spec = liqsph::api::parse_case(column());
+  spec.spacing = 1e-300;  // 2e299 rows: the fill refuses before it allocates
+  try {
+    liqsph::run_case(spec, sink);
+    FAIL() << "spacing 1e-300 was filled";
+  } catch (const liqsph::CaseError& e) {
+    EXPECT_EQ(e.where(), "/spacing");
+  }
+  EXPECT_FALSE(sink.finished);
 }
 
 // ---- cancellation ----
