@@ -270,6 +270,40 @@ TEST(BadInput, SlowlorisAndIdleConnectionsAreCutOff) {
   fs::remove_all(root);
 }
 
+// issue 8 section 2: each submission cap is a 422 limit-exceeded whose violation names the
+// field to change, and nothing is stored.
+TEST(BadInput, LimitExceededNamesTheField) {
+  auto root = make_temp_dir("caps");
+  Daemon d(root);
+  const auto tiny = json::parse(source_file("tests/server/data/tiny.json"));
+  auto pointer_of = [&](const json& doc) {
+    auto r = d.post("/jobs", doc.dump());
+    EXPECT_EQ(r.status, 422) << r.body.substr(0, 300);
+    const auto p = r.json();
+    EXPECT_EQ(p["type"], "/problems/limit-exceeded") << r.body.substr(0, 300);
+    return p["violations"].empty() ? std::string() : p["violations"][0]["pointer"].get<std::string>();
+  };
+  auto doc = tiny;
+  doc["probes"].push_back({{"name", "profile"}, {"type", "line"}, {"from", {0.0, 0.05}}, {"to", {0.1, 0.05}},
+                           {"samples", 1000000}});
+  EXPECT_EQ(pointer_of(doc), "/probes/2/samples");
+  doc = tiny;
+  for (int i = 0; i < 1001; ++i) doc["probes"].push_back({{"name", "f" + std::to_string(i)}, {"type", "surge_front"}});
+  EXPECT_EQ(pointer_of(doc), "/probes");
+  doc = tiny;
+  doc["numerics"]["end_time"] = 100;
+  doc["output"]["probe_interval"] = 0;
+  doc["probes"].push_back({{"name", "profile"}, {"type", "line"}, {"from", {0.0, 0.05}}, {"to", {0.1, 0.05}},
+                           {"samples", 20000}});
+  EXPECT_EQ(pointer_of(doc), "/output/probe_interval");
+  doc = tiny;
+  doc["domain"]["max"] = {10000, 0.3};
+  EXPECT_EQ(pointer_of(doc), "/domain");
+  EXPECT_EQ(d.get("/jobs").json()["jobs"].size(), 0u);
+  EXPECT_EQ(d.terminate(), 0);
+  fs::remove_all(root);
+}
+
 // issue 8 section 2: a DELETE stops a running job within a bounded time, in its set-up
 // too (core/sim/cancel.hpp: polled every fill row, every 4096 particles placed, every probe
 // set up or sampled, every snapshot field, every step). The set-up here would take tens of
