@@ -20,8 +20,9 @@ struct Limits {
   double max_end_time = 3600;             // simulated seconds
   long max_steps = 10000000;
   // Result caps (issue 8), checked at submission. Memory: a probe record holds at most
-  // (max_probe_samples + max_probes) x ~30 values ~ 5 MB; the attack's 1e4 probes cost
-  // ~63 KB RSS each, so 1000 probes stay under ~65 MB. Disk: max_result_bytes per job.
+  // (max_probe_samples + max_probes) x ~30 values ~ 5 MB; a probe costs ~77 KB of RSS in
+  // its HDF5 datasets (1000 surge_front probes on tests/server/data/tiny.json: 20 -> 97 MB
+  // max RSS), so the default stays under ~80 MB a job. Disk: max_result_bytes per job.
   // A real case stays far below: 500k particles x 16 values x 250 snapshots = 2e9 values.
   long max_probe_samples = 20000;          // line-probe sample points, all line probes together
   long max_probes = 1000;
