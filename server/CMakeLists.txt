@@ -13,6 +13,7 @@ add_library(liqsphd_lib STATIC
   job_store.cpp
   metrics.cpp
   problem.cpp
+  request_checks.cpp
   router.cpp
   routes_jobs.cpp
   routes_meta.cpp

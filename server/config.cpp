@@ -1,5 +1,6 @@
 #include "server/config.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <stdexcept>
@@ -55,6 +56,43 @@ Token to_token(const std::string& v) {
   return t;
 }
 
+std::vector<std::string> comma_list(const std::string& v) {
+  std::vector<std::string> out;
+  std::size_t at = 0;
+  while (at <= v.size()) {
+    const auto comma = std::min(v.find(',', at), v.size());
+    std::string item = trim(v.substr(at, comma - at));
+    for (auto& ch : item) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    if (!item.empty()) out.push_back(item);
+    at = comma + 1;
+  }
+  return out;
+}
+
+// allowed-hosts: host or host:port (IPv6 in brackets; a bare IPv6 literal gets them), or *.
+std::vector<std::string> to_hosts(const std::string& v) {
+  auto hosts = comma_list(v);
+  for (auto& h : hosts) {
+    if (h == "*") continue;
+    if (h.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789.-:[]") != std::string::npos)
+      throw ConfigError("allowed-hosts: '" + h + "' is not a host name, host:port or *");
+    if (h.front() != '[' && std::count(h.begin(), h.end(), ':') > 1) h = "[" + h + "]";
+  }
+  return hosts;
+}
+
+// allowed-origins: http(s)://host[:port] as a browser writes an Origin (no path, no *).
+std::vector<std::string> to_origins(const std::string& v) {
+  auto origins = comma_list(v);
+  for (auto& o : origins) {
+    while (o.ends_with('/')) o.pop_back();
+    const auto rest = o.starts_with("http://") ? o.substr(7) : o.starts_with("https://") ? o.substr(8) : "";
+    if (rest.empty() || rest.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789.-:[]") != std::string::npos)
+      throw ConfigError("allowed-origins: '" + o + "' is not an origin like https://host[:port] (no path, no *)");
+  }
+  return origins;
+}
+
 void apply(Config& c, const std::string& key, const std::string& v) {
   auto& L = c.limits;
   if (key == "address") c.address = v;
@@ -74,6 +112,8 @@ void apply(Config& c, const std::string& key, const std::string& v) {
     if (v != "requeue" && v != "resume") throw ConfigError("recovery: expected requeue or resume");
     c.recovery = v;
   } else if (key == "token") c.tokens.push_back(to_token(v));
+  else if (key == "allowed-hosts") c.allowed_hosts = to_hosts(v);
+  else if (key == "allowed-origins") c.allowed_origins = to_origins(v);
   else if (key == "max-body-bytes") L.max_body_bytes = static_cast<std::size_t>(to_long(key, v, 1024, 1L << 30));
   else if (key == "max-header-bytes") L.max_header_bytes = static_cast<std::size_t>(to_long(key, v, 1024, 1 << 20));
   else if (key == "max-particles") L.max_particles = to_double(key, v, 1, 1e9);
@@ -112,6 +152,10 @@ void read_file(Config& c, const std::string& path) {
 
 }  // namespace
 
+bool is_wildcard(const std::string& a) {
+  return a == "0.0.0.0" || a == "::" || a == "[::]" || a == "0:0:0:0:0:0:0:0" || a.empty();
+}
+
 bool is_loopback(const std::string& a) {
   return a == "127.0.0.1" || a == "::1" || a == "localhost" || a.starts_with("127.");
 }
@@ -146,6 +190,13 @@ Config load_config(int argc, char** argv) {
                       " exceeds cores = " + std::to_string(c.cores));
   if (!is_loopback(c.address) && c.tokens.empty())
     throw ConfigError("listening on " + c.address + " (not loopback) requires at least one token");
+  // On a wildcard address no Host can be derived from `address`: name them, or every
+  // request would be refused with 421.
+  if (is_wildcard(c.address) && c.allowed_hosts.empty())
+    throw ConfigError("listening on " + c.address + " (every interface) requires allowed-hosts: the names clients "
+                      "use to reach this server (e.g. allowed-hosts = sph.example.org)");
+  if (std::find(c.allowed_hosts.begin(), c.allowed_hosts.end(), "*") != c.allowed_hosts.end() && c.tokens.empty())
+    throw ConfigError("allowed-hosts = * without tokens would let any web page reach this server (DNS rebinding)");
   return c;
 }
 

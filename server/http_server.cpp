@@ -4,6 +4,7 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 
+#include <array>
 #include <chrono>
 #include <cstdio>
 
@@ -70,13 +71,14 @@ class Session : public std::enable_shared_from_this<Session> {
       std::make_shared<StreamSession>(std::move(stream_), svc_, *r.stream, std::move(buffer_))->start();
       return;
     }
-    send(std::move(r), req.keep_alive(), req.version(), req.method() == http::verb::head);
+    const bool keep_alive = req.keep_alive() && !r.close;
+    send(std::move(r), keep_alive, req.version(), req.method() == http::verb::head);
   }
 
   template <class Body>
   void finish_headers(http::response<Body>& res, const Reply& r) {
     res.set(http::field::server, "liqsphd");
-    res.set(http::field::content_type, r.content_type);
+    if (!r.content_type.empty()) res.set(http::field::content_type, r.content_type);
     for (const auto& [k, v] : r.headers) res.set(k, v);
   }
 
@@ -102,7 +104,8 @@ class Session : public std::enable_shared_from_this<Session> {
     auto res = std::make_shared<http::response<http::string_body>>(r.status, version);
     finish_headers(*res, r);
     res->keep_alive(keep_alive);
-    if (r.status != http::status::not_modified) {
+    // 204 and 304 have no body, and RFC 9110 §8.6 forbids a Content-Length on a 204.
+    if (r.status != http::status::not_modified && r.status != http::status::no_content) {
       res->content_length(r.body.size());
       if (!head) res->body() = std::move(r.body);
     }
@@ -112,8 +115,27 @@ class Session : public std::enable_shared_from_this<Session> {
   template <class Res>
   void write(std::shared_ptr<Res> res) {
     http::async_write(stream_, *res, [self = shared_from_this(), res](beast::error_code ec, std::size_t) {
-      if (ec || !res->keep_alive()) return self->close();
+      if (ec) return self->close();
+      if (!res->keep_alive()) return self->linger();
       self->read();
+    });
+  }
+
+  // After an answer that ends the connection: stop sending, then read and drop what the
+  // client still sends, for a moment, before closing. Closing with unread bytes makes the
+  // kernel answer with a reset, which can destroy our answer before the client read it.
+  void linger() {
+    beast::error_code ec;
+    stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
+    stream_.expires_after(std::chrono::seconds(2));
+    drain(0);
+  }
+
+  void drain(std::size_t so_far) {
+    stream_.async_read_some(net::buffer(discard_), [self = shared_from_this(), so_far](beast::error_code ec,
+                                                                                       std::size_t n) {
+      if (ec || so_far + n > (1u << 20)) return self->close();
+      self->drain(so_far + n);
     });
   }
 
@@ -125,6 +147,7 @@ class Session : public std::enable_shared_from_this<Session> {
 
   beast::tcp_stream stream_;
   beast::flat_buffer buffer_;
+  std::array<char, 4096> discard_{};
   std::optional<http::request_parser<http::string_body>> parser_;
   Service& svc_;
 };

@@ -2,8 +2,10 @@
 // HttpServer: the listening socket and one asynchronous Session per connection (HTTP/1.1
 // with keep-alive). Each request must arrive whole within request_timeout (slowloris),
 // with headers under max_header_bytes (431) and a body under max_body_bytes (413); a
-// request Beast cannot parse gets a 400 and the connection is closed. Event-stream
-// requests hand their socket over to a StreamSession.
+// request Beast cannot parse gets a 400 and the connection is closed, as does one whose
+// Reply says `close` (framing in doubt, see request_checks.hpp); such a close drains the
+// client's remaining bytes briefly first. Event-stream requests hand their socket over to
+// a StreamSession.
 #include <boost/asio/ip/tcp.hpp>
 
 #include "server/service.hpp"

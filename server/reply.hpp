@@ -24,16 +24,22 @@ struct StreamStart {
   std::string job_id;
   bool ndjson = false;
   std::int64_t after = 0;  // Last-Event-ID: replay what came after it
+  // Header lines ("Name: value\r\n" each) the stream's head must carry besides its own:
+  // the CORS headers route() gives an allowed origin.
+  std::string extra_headers;
 };
 
 struct Reply {
   http::status status = http::status::ok;
-  std::string content_type = "application/json";
+  std::string content_type = "application/json";  // "" sends none (204)
   std::string body;
   std::vector<std::pair<std::string, std::string>> headers;
   std::optional<FileRange> file;
   std::optional<StreamStart> stream;
   std::string route = "unmatched";  // the route pattern, for metrics
+  // Close the connection after this answer: the request's framing was in doubt (RFC 9112
+  // §6.1), so bytes after it must not be read as a next request.
+  bool close = false;
 
   Reply& header(std::string name, std::string value) {
     headers.emplace_back(std::move(name), std::move(value));

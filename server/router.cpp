@@ -4,6 +4,7 @@
 
 #include "api/status_json.hpp"
 #include "server/problem.hpp"
+#include "server/request_checks.hpp"
 #include "server/routes.hpp"
 
 namespace liqsphd {
@@ -179,8 +180,11 @@ std::optional<JobRow> visible_job(Ctx& c, const std::string& id) {
   return row;
 }
 
-Reply route(Service& svc, const Request& req) {
+namespace {
+
+Reply route_checked(Service& svc, const Request& req) {
   try {
+    if (auto refused = check_request(svc.config, req)) return std::move(*refused);
     const std::string target(req.target());
     if (target.empty() || target[0] != '/')
       return problem(http::status::bad_request, "bad-request", "Bad request target", "the target must be a path");
@@ -212,6 +216,20 @@ Reply route(Service& svc, const Request& req) {
   } catch (const std::exception& e) {
     return problem(http::status::internal_server_error, "internal", "Internal error", e.what());
   }
+}
+
+}  // namespace
+
+Reply route(Service& svc, const Request& req) {
+  Reply r = route_checked(svc, req);
+  try {
+    add_cors(svc.config, req, r);
+    if (r.stream)
+      for (const auto& [k, v] : r.headers) r.stream->extra_headers += k + ": " + v + "\r\n";
+  } catch (const std::exception&) {
+    // Only an allocation can fail here; the answer goes out without CORS headers.
+  }
+  return r;
 }
 
 }  // namespace liqsphd

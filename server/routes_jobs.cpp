@@ -20,15 +20,25 @@ bool parse_int(const std::string& s, std::int64_t& out) {
   return ec == std::errc() && p == end && !s.empty();
 }
 
+// A case is JSON and must say so. Neither a missing Content-Type nor a form encoding is
+// taken: those are what a cross-site <form> or a "simple" fetch() can send without a CORS
+// preflight, so accepting them would let any web page submit jobs (issue 8 section 4).
 bool json_content_type(const Request& req) {
   const auto it = req.find(http::field::content_type);
-  if (it == req.end()) return true;  // curl -d without -H: take it as JSON
+  if (it == req.end()) return false;
   std::string v(it->value());
   for (auto& ch : v) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
   v = v.substr(0, v.find(';'));
-  while (!v.empty() && v.back() == ' ') v.pop_back();
-  return v == "application/json" || (v.starts_with("application/") && v.ends_with("+json")) ||
-         v == "application/x-www-form-urlencoded";  // what curl -d sends by default
+  while (!v.empty() && (v.back() == ' ' || v.back() == '\t')) v.pop_back();
+  return v == "application/json" || (v.starts_with("application/") && v.ends_with("+json"));
+}
+
+Reply not_json(const Request& req, const char* what) {
+  const auto it = req.find(http::field::content_type);
+  const std::string got = it == req.end() ? "no Content-Type" : "Content-Type '" + std::string(it->value()) + "'";
+  return problem(http::status::unsupported_media_type, "unsupported-media-type", "Unsupported media type",
+                 std::string("send ") + what + " with Content-Type: application/json (got " + got + ")")
+      .header("Accept-Post", "application/json");
 }
 
 // Nesting deeper than any case needs is refused before parsing: a megabyte of '[' would
@@ -120,16 +130,12 @@ Reply submit(Ctx& c, const std::string& case_text) {
 }  // namespace
 
 Reply submit_case(Ctx& c) {
-  if (!json_content_type(c.req))
-    return problem(http::status::unsupported_media_type, "unsupported-media-type", "Unsupported media type",
-                   "send the case as application/json");
+  if (!json_content_type(c.req)) return not_json(c.req, "the case");
   return submit(c, c.req.body());
 }
 
 Reply execute_process(Ctx& c) {
-  if (!json_content_type(c.req))
-    return problem(http::status::unsupported_media_type, "unsupported-media-type", "Unsupported media type",
-                   "send the execute request as application/json");
+  if (!json_content_type(c.req)) return not_json(c.req, "the execute request");
   if (!nesting_within(c.req.body(), 34)) return too_deep();
   // ordered_json keeps the members in the client's order, so the stored case reads as sent.
   auto doc = nlohmann::ordered_json::parse(c.req.body(), nullptr, false);

@@ -1,6 +1,16 @@
 // Routes: results index, HDF5/XDMF downloads (strong ETag, byte ranges), probe histories
 // (JSON, CSV) and snapshots (JSON). Files are only ever the fixed names below inside the
 // job's own folder: nothing in the request path becomes part of a file path.
+//
+// One rule for every result route (README, "The service"):
+//  - before the job's run has begun (no run header yet: queued, or failed in set-up) and
+//    after it was dismissed (its files are gone), every route is 404 result-not-ready;
+//  - once the run has begun, every route answers. Until the job finished (successful or
+//    failed) the answer is partial: `"partial": true` in a JSON body, `Result-Partial:
+//    true` on every answer (CSV too) and `Cache-Control: no-cache`, since it will grow;
+//  - results.h5 and results.xdmf are the exception: they are written in place and are
+//    downloadable (404 result-not-ready before) only once the job finished; the index
+//    lists only the links that answer now.
 #include <sys/stat.h>
 
 #include <charconv>
@@ -18,12 +28,31 @@ using nlohmann::json;
 
 namespace {
 
-Reply not_ready(const JobRow& row) {
+bool finished(const JobRow& r) { return r.status == "successful" || r.status == "failed"; }
+
+Reply not_ready(const JobRow& row, const std::string& why) {
   return problem(http::status::not_found, problem_type::kResultNotReady, "Result not ready",
-                 "job '" + row.id + "' is " + row.status + "; results exist once it is successful or failed");
+                 "job '" + row.id + "' is " + row.status + "; " + why);
 }
 
-bool finished(const JobRow& r) { return r.status == "successful" || r.status == "failed"; }
+// The rule's first part: nullopt when the job has results to show (perhaps partial).
+std::optional<Reply> no_results(const JobRow& row) {
+  if (row.status == "dismissed") return not_ready(row, "its results were removed");
+  if (row.header_json.empty())
+    return not_ready(row, finished(row) ? "its run never began, so it has no results"
+                                        : "results appear once its run has begun");
+  return std::nullopt;
+}
+
+// The rule's second part: mark an answer about a job that is still going.
+Reply marked(Reply r, const JobRow& row) {
+  if (!finished(row)) r.header("Result-Partial", "true").header("Cache-Control", "no-cache");
+  return r;
+}
+Reply marked(json body, const JobRow& row) {
+  body["partial"] = !finished(row);
+  return marked(json_reply(body), row);
+}
 
 // The result file as it stands: results.h5 after the run, results.h5.partial during it.
 std::filesystem::path live_h5(const std::filesystem::path& dir) {
@@ -64,6 +93,32 @@ RangeParse parse_range(std::string_view v, std::uint64_t size, ByteRange& r) {
   return RangeParse::One;
 }
 
+// If-None-Match (RFC 9110 §13.1.2): "*" matches any current file; otherwise a list of
+// entity tags, compared weakly (W/ ignored). A tag is read up to its closing quote, so a
+// comma inside one does not split it.
+bool none_match_hits(std::string_view v, const std::string& etag) {
+  const auto trim = [](std::string_view s) {
+    while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+    while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+    return s;
+  };
+  if (trim(v) == "*") return true;
+  while (!v.empty()) {
+    v = trim(v);
+    if (v.starts_with(',')) {
+      v.remove_prefix(1);
+      continue;
+    }
+    if (v.starts_with("W/")) v.remove_prefix(2);
+    if (!v.starts_with('"')) return false;  // not a list of entity tags: no match
+    const auto close = v.find('"', 1);
+    if (close == std::string_view::npos) return false;
+    if (v.substr(0, close + 1) == etag) return true;
+    v.remove_prefix(close + 1);
+  }
+  return false;
+}
+
 Reply download(Ctx& c, const std::filesystem::path& path, const char* type) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode))
@@ -76,7 +131,8 @@ Reply download(Ctx& c, const std::filesystem::path& path, const char* type) {
   Reply r;
   r.content_type = type;
   r.header("ETag", etag).header("Accept-Ranges", "bytes");
-  if (auto it = c.req.find(http::field::if_none_match); it != c.req.end() && std::string(it->value()) == etag) {
+  if (auto it = c.req.find(http::field::if_none_match);
+      it != c.req.end() && none_match_hits(std::string_view(it->value().data(), it->value().size()), etag)) {
     r.status = http::status::not_modified;
     return r;
   }
@@ -173,16 +229,21 @@ std::string csv_number(const json& v) { return v.is_number() ? v.dump() : ""; }
 Reply results_index(Ctx& c, const std::string& id) {
   auto row = visible_job(c, id);
   if (!row) return no_such_job(id);
-  if (!finished(*row)) return not_ready(*row);
+  if (auto refused = no_results(*row)) return std::move(*refused);
   const std::string self = c.base() + "/jobs/" + id + "/results";
   auto link = [](std::string href, const char* rel, const char* type, std::string title) {
     return json{{"href", std::move(href)}, {"rel", rel}, {"type", type}, {"title", std::move(title)}};
   };
-  json links = json::array({link(self + "/results.h5", "enclosure", "application/x-hdf5", "HDF5 result file"),
-                            link(self + "/results.xdmf", "alternate", "application/xml", "XDMF sidecar for ParaView"),
-                            link(self + "/probes", "related", "application/json", "probe histories"),
-                            link(self + "/snapshots", "related", "application/json", "snapshots")});
-  return json_reply({{"jobID", id}, {"status", row->status}, {"links", links}});
+  json links = json::array();
+  const auto dir = c.svc.workers.job_dir(id);
+  std::error_code ec;
+  if (finished(*row) && std::filesystem::is_regular_file(dir / "results.h5", ec))
+    links.push_back(link(self + "/results.h5", "enclosure", "application/x-hdf5", "HDF5 result file"));
+  if (finished(*row) && std::filesystem::is_regular_file(dir / "results.xdmf", ec))
+    links.push_back(link(self + "/results.xdmf", "alternate", "application/xml", "XDMF sidecar for ParaView"));
+  links.push_back(link(self + "/probes", "related", "application/json", "probe histories"));
+  links.push_back(link(self + "/snapshots", "related", "application/json", "snapshots"));
+  return marked(json{{"jobID", id}, {"status", row->status}, {"links", links}}, *row);
 }
 
 Reply results_file(Ctx& c, const std::string& id, const std::string& file) {
@@ -190,14 +251,15 @@ Reply results_file(Ctx& c, const std::string& id, const std::string& file) {
   if (!row) return no_such_job(id);
   const char* type = file == "results.h5" ? "application/x-hdf5" : file == "results.xdmf" ? "application/xml" : nullptr;
   if (!type) return problem(http::status::not_found, "not-found", "No such result", "results.h5 or results.xdmf");
-  if (!finished(*row)) return not_ready(*row);
+  if (auto refused = no_results(*row)) return std::move(*refused);
+  if (!finished(*row)) return not_ready(*row, file + " can be downloaded once the job is successful or failed");
   return download(c, c.svc.workers.job_dir(id) / file, type);
 }
 
 Reply probe_list(Ctx& c, const std::string& id) {
   auto row = visible_job(c, id);
   if (!row) return no_such_job(id);
-  if (row->header_json.empty()) return not_ready(*row);
+  if (auto refused = no_results(*row)) return std::move(*refused);
   json probes = json::array();
   for (const auto& [name, h] : probe_histories(c, *row)) {
     const std::string href = c.base() + "/jobs/" + id + "/results/probes/" + name;
@@ -205,13 +267,13 @@ Reply probe_list(Ctx& c, const std::string& id) {
                       {"links", json::array({{{"href", href}, {"type", "application/json"}},
                                              {{"href", href + ".csv"}, {"type", "text/csv"}}})}});
   }
-  return json_reply({{"jobID", id}, {"probes", probes}});
+  return marked(json{{"jobID", id}, {"probes", probes}}, *row);
 }
 
 Reply probe_history(Ctx& c, const std::string& id, const std::string& raw) {
   auto row = visible_job(c, id);
   if (!row) return no_such_job(id);
-  if (row->header_json.empty()) return not_ready(*row);
+  if (auto refused = no_results(*row)) return std::move(*refused);
   std::string name = raw;
   bool csv = c.query.count("format") && c.query["format"] == "csv";
   if (name.ends_with(".csv")) name.resize(name.size() - 4), csv = true;
@@ -228,7 +290,9 @@ Reply probe_history(Ctx& c, const std::string& id, const std::string& raw) {
       for (const auto& v : h.values) col.push_back(v.value(qn, json(nullptr)));
       values[qn] = std::move(col);
     }
-    return json_reply({{"probe", name}, {"kind", h.kind}, {"quantities", h.quantities}, {"time", h.time}, {"values", values}});
+    return marked(json{{"probe", name}, {"kind", h.kind}, {"quantities", h.quantities}, {"time", h.time},
+                       {"values", values}},
+                  *row);
   }
   std::ostringstream o;
   o << "time";
@@ -250,19 +314,19 @@ Reply probe_history(Ctx& c, const std::string& id, const std::string& raw) {
   Reply r;
   r.content_type = "text/csv; charset=utf-8";
   r.body = o.str();
-  return r;
+  return marked(std::move(r), *row);
 }
 
 Reply snapshot_list(Ctx& c, const std::string& id) {
   auto row = visible_job(c, id);
   if (!row) return no_such_job(id);
-  if (row->header_json.empty()) return not_ready(*row);
+  if (auto refused = no_results(*row)) return std::move(*refused);
   std::vector<Keyed> all;
   for (const auto& e : c.svc.store.events_of(id, -1, "snapshot")) {
     auto j = json::parse(e.data, nullptr, false);
     if (j.is_object()) all.push_back({e.attempt, j.value("index", 0.0), j});
   }
-  return json_reply({{"jobID", id}, {"snapshots", current_run(std::move(all))}});
+  return marked(json{{"jobID", id}, {"snapshots", current_run(std::move(all))}}, *row);
 }
 
 Reply snapshot_data(Ctx& c, const std::string& id, const std::string& index) {
@@ -272,7 +336,7 @@ Reply snapshot_data(Ctx& c, const std::string& id, const std::string& index) {
   auto [p, ec] = std::from_chars(index.data(), index.data() + index.size(), k);
   if (ec != std::errc() || p != index.data() + index.size() || k > 999999)
     return problem(http::status::not_found, "no-such-snapshot", "No such snapshot", "snapshots are numbered 0, 1, ...");
-  if (row->header_json.empty()) return not_ready(*row);
+  if (auto refused = no_results(*row)) return std::move(*refused);
   std::vector<std::string> only;
   if (auto it = c.query.find("fields"); it != c.query.end()) {
     std::stringstream ss(it->second);
@@ -281,9 +345,10 @@ Reply snapshot_data(Ctx& c, const std::string& id, const std::string& index) {
   auto snap = read_snapshot(live_h5(c.svc.workers.job_dir(id)), k, only);
   if (!snap) return problem(http::status::not_found, "no-such-snapshot", "No such snapshot", "snapshot " + index + " was not written");
   (*snap)["jobID"] = id;
+  (*snap)["partial"] = !finished(*row);
   Reply r;
   r.body = liqsph::api::dump(*snap);
-  return r;
+  return marked(std::move(r), *row);
 }
 
 }  // namespace liqsphd
