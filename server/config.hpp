@@ -57,6 +57,13 @@ struct Config {
   std::string recovery = "requeue";
   double checkpoint_every_s = 60;
   std::vector<Token> tokens;
+  // Host names a request may address us by (issue 8: DNS rebinding). Always accepted:
+  // localhost, 127.0.0.1, [::1] and `address`; "name" matches any port, "name:port" that
+  // port only; "*" accepts any Host (needs tokens). Lower-cased at load.
+  std::vector<std::string> allowed_hosts;
+  // Origins (scheme://host[:port], lower-cased) whose pages may change state and get CORS
+  // headers; a page served by one of our own hosts is same-origin and needs no entry.
+  std::vector<std::string> allowed_origins;
   Limits limits;
 };
 
@@ -70,5 +77,6 @@ class ConfigError : public std::runtime_error {
 Config load_config(int argc, char** argv);
 
 bool is_loopback(const std::string& address);
+bool is_wildcard(const std::string& address);  // 0.0.0.0 or ::: every interface
 
 }  // namespace liqsphd

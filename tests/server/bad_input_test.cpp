@@ -38,7 +38,7 @@ std::vector<Case> corpus(const std::string& id, const std::string& tiny_text) {
   const auto tiny = json::parse(tiny_text);
   const std::string ghost = "0123456789abcdef0123456789abcdef";
   const std::string big(2 << 20, 'x');
-  std::string many_headers = "GET /health HTTP/1.1\r\nHost: x\r\n";
+  std::string many_headers = "GET /health HTTP/1.1\r\nHost: 127.0.0.1\r\n";
   for (int i = 0; i < 2000; ++i) many_headers += "X-Filler-" + std::to_string(i) + ": yes\r\n";
   many_headers += "\r\n";
   std::string deep = std::string(100000, '[') + std::string(100000, ']');
@@ -63,21 +63,21 @@ std::vector<Case> corpus(const std::string& id, const std::string& tiny_text) {
       // HTTP framing
       {"garbage request line", "GARBAGE\r\n\r\n", 400, "/problems/bad-request"},
       {"header without colon", "GET / HTTP/1.1\r\nHost x\r\n\r\n", 400, "/problems/bad-request"},
-      {"huge header value", "GET / HTTP/1.1\r\nHost: x\r\nX-Big: " + std::string(40000, 'a') + "\r\n\r\n", 431,
+      {"huge header value", "GET / HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Big: " + std::string(40000, 'a') + "\r\n\r\n", 431,
        "/problems/headers-too-large"},
       {"thousands of headers", many_headers, 431, "/problems/headers-too-large"},
       {"body over the limit", req("POST", "/jobs", big), 413, "/problems/payload-too-large"},
       {"chunked body over the limit",
-       "POST /jobs HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n200000\r\n" + std::string(0x200000, 'y') +
+       "POST /jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nTransfer-Encoding: chunked\r\n\r\n200000\r\n" + std::string(0x200000, 'y') +
            "\r\n0\r\n\r\n",
        413, "/problems/payload-too-large"},
-      {"bad content-length", "POST /jobs HTTP/1.1\r\nHost: x\r\nContent-Length: abc\r\n\r\n", 400,
+      {"bad content-length", "POST /jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: abc\r\n\r\n", 400,
        "/problems/bad-request"},
-      {"bad chunk size", "POST /jobs HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\nzz\r\n", 400,
+      {"bad chunk size", "POST /jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nTransfer-Encoding: chunked\r\n\r\nzz\r\n", 400,
        "/problems/bad-request"},
-      {"NUL in header", std::string("GET / HTTP/1.1\r\nHost: x\r\nX-A: a\0b\r\n\r\n", 38), 400,
+      {"NUL in header", std::string("GET / HTTP/1.1\r\nHost: 127.0.0.1\r\nX-A: a\0b\r\n\r\n", 46), 400,
        "/problems/bad-request"},
-      {"target not a path", "GET http:x HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n", 400, "/problems/bad-request"},
+      {"target not a path", "GET http:x HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n", 400, "/problems/bad-request"},
       // routing
       {"unknown path", req("GET", "/nope"), 404, "/problems/not-found"},
       {"PUT /jobs", req("PUT", "/jobs", "{}"), 405, "/problems/method-not-allowed"},
@@ -177,6 +177,69 @@ std::vector<Case> corpus(const std::string& id, const std::string& tiny_text) {
       {"execute not JSON", req("POST", "/processes/sph/execution", "nope"), 400, "/problems/malformed-json"},
       {"execute invalid case", req("POST", "/processes/sph/execution", "{\"inputs\": {\"name\": 5}}"), 422,
        "/problems/invalid-case"},
+      // issue 8 section 4: web-page control
+      {"rebinding Host on a dismiss", "DELETE " + J + " HTTP/1.1\r\nHost: evil.example:8080\r\nConnection: close\r\n\r\n",
+       421, "/problems/misdirected-request"},
+      {"rebinding Host on a list", "GET /jobs HTTP/1.1\r\nHost: evil.example\r\nConnection: close\r\n\r\n", 421,
+       "/problems/misdirected-request"},
+      {"loopback name as a prefix", "GET /jobs HTTP/1.1\r\nHost: localhost.evil.example\r\nConnection: close\r\n\r\n",
+       421, "/problems/misdirected-request"},
+      {"Host with a path", "GET /jobs HTTP/1.1\r\nHost: 127.0.0.1/x\r\nConnection: close\r\n\r\n", 400,
+       "/problems/bad-host"},
+      {"Host with a bad port", "GET /jobs HTTP/1.1\r\nHost: 127.0.0.1:80x\r\nConnection: close\r\n\r\n", 400,
+       "/problems/bad-host"},
+      {"no Host in HTTP/1.1", "GET /jobs HTTP/1.1\r\nConnection: close\r\n\r\n", 400, "/problems/missing-host"},
+      {"two Hosts", req("GET", "/jobs", "", {{"Host", "evil.example"}}), 400, "/problems/duplicate-field"},
+      {"two Authorization fields", req("GET", "/jobs", "", {{"Authorization", "Bearer a"}, {"Authorization", "Bearer b"}}),
+       400, "/problems/duplicate-field"},
+      {"two Content-Types",
+       req("POST", "/jobs", tiny_text, {{"Content-Type", "application/json"}, {"Content-Type", "text/plain"}}), 400,
+       "/problems/duplicate-field"},
+      {"two different Content-Lengths",
+       "POST /jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\nContent-Length: 2\r\n"
+       "Content-Length: 3\r\n\r\n{} ",
+       400, "/problems/bad-request"},
+      {"two equal Content-Lengths",
+       "POST /jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\nContent-Length: 2\r\n"
+       "Content-Length: 2\r\n\r\n{}",
+       400, "/problems/duplicate-field"},
+      {"xchunked with Content-Length",
+       "POST /jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\nTransfer-Encoding: xchunked\r\n"
+       "Content-Length: 2\r\n\r\n{}",
+       400, "/problems/bad-transfer-encoding"},
+      {"xchunked alone",
+       "POST /jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\nTransfer-Encoding: xchunked\r\n\r\n",
+       400, "/problems/bad-transfer-encoding"},
+      {"gzip then chunked",
+       "POST /jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\nTransfer-Encoding: gzip, chunked\r\n"
+       "\r\n0\r\n\r\n",
+       400, "/problems/bad-transfer-encoding"},
+      {"Content-Length then chunked",
+       "POST /jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: 2\r\nTransfer-Encoding: chunked\r\n\r\n{}", 400,
+       "/problems/bad-request"},
+      {"chunked twice",
+       "POST /jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nTransfer-Encoding: chunked\r\nTransfer-Encoding: chunked\r\n\r\n0\r\n\r\n",
+       400, "/problems/bad-request"},
+      {"form-encoded case", req("POST", "/jobs", tiny_text, {{"Content-Type", "application/x-www-form-urlencoded"}}), 415,
+       "/problems/unsupported-media-type"},
+      {"case without Content-Type",
+       "POST /jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\nContent-Length: " +
+           std::to_string(tiny_text.size()) + "\r\n\r\n" + tiny_text,
+       415, "/problems/unsupported-media-type"},
+      {"form-encoded execute",
+       req("POST", "/processes/sph/execution", "{\"inputs\": " + tiny_text + "}",
+           {{"Content-Type", "application/x-www-form-urlencoded"}}),
+       415, "/problems/unsupported-media-type"},
+      {"foreign Origin submits", req("POST", "/jobs", tiny_text, {{"Origin", "http://evil.example"}}), 403,
+       "/problems/forbidden-origin"},
+      {"foreign Origin dismisses", req("DELETE", J, "", {{"Origin", "http://evil.example"}}), 403,
+       "/problems/forbidden-origin"},
+      {"null Origin dismisses", req("DELETE", J, "", {{"Origin", "null"}}), 403, "/problems/forbidden-origin"},
+      {"own host on another port", req("DELETE", J, "", {{"Origin", "http://127.0.0.1:1"}}), 403,
+       "/problems/forbidden-origin"},
+      {"foreign preflight",
+       req("OPTIONS", "/jobs", "", {{"Origin", "http://evil.example"}, {"Access-Control-Request-Method", "DELETE"}}), 403,
+       "/problems/forbidden-origin"},
   };
 }
 
@@ -245,7 +308,7 @@ TEST(BadInput, SlowlorisAndIdleConnectionsAreCutOff) {
   auto root = make_temp_dir("slow");
   Daemon d(root, {"--request-timeout", "1"});
   const int fd = connect_to(d.port(), 5);
-  ASSERT_TRUE(send_all(fd, "GET /health HTTP/1.1\r\nHost: x\r\n"));
+  ASSERT_TRUE(send_all(fd, "GET /health HTTP/1.1\r\nHost: 127.0.0.1\r\n"));
   const auto t0 = std::chrono::steady_clock::now();
   bool closed = false;
   for (int i = 0; i < 20 && !closed; ++i) {
