@@ -2,7 +2,6 @@
 // Daemon configuration: defaults that work out of the box (loopback, ./var, one worker),
 // overridden by a config file (`key = value` lines) and then by flags (`--key value` or
 // `--key=value`, the same keys). See deploy/liqsphd.conf for every key.
-#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -38,11 +37,6 @@ struct Limits {
   // connection: a slowloris client trickling bytes is cut off after this.
   double request_timeout_s = 10;
   std::size_t stream_queue = 256;         // events buffered per stream client
-  // Bytes one stream may hold for its client (its send buffer, and as much again queued
-  // from the solver); a client further behind is fed from the event log as it reads.
-  std::size_t stream_buffer_bytes = 64 << 10;
-  double stream_stall_timeout_s = 30;     // a stream that writes nothing for this long is closed
-  std::size_t max_event_bytes = 256 << 10;  // one logged event's data; larger samples stay in the file
 };
 
 struct Config {
@@ -62,16 +56,6 @@ struct Config {
   // checkpoint (written every checkpoint_every_s, and on SIGTERM).
   std::string recovery = "requeue";
   double checkpoint_every_s = 60;
-  // Faults (issue 8). Below min_free_bytes free in the data folder no job is claimed or
-  // accepted and a running one stops (failed, with the reason): 256 MiB leaves room for the
-  // database to record that, and for a few snapshots in flight. A job that was running
-  // max_interruptions times when the daemon died is failed, not re-queued (poison job).
-  std::uint64_t min_free_bytes = 256ull << 20;
-  int max_interruptions = 2;
-  // How long a database write waits out a lock held by another process (a backup, an
-  // operator's sqlite3) before it gives up: an HTTP request then gets 503, a job fails.
-  double db_patience_s = 5;
-  double worker_db_patience_s = 120;
   std::vector<Token> tokens;
   // Host names a request may address us by (issue 8: DNS rebinding). Always accepted:
   // localhost, 127.0.0.1, [::1] and `address`; "name" matches any port, "name:port" that
