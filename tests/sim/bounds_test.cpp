@@ -102,6 +102,29 @@ TEST(FiniteGuard, ProbeRecordNamesTheQuantityAndProbe) {
   EXPECT_FALSE(liqsph::non_finite_in(samples, {line}, 7));
 }
 
+// Probe records reach the sink in batches of at most 256 records or about 1 Mi values
+// (8 MiB), so wide line probes do not pile up in memory between flushes.
+TEST(ProbeBatches, WideRecordsAreFlushedByTheirSize) {
+  struct Batches : MemorySink {
+    std::vector<std::size_t> values;
+    void probe_samples(const std::vector<liqsph::ProbeSample>& s) override {
+      std::size_t n = 0;
+      for (const auto& x : s) n += x.values.size();
+      values.push_back(n);
+      MemorySink::probe_samples(s);
+    }
+  } sink;
+  auto doc = column();
+  doc["probes"][1]["samples"] = 20000;  // 3 x 20000 values a record (velocity x, y, support)
+  doc["numerics"]["end_time"] = 0.004;  // 41 records
+  doc["output"]["snapshot_times"] = {0};
+  const auto summary = liqsph::run_case(liqsph::api::parse_case(doc), sink);
+  ASSERT_EQ(summary.outcome, RunOutcome::Completed) << summary.reason;
+  ASSERT_GE(sink.values.size(), 3u);  // 41 records of 60001 values: flushed every 18
+  for (std::size_t k = 0; k < sink.values.size(); ++k)
+    EXPECT_LE(sink.values[k], (std::size_t{1} << 20) + 60001) << "batch " << k;
+}
+
 // Past the api's checks (a CaseSpec built by hand), the engine still refuses what its
 // int-indexed grid and fill cannot hold, with a CaseError, never a wrapped-around count.
 TEST(EngineGuards, VastDomainAndVanishingSpacingAreCaseErrors) {
