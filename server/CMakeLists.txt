@@ -12,6 +12,7 @@ add_library(liqsphd_lib STATIC
   job_sink.cpp
   job_store.cpp
   metrics.cpp
+  probe_reader.cpp
   problem.cpp
   request_checks.cpp
   router.cpp

@@ -128,6 +128,9 @@ void apply(Config& c, const std::string& key, const std::string& v) {
   else if (key == "max-queued") L.max_queued = static_cast<int>(to_long(key, v, 1, 10000000));
   else if (key == "request-timeout") L.request_timeout_s = to_double(key, v, 0.1, 3600);
   else if (key == "stream-queue") L.stream_queue = static_cast<std::size_t>(to_long(key, v, 2, 1 << 20));
+  else if (key == "stream-buffer-bytes") L.stream_buffer_bytes = static_cast<std::size_t>(to_long(key, v, 1024, 1L << 30));
+  else if (key == "stream-stall-timeout") L.stream_stall_timeout_s = to_double(key, v, 0.1, 86400);
+  else if (key == "max-event-bytes") L.max_event_bytes = static_cast<std::size_t>(to_long(key, v, 1024, 1L << 30));
   else throw ConfigError("unknown setting '" + key + "'");
 }
 

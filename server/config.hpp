@@ -37,6 +37,11 @@ struct Limits {
   // connection: a slowloris client trickling bytes is cut off after this.
   double request_timeout_s = 10;
   std::size_t stream_queue = 256;         // events buffered per stream client
+  // Bytes one stream may hold for its client (its send buffer, and as much again queued
+  // from the solver); a client further behind is fed from the event log as it reads.
+  std::size_t stream_buffer_bytes = 64 << 10;
+  double stream_stall_timeout_s = 30;     // a stream that writes nothing for this long is closed
+  std::size_t max_event_bytes = 64 << 10;  // one logged event's data; larger samples stay in the file
 };
 
 struct Config {

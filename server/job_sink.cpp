@@ -6,11 +6,15 @@ namespace liqsphd {
 
 JobSink::JobSink(JobStore& store, EventHub& hub, std::string job_id, int attempt,
                  const std::filesystem::path& dir)
-    : store_(store), hub_(hub), id_(std::move(job_id)), attempt_(attempt), writer_(dir) {}
+    : store_(store), hub_(hub), id_(std::move(job_id)), attempt_(attempt), writer_(dir),
+      max_event_bytes_(hub.max_event_bytes()) {
+  // The worker publishes progress and end events without an attempt: the hub fills it in.
+  hub_.begin_attempt(id_, attempt_);
+}
 
 std::int64_t JobSink::emit(const std::string& type, const std::string& data) {
   const auto seq = store_.append_event(id_, attempt_, type, data);
-  hub_.publish(id_, {seq, type, data});
+  hub_.publish(id_, {seq, type, data, attempt_});
   return seq;
 }
 
@@ -42,8 +46,34 @@ void JobSink::snapshot(const liqsph::SnapshotView& snap) {
 }
 
 void JobSink::probe_samples(const std::vector<liqsph::ProbeSample>& samples) {
+  // The file first: a reference in the log must find its sample there.
   writer_.probe_samples(samples);
-  emit("probe", liqsph::api::dump(liqsph::api::probe_samples_json(header_, samples)));
+  // {"samples":[...]}: the envelope's bytes, then each sample's and a comma between.
+  constexpr std::size_t kEnvelope = sizeof("{\"samples\":[]}") - 1;
+  std::string batch;
+  auto send = [&] {
+    if (batch.empty()) return;
+    emit("probe", "{\"samples\":[" + batch + "]}");
+    batch.clear();
+  };
+  for (const auto& s : samples) {
+    const auto one = liqsph::api::probe_samples_json(header_, {s});
+    const auto& items = one["samples"];
+    if (items.empty()) continue;
+    std::string text = liqsph::api::dump(items[0]);
+    if (text.size() + kEnvelope > max_event_bytes_) {
+      const auto& name = header_.probes[s.probe].name;
+      nlohmann::json ref{{"probe", name},
+                         {"time", items[0]["time"]},
+                         {"in_results_file", true},
+                         {"href", "/jobs/" + id_ + "/results/probes/" + name}};
+      text = liqsph::api::dump(ref);
+    }
+    if (!batch.empty() && batch.size() + 1 + text.size() + kEnvelope > max_event_bytes_) send();
+    if (!batch.empty()) batch += ',';
+    batch += text;
+  }
+  send();
 }
 
 void JobSink::finish(const liqsph::RunSummary& summary) { writer_.finish(summary); }

@@ -2,6 +2,9 @@
 // JobSink: the ResultSink a worker hands to run_case. It forwards everything to the HDF5
 // writer (the result file) and records what a client may follow live — the header, probe
 // samples and snapshot-ready notices — as events in the store, then publishes them.
+// No event's data exceeds the hub's max-event-bytes: a probe batch is split over several
+// events, and a single sample too large for one is logged as a reference to the result
+// file, where its values are (GET /jobs/{id}/results/probes/{name} reads them from there).
 #include <string>
 
 #include "core/io/hdf5_writer.hpp"
@@ -32,6 +35,7 @@ class JobSink : public liqsph::ResultSink {
   int attempt_;
   liqsph::io::Hdf5ResultWriter writer_;
   liqsph::RunHeader header_;
+  std::size_t max_event_bytes_;
   std::size_t snapshots_ = 0;
 };
 

@@ -326,12 +326,19 @@ std::int64_t JobStore::append_event(const std::string& id, int attempt, const st
   return seq;
 }
 
-std::vector<Event> JobStore::events_after(const std::string& id, std::int64_t after, int limit) {
+std::vector<Event> JobStore::events_after(const std::string& id, std::int64_t after, int limit,
+                                         std::size_t max_bytes) {
   Lease db(*this);
   Stmt q(*db, "SELECT seq, type, data, attempt FROM events WHERE job_id = ? AND seq > ? ORDER BY seq LIMIT ?");
   q.bind(1, id).bind(2, after).bind(3, limit);
   std::vector<Event> out;
-  while (q.step()) out.push_back({q.i64(0), q.text(1), q.text(2), static_cast<int>(q.i64(3))});
+  std::size_t bytes = 0;
+  while (q.step()) {
+    Event e{q.i64(0), q.text(1), q.text(2), static_cast<int>(q.i64(3))};
+    bytes += e.data.size();
+    if (!out.empty() && bytes > max_bytes) break;
+    out.push_back(std::move(e));
+  }
   return out;
 }
 

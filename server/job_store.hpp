@@ -86,7 +86,10 @@ class JobStore {
 
   std::int64_t append_event(const std::string& id, int attempt, const std::string& type,
                             const std::string& data);
-  std::vector<Event> events_after(const std::string& id, std::int64_t after, int limit);
+  // At most `limit` events and, past the first, at most `max_bytes` of data in all: a
+  // stream reads the log in batches its client can take.
+  std::vector<Event> events_after(const std::string& id, std::int64_t after, int limit,
+                                  std::size_t max_bytes = SIZE_MAX);
   // attempt < 0: every attempt's.
   std::vector<Event> events_of(const std::string& id, int attempt, const std::string& type);
   std::vector<HistoryEntry> history(const std::string& id);

@@ -20,6 +20,7 @@
 #include "api/status_json.hpp"
 #include "server/problem.hpp"
 #include "server/routes.hpp"
+#include "server/probe_reader.hpp"
 #include "server/snapshot_reader.hpp"
 
 namespace liqsphd {
@@ -217,7 +218,20 @@ std::map<std::string, ProbeHistory> probe_histories(Ctx& c, const JobRow& row) {
     auto it = out.find(s.value("probe", ""));
     if (it == out.end()) continue;
     it->second.time.push_back(s.value("time", 0.0));
-    it->second.values.push_back(s.value("values", json::object()));
+    // A sample too large for an event: its values are only in the result file (null here).
+    it->second.values.push_back(s.value("in_results_file", false) ? json(nullptr) : s.value("values", json::object()));
+  }
+  for (auto& [name, h] : out) {
+    std::vector<double> times;
+    for (std::size_t i = 0; i < h.values.size(); ++i)
+      if (h.values[i].is_null()) times.push_back(h.time[i]);
+    if (times.empty()) continue;
+    const auto rows = read_probe_rows(live_h5(c.svc.workers.job_dir(row.id)), name, times);
+    for (std::size_t i = 0; i < h.values.size(); ++i)
+      if (h.values[i].is_null()) {
+        auto r = rows.find(h.time[i]);
+        h.values[i] = r == rows.end() ? json::object() : r->second;
+      }
   }
   return out;
 }
