@@ -6,6 +6,7 @@ find_package(Threads REQUIRED)
 add_library(liqsphd_lib STATIC
   admission.cpp
   config.cpp
+  disk_guard.cpp
   event_hub.cpp
   http_server.cpp
   job_json.cpp
@@ -21,6 +22,7 @@ add_library(liqsphd_lib STATIC
   routes_results.cpp
   snapshot_reader.cpp
   sqlite.cpp
+  startup.cpp
   stream_session.cpp
   workers.cpp)
 target_include_directories(liqsphd_lib PUBLIC ${PROJECT_SOURCE_DIR})

@@ -111,7 +111,11 @@ void apply(Config& c, const std::string& key, const std::string& v) {
   else if (key == "recovery") {
     if (v != "requeue" && v != "resume") throw ConfigError("recovery: expected requeue or resume");
     c.recovery = v;
-  } else if (key == "token") c.tokens.push_back(to_token(v));
+  } else if (key == "min-free-bytes") c.min_free_bytes = static_cast<std::uint64_t>(to_long(key, v, 0, 1L << 50));
+  else if (key == "max-interruptions") c.max_interruptions = static_cast<int>(to_long(key, v, 1, 1000));
+  else if (key == "db-patience") c.db_patience_s = to_double(key, v, 0.1, 3600);
+  else if (key == "worker-db-patience") c.worker_db_patience_s = to_double(key, v, 0.1, 86400);
+  else if (key == "token") c.tokens.push_back(to_token(v));
   else if (key == "allowed-hosts") c.allowed_hosts = to_hosts(v);
   else if (key == "allowed-origins") c.allowed_origins = to_origins(v);
   else if (key == "max-body-bytes") L.max_body_bytes = static_cast<std::size_t>(to_long(key, v, 1024, 1L << 30));

@@ -2,6 +2,7 @@
 // Daemon configuration: defaults that work out of the box (loopback, ./var, one worker),
 // overridden by a config file (`key = value` lines) and then by flags (`--key value` or
 // `--key=value`, the same keys). See deploy/liqsphd.conf for every key.
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -61,6 +62,16 @@ struct Config {
   // checkpoint (written every checkpoint_every_s, and on SIGTERM).
   std::string recovery = "requeue";
   double checkpoint_every_s = 60;
+  // Faults (issue 8). Below min_free_bytes free in the data folder no job is claimed or
+  // accepted and a running one stops (failed, with the reason): 256 MiB leaves room for the
+  // database to record that, and for a few snapshots in flight. A job that was running
+  // max_interruptions times when the daemon died is failed, not re-queued (poison job).
+  std::uint64_t min_free_bytes = 256ull << 20;
+  int max_interruptions = 2;
+  // How long a database write waits out a lock held by another process (a backup, an
+  // operator's sqlite3) before it gives up: an HTTP request then gets 503, a job fails.
+  double db_patience_s = 5;
+  double worker_db_patience_s = 120;
   std::vector<Token> tokens;
   // Host names a request may address us by (issue 8: DNS rebinding). Always accepted:
   // localhost, 127.0.0.1, [::1] and `address`; "name" matches any port, "name:port" that

@@ -1,5 +1,6 @@
 #include "server/http_server.hpp"
 
+#include <boost/asio/steady_timer.hpp>
 #include <boost/asio/strand.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
@@ -177,7 +178,18 @@ void HttpServer::stop_accepting() {
 void HttpServer::accept() {
   acceptor_.async_accept(net::make_strand(ioc_), [this](beast::error_code ec, tcp::socket socket) {
     if (ec == net::error::operation_aborted || !acceptor_.is_open()) return;
-    if (!ec) std::make_shared<Session>(std::move(socket), svc_)->start();
+    if (ec) {
+      // Out of descriptors or memory (EMFILE, ENFILE, ENOBUFS): accepting again at once
+      // would spin; wait a little, and never stop accepting.
+      auto t = std::make_shared<net::steady_timer>(acceptor_.get_executor(), std::chrono::milliseconds(100));
+      t->async_wait([this, t](beast::error_code) { accept(); });
+      return;
+    }
+    try {
+      std::make_shared<Session>(std::move(socket), svc_)->start();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "liqsphd: cannot serve a connection: %s\n", e.what());
+    }
     accept();
   });
 }

@@ -2,6 +2,9 @@
 
 #include <chrono>
 #include <random>
+#include <thread>
+
+#include <nlohmann/json.hpp>
 
 namespace liqsphd {
 
@@ -22,6 +25,7 @@ CREATE TABLE IF NOT EXISTS jobs(
   live_json TEXT NOT NULL DEFAULT '', summary_json TEXT NOT NULL DEFAULT '',
   header_json TEXT NOT NULL DEFAULT '', message TEXT NOT NULL DEFAULT '',
   attempts INTEGER NOT NULL DEFAULT 0,
+  interruptions INTEGER NOT NULL DEFAULT 0,
   lease_owner TEXT, lease_expires REAL,
   UNIQUE(owner, idempotency_key));
 CREATE INDEX IF NOT EXISTS jobs_by_status ON jobs(status, n);
@@ -37,7 +41,7 @@ CREATE TABLE IF NOT EXISTS events(
 
 constexpr const char* kColumns =
     "id, n, owner, status, case_name, case_json, created, started, finished, updated, progress, "
-    "live_json, summary_json, header_json, message, attempts";
+    "live_json, summary_json, header_json, message, attempts, interruptions";
 
 JobRow read_row(const Stmt& s) {
   JobRow r;
@@ -57,6 +61,7 @@ JobRow read_row(const Stmt& s) {
   r.header_json = s.text(13);
   r.message = s.text(14);
   r.attempts = static_cast<int>(s.i64(15));
+  r.interruptions = static_cast<int>(s.i64(16));
   return r;
 }
 
@@ -87,13 +92,65 @@ class JobStore::Lease {
   std::unique_ptr<Db> db_;
 };
 
+namespace {
+thread_local double t_patience = JobStore::kDefaultPatience;
+}
+
+JobStore::Patience::Patience(double seconds) : previous_(t_patience) { t_patience = seconds; }
+JobStore::Patience::~Patience() { t_patience = previous_; }
+double JobStore::Patience::current() { return t_patience; }
+
+// Retries while the lock is held elsewhere: 20 ms doubling to 500 ms between tries (each try
+// also waits SQLite's own busy_timeout), until this thread's patience is spent.
+template <class Fn>
+auto JobStore::with_retry(const char* what, Fn&& fn) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(Patience::current());
+  auto pause = std::chrono::milliseconds(20);
+  for (;;) {
+    try {
+      return fn();
+    } catch (const DbError& e) {
+      if (!e.busy()) throw;
+      if (std::chrono::steady_clock::now() + pause >= deadline)
+        throw DbError(std::string(what) + ": the database stayed locked by another connection or process for " +
+                          std::to_string(static_cast<int>(Patience::current())) + " s (" + e.what() + ")",
+                      e.code());
+      std::this_thread::sleep_for(pause);
+      pause = std::min(pause * 2, std::chrono::milliseconds(500));
+    }
+  }
+}
+
+template <class Fn>
+auto JobStore::write(const char* what, Fn&& fn) {
+  return with_retry(what, [&] {
+    Lease db(*this);
+    WriteTx tx(*db);
+    if constexpr (std::is_void_v<decltype(fn(*db))>) {
+      fn(*db);
+      tx.commit();
+    } else {
+      auto out = fn(*db);
+      tx.commit();
+      return out;
+    }
+  });
+}
+
+template <class Fn>
+auto JobStore::read(const char* what, Fn&& fn) {
+  return with_retry(what, [&] {
+    Lease db(*this);
+    return fn(*db);
+  });
+}
+
 double JobStore::now() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
 JobStore::JobStore(std::string db_path) : path_(std::move(db_path)) {
-  Lease db(*this);
-  migrate(*db);
+  write("migrate", [&](Db& db) { migrate(db); });
 }
 
 std::unique_ptr<Db> JobStore::acquire() {
@@ -110,13 +167,25 @@ std::unique_ptr<Db> JobStore::acquire() {
 
 void JobStore::release(std::unique_ptr<Db> db) {
   std::lock_guard lock(pool_mutex_);
-  if (pool_.size() < 16) pool_.push_back(std::move(db));
+  if (db && pool_.size() < 16) pool_.push_back(std::move(db));
 }
 
 void JobStore::migrate(Db& db) {
-  WriteTx tx(db);
   db.exec(kSchema);
-  tx.commit();
+  // Databases made before the poison-job count: add its column (a no-op once present).
+  bool has_interruptions = false;
+  Stmt cols(db, "PRAGMA table_info(jobs)");
+  while (cols.step()) has_interruptions |= cols.text(1) == "interruptions";
+  if (!has_interruptions) db.exec("ALTER TABLE jobs ADD COLUMN interruptions INTEGER NOT NULL DEFAULT 0");
+}
+
+std::string JobStore::quick_check() {
+  return read("quick_check", [](Db& db) {
+    Stmt q(db, "PRAGMA quick_check(5)");
+    std::string out;
+    while (q.step()) out += (out.empty() ? "" : "; ") + q.text(0);
+    return out;
+  });
 }
 
 void JobStore::add_history(Db& db, const std::string& id, const std::string& status,
@@ -126,35 +195,34 @@ void JobStore::add_history(Db& db, const std::string& id, const std::string& sta
 }
 
 std::pair<JobRow, bool> JobStore::create(const NewJob& job) {
-  Lease db(*this);
-  WriteTx tx(*db);
-  if (job.idempotency_key) {
-    Stmt q(*db, std::string("SELECT ") + kColumns + " FROM jobs WHERE owner = ? AND idempotency_key = ?");
-    q.bind(1, job.owner).bind(2, *job.idempotency_key);
-    if (q.step()) return {read_row(q), false};
-  }
-  const std::string id = new_job_id();
-  const double t = now();
-  Stmt(*db, "INSERT INTO jobs(id, owner, status, case_name, case_json, idempotency_key, created, updated) "
-            "VALUES(?,?,'accepted',?,?,?,?,?)")
-      .bind(1, id).bind(2, job.owner).bind(3, job.case_name).bind(4, job.case_json)
-      .bind(5, job.idempotency_key).bind(6, t).bind(7, t).run();
-  add_history(*db, id, "accepted", "");
-  append_event_in_tx(*db, id, 0, "status", R"({"status":"accepted"})");
-  Stmt q(*db, std::string("SELECT ") + kColumns + " FROM jobs WHERE id = ?");
-  q.bind(1, id);
-  q.step();
-  JobRow row = read_row(q);
-  tx.commit();
-  return {row, true};
+  return write("create job", [&](Db& db) -> std::pair<JobRow, bool> {
+    if (job.idempotency_key) {
+      Stmt q(db, std::string("SELECT ") + kColumns + " FROM jobs WHERE owner = ? AND idempotency_key = ?");
+      q.bind(1, job.owner).bind(2, *job.idempotency_key);
+      if (q.step()) return {read_row(q), false};
+    }
+    const std::string id = new_job_id();
+    const double t = now();
+    Stmt(db, "INSERT INTO jobs(id, owner, status, case_name, case_json, idempotency_key, created, updated) "
+             "VALUES(?,?,'accepted',?,?,?,?,?)")
+        .bind(1, id).bind(2, job.owner).bind(3, job.case_name).bind(4, job.case_json)
+        .bind(5, job.idempotency_key).bind(6, t).bind(7, t).run();
+    add_history(db, id, "accepted", "");
+    append_event_in_tx(db, id, 0, "status", R"({"status":"accepted"})");
+    Stmt q(db, std::string("SELECT ") + kColumns + " FROM jobs WHERE id = ?");
+    q.bind(1, id);
+    q.step();
+    return {read_row(q), true};
+  });
 }
 
 std::optional<JobRow> JobStore::get(const std::string& id) {
-  Lease db(*this);
-  Stmt q(*db, std::string("SELECT ") + kColumns + " FROM jobs WHERE id = ?");
-  q.bind(1, id);
-  if (!q.step()) return std::nullopt;
-  return read_row(q);
+  return read("get job", [&](Db& db) -> std::optional<JobRow> {
+    Stmt q(db, std::string("SELECT ") + kColumns + " FROM jobs WHERE id = ?");
+    q.bind(1, id);
+    if (!q.step()) return std::nullopt;
+    return read_row(q);
+  });
 }
 
 std::vector<JobRow> JobStore::list(const std::string& owner, const std::vector<std::string>& statuses,
@@ -167,142 +235,181 @@ std::vector<JobRow> JobStore::list(const std::string& owner, const std::vector<s
     sql += ")";
   }
   sql += " ORDER BY n DESC LIMIT ?";
-  Lease db(*this);
-  Stmt q(*db, sql);
-  int k = 1;
-  q.bind(k++, before.value_or(INT64_MAX));
-  if (!owner.empty()) q.bind(k++, owner);
-  for (const auto& s : statuses) q.bind(k++, s);
-  q.bind(k, limit);
-  std::vector<JobRow> rows;
-  while (q.step()) rows.push_back(read_row(q));
-  return rows;
+  return read("list jobs", [&](Db& db) {
+    Stmt q(db, sql);
+    int k = 1;
+    q.bind(k++, before.value_or(INT64_MAX));
+    if (!owner.empty()) q.bind(k++, owner);
+    for (const auto& s : statuses) q.bind(k++, s);
+    q.bind(k, limit);
+    std::vector<JobRow> rows;
+    while (q.step()) rows.push_back(read_row(q));
+    return rows;
+  });
 }
 
 std::optional<Claim> JobStore::claim(const std::string& worker, double lease_s) {
-  Lease db(*this);
-  WriteTx tx(*db);
-  const double t = now();
-  Stmt q(*db,
-         "UPDATE jobs SET status = 'running', started = ?1, updated = ?1, progress = 0, live_json = '', "
-         "attempts = attempts + 1, lease_owner = ?2, lease_expires = ?3 "
-         "WHERE n = (SELECT n FROM jobs WHERE status = 'accepted' ORDER BY n LIMIT 1) "
-         "RETURNING id, case_json, attempts");
-  q.bind(1, t).bind(2, worker).bind(3, t + lease_s);
-  if (!q.step()) return std::nullopt;
-  Claim c{q.text(0), q.text(1), static_cast<int>(q.i64(2))};
-  q.reset();
-  add_history(*db, c.id, "running", "claimed by " + worker);
-  append_event_in_tx(*db, c.id, c.attempt, "status",
-                     R"({"status":"running","attempt":)" + std::to_string(c.attempt) + "}");
-  tx.commit();
-  return c;
+  return write("claim job", [&](Db& db) -> std::optional<Claim> {
+    const double t = now();
+    Stmt q(db,
+           "UPDATE jobs SET status = 'running', started = ?1, updated = ?1, progress = 0, live_json = '', "
+           "attempts = attempts + 1, lease_owner = ?2, lease_expires = ?3 "
+           "WHERE n = (SELECT n FROM jobs WHERE status = 'accepted' ORDER BY n LIMIT 1) "
+           "RETURNING id, case_json, attempts");
+    q.bind(1, t).bind(2, worker).bind(3, t + lease_s);
+    if (!q.step()) return std::nullopt;
+    Claim c{q.text(0), q.text(1), static_cast<int>(q.i64(2))};
+    q.reset();
+    add_history(db, c.id, "running", "claimed by " + worker);
+    append_event_in_tx(db, c.id, c.attempt, "status",
+                       R"({"status":"running","attempt":)" + std::to_string(c.attempt) + "}");
+    return c;
+  });
 }
 
 std::optional<std::int64_t> JobStore::record_progress(const std::string& id, int attempt, int percent,
-                                       const std::string& live_json, double lease_s) {
-  Lease db(*this);
-  WriteTx tx(*db);
-  const double t = now();
-  Stmt(*db, "UPDATE jobs SET progress = ?, live_json = ?, updated = ?, lease_expires = ? "
-            "WHERE id = ? AND status = 'running'")
-      .bind(1, percent).bind(2, live_json).bind(3, t).bind(4, t + lease_s).bind(5, id).run();
-  if (db->changes() == 0) return std::nullopt;
-  const auto seq = append_event_in_tx(*db, id, attempt, "progress", live_json);
-  tx.commit();
-  return seq;
+                                                      const std::string& live_json, double lease_s) {
+  return write("record progress", [&](Db& db) -> std::optional<std::int64_t> {
+    const double t = now();
+    Stmt(db, "UPDATE jobs SET progress = ?, live_json = ?, updated = ?, lease_expires = ? "
+             "WHERE id = ? AND status = 'running'")
+        .bind(1, percent).bind(2, live_json).bind(3, t).bind(4, t + lease_s).bind(5, id).run();
+    if (db.changes() == 0) return std::nullopt;
+    return append_event_in_tx(db, id, attempt, "progress", live_json);
+  });
 }
 
 void JobStore::set_header(const std::string& id, const std::string& header_json) {
-  Lease db(*this);
-  WriteTx tx(*db);
-  Stmt(*db, "UPDATE jobs SET header_json = ?, updated = ? WHERE id = ?")
-      .bind(1, header_json).bind(2, now()).bind(3, id).run();
-  tx.commit();
+  write("store run header", [&](Db& db) {
+    Stmt(db, "UPDATE jobs SET header_json = ?, updated = ? WHERE id = ?")
+        .bind(1, header_json).bind(2, now()).bind(3, id).run();
+  });
 }
 
 bool JobStore::finish(const std::string& id, const std::string& status, const std::string& message,
                       const std::string& summary_json) {
-  Lease db(*this);
-  WriteTx tx(*db);
-  const double t = now();
-  Stmt u(*db, "UPDATE jobs SET status = ?, message = ?, summary_json = ?, finished = ?, updated = ?, "
-              "progress = CASE WHEN ? = 'successful' THEN 100 ELSE progress END, lease_owner = NULL "
-              "WHERE id = ? AND status = 'running'");
-  u.bind(1, status).bind(2, message).bind(3, summary_json).bind(4, t).bind(5, t).bind(6, status).bind(7, id).run();
-  const bool changed = db->changes() > 0;
-  if (changed) add_history(*db, id, status, message);
-  tx.commit();
-  return changed;
+  return write("finish job", [&](Db& db) {
+    const double t = now();
+    Stmt u(db, "UPDATE jobs SET status = ?, message = ?, summary_json = ?, finished = ?, updated = ?, "
+               "progress = CASE WHEN ? = 'successful' THEN 100 ELSE progress END, lease_owner = NULL "
+               "WHERE id = ? AND status = 'running'");
+    u.bind(1, status).bind(2, message).bind(3, summary_json).bind(4, t).bind(5, t).bind(6, status).bind(7, id).run();
+    const bool changed = db.changes() > 0;
+    if (changed) add_history(db, id, status, message);
+    return changed;
+  });
 }
 
 std::optional<JobStore::Dismissal> JobStore::dismiss(const std::string& id) {
-  Lease db(*this);
-  WriteTx tx(*db);
-  Stmt q(*db, "SELECT status, attempts FROM jobs WHERE id = ?");
-  q.bind(1, id);
-  if (!q.step()) return std::nullopt;
-  const std::string before = q.text(0);
-  const int attempt = static_cast<int>(q.i64(1));
-  q.reset();
-  if (before == "dismissed") return Dismissal{before, 0};
-  const double t = now();
-  Stmt(*db, "UPDATE jobs SET status = 'dismissed', updated = ?, finished = ?, lease_owner = NULL, "
-            "message = 'dismissed by the client' WHERE id = ?")
-      .bind(1, t).bind(2, t).bind(3, id).run();
-  add_history(*db, id, "dismissed", "was " + before);
-  const auto seq = append_event_in_tx(*db, id, attempt, "end", R"({"status":"dismissed"})");
-  tx.commit();
-  return Dismissal{before, seq};
+  return write("dismiss job", [&](Db& db) -> std::optional<Dismissal> {
+    Stmt q(db, "SELECT status, attempts FROM jobs WHERE id = ?");
+    q.bind(1, id);
+    if (!q.step()) return std::nullopt;
+    const std::string before = q.text(0);
+    const int attempt = static_cast<int>(q.i64(1));
+    q.reset();
+    if (before == "dismissed") return Dismissal{before, 0};
+    const double t = now();
+    Stmt(db, "UPDATE jobs SET status = 'dismissed', updated = ?, finished = ?, lease_owner = NULL, "
+             "message = 'dismissed by the client' WHERE id = ?")
+        .bind(1, t).bind(2, t).bind(3, id).run();
+    add_history(db, id, "dismissed", "was " + before);
+    const auto seq = append_event_in_tx(db, id, attempt, "end", R"({"status":"dismissed"})");
+    return Dismissal{before, seq};
+  });
 }
 
 bool JobStore::requeue(const std::string& id, const std::string& reason) {
-  Lease db(*this);
-  WriteTx tx(*db);
-  Stmt q(*db, "UPDATE jobs SET status = 'accepted', updated = ?, lease_owner = NULL, lease_expires = NULL "
-              "WHERE id = ? AND status = 'running' RETURNING attempts");
-  q.bind(1, now()).bind(2, id);
-  if (!q.step()) return false;
-  const int attempt = static_cast<int>(q.i64(0));
-  q.reset();
-  add_history(*db, id, "accepted", reason);
-  append_event_in_tx(*db, id, attempt, "status", R"({"status":"accepted","requeued":true})");
-  tx.commit();
-  return true;
+  return write("re-queue job", [&](Db& db) {
+    Stmt q(db, "UPDATE jobs SET status = 'accepted', updated = ?, lease_owner = NULL, lease_expires = NULL "
+               "WHERE id = ? AND status = 'running' RETURNING attempts");
+    q.bind(1, now()).bind(2, id);
+    if (!q.step()) return false;
+    const int attempt = static_cast<int>(q.i64(0));
+    q.reset();
+    add_history(db, id, "accepted", reason);
+    append_event_in_tx(db, id, attempt, "status", R"({"status":"accepted","requeued":true})");
+    return true;
+  });
+}
+
+JobStore::Recovery JobStore::recover_interrupted(const std::string& reason, int max_interruptions) {
+  return write("recover interrupted jobs", [&](Db& db) {
+    Recovery out;
+    {
+      Stmt q(db, "UPDATE jobs SET interruptions = interruptions + 1 WHERE status = 'running' "
+                 "RETURNING id, attempts, interruptions");
+      std::vector<std::tuple<std::string, int, int>> rows;
+      while (q.step()) rows.emplace_back(q.text(0), static_cast<int>(q.i64(1)), static_cast<int>(q.i64(2)));
+      q.reset();
+      for (const auto& [id, attempt, interruptions] : rows) {
+        const double t = now();
+        if (interruptions >= max_interruptions) {
+          const std::string msg = "not run again: the daemon stopped " + std::to_string(interruptions) +
+                                  " time(s) while running this job (poison-job limit max-interruptions = " +
+                                  std::to_string(max_interruptions) + "); resubmit it to try again";
+          Stmt(db, "UPDATE jobs SET status = 'failed', message = ?, finished = ?, updated = ?, lease_owner = NULL "
+                   "WHERE id = ?")
+              .bind(1, msg).bind(2, t).bind(3, t).bind(4, id).run();
+          add_history(db, id, "failed", msg);
+          append_event_in_tx(db, id, attempt, "end",
+                             nlohmann::json{{"status", "failed"}, {"message", msg}}.dump());
+          ++out.given_up;
+        } else {
+          Stmt(db, "UPDATE jobs SET status = 'accepted', updated = ?, lease_owner = NULL, lease_expires = NULL "
+                   "WHERE id = ?")
+              .bind(1, t).bind(2, id).run();
+          add_history(db, id, "accepted", reason);
+          append_event_in_tx(db, id, attempt, "status", R"({"status":"accepted","requeued":true})");
+          ++out.requeued;
+        }
+      }
+    }
+    return out;
+  });
 }
 
 int JobStore::requeue_all_running(const std::string& reason) {
-  std::vector<std::string> ids;
-  {
-    Lease db(*this);
-    Stmt q(*db, "SELECT id FROM jobs WHERE status = 'running'");
-    while (q.step()) ids.push_back(q.text(0));
-  }
+  const auto ids = read("list running jobs", [](Db& db) {
+    std::vector<std::string> out;
+    Stmt q(db, "SELECT id FROM jobs WHERE status = 'running'");
+    while (q.step()) out.push_back(q.text(0));
+    return out;
+  });
   int n = 0;
   for (const auto& id : ids) n += requeue(id, reason) ? 1 : 0;
   return n;
 }
 
 int JobStore::requeue_expired_leases(const std::string& reason) {
-  std::vector<std::string> ids;
-  {
-    Lease db(*this);
-    Stmt q(*db, "SELECT id FROM jobs WHERE status = 'running' AND lease_expires < ?");
+  const auto ids = read("list expired leases", [](Db& db) {
+    std::vector<std::string> out;
+    Stmt q(db, "SELECT id FROM jobs WHERE status = 'running' AND lease_expires < ?");
     q.bind(1, now());
-    while (q.step()) ids.push_back(q.text(0));
-  }
+    while (q.step()) out.push_back(q.text(0));
+    return out;
+  });
   int n = 0;
   for (const auto& id : ids) n += requeue(id, reason) ? 1 : 0;
   return n;
 }
 
 std::map<std::string, std::int64_t> JobStore::count_by_status() {
-  std::map<std::string, std::int64_t> out;
-  for (const char* s : {"accepted", "running", "successful", "failed", "dismissed"}) out[s] = 0;
-  Lease db(*this);
-  Stmt q(*db, "SELECT status, COUNT(*) FROM jobs GROUP BY status");
-  while (q.step()) out[q.text(0)] = q.i64(1);
-  return out;
+  return read("count jobs", [](Db& db) {
+    std::map<std::string, std::int64_t> out;
+    for (const char* s : {"accepted", "running", "successful", "failed", "dismissed"}) out[s] = 0;
+    Stmt q(db, "SELECT status, COUNT(*) FROM jobs GROUP BY status");
+    while (q.step()) out[q.text(0)] = q.i64(1);
+    return out;
+  });
+}
+
+std::int64_t JobStore::job_count() {
+  return read("count jobs", [](Db& db) {
+    Stmt q(db, "SELECT COUNT(*) FROM jobs");
+    q.step();
+    return q.i64(0);
+  });
 }
 
 // ---- event log ----
@@ -319,11 +426,7 @@ std::int64_t JobStore::append_event_in_tx(Db& db, const std::string& id, int att
 
 std::int64_t JobStore::append_event(const std::string& id, int attempt, const std::string& type,
                                     const std::string& data) {
-  Lease db(*this);
-  WriteTx tx(*db);
-  const auto seq = append_event_in_tx(*db, id, attempt, type, data);
-  tx.commit();
-  return seq;
+  return write("append event", [&](Db& db) { return append_event_in_tx(db, id, attempt, type, data); });
 }
 
 std::vector<Event> JobStore::events_after(const std::string& id, std::int64_t after, int limit,

@@ -6,6 +6,11 @@
 // Every write is one BEGIN IMMEDIATE transaction; workers claim with a single
 // UPDATE ... WHERE n = (SELECT ... LIMIT 1) RETURNING, so two workers never get the same
 // job. A claimed job carries a lease (owner + expiry) that progress heartbeats extend.
+//
+// Faults: a write that finds the lock held (a backup, an operator's sqlite3) is retried with
+// backoff for the calling thread's patience (JobStore::Patience), then throws DbError with
+// busy() set; a full disk throws DbError with full() set. Callers fail the one request or
+// job; nothing here lets an exception take the daemon down.
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -26,6 +31,7 @@ struct JobRow {
   int progress = 0;                                             // 0..100
   std::string live_json, summary_json, header_json, message;    // JSON texts ("" = none)
   int attempts = 0;
+  int interruptions = 0;  // times the daemon died while running it (poison-job count)
 };
 
 struct NewJob {
@@ -52,6 +58,24 @@ struct HistoryEntry {
 class JobStore {
  public:
   explicit JobStore(std::string db_path);
+
+  // How long this thread's database calls wait out a lock held elsewhere before giving up.
+  // HTTP threads keep the default (a client gets 503 and retries; a thread held for long
+  // would stall every other client); workers set a long one for their whole life, so a job
+  // rides out a backup rather than failing.
+  class Patience {
+   public:
+    explicit Patience(double seconds);
+    ~Patience();
+    static double current();
+
+   private:
+    double previous_;
+  };
+  static constexpr double kDefaultPatience = 5;
+
+  // PRAGMA quick_check: "ok", or what SQLite found wrong (first lines).
+  std::string quick_check();
 
   // Inserts an accepted job (and its first event). With an idempotency key already used by
   // the same owner, returns that first job and false instead.
@@ -81,6 +105,14 @@ class JobStore {
   std::optional<Dismissal> dismiss(const std::string& id);
   // running -> accepted (drain, crash recovery, lease expiry).
   bool requeue(const std::string& id, const std::string& reason);
+  // Start-up after a crash: every job still 'running' was running when the daemon died. It
+  // is re-queued, unless that has now happened `max_interruptions` times: such a job may be
+  // what brings the daemon down (a poison job), so it fails and is never run again
+  // automatically (resubmitting it is the user's call).
+  struct Recovery {
+    int requeued = 0, given_up = 0;
+  };
+  Recovery recover_interrupted(const std::string& reason, int max_interruptions);
   int requeue_all_running(const std::string& reason);
   int requeue_expired_leases(const std::string& reason);
 
@@ -95,6 +127,7 @@ class JobStore {
   std::vector<HistoryEntry> history(const std::string& id);
 
   std::map<std::string, std::int64_t> count_by_status();
+  std::int64_t job_count();
 
   static double now();  // unix seconds
 
@@ -102,6 +135,13 @@ class JobStore {
   class Lease;
   std::unique_ptr<Db> acquire();
   void release(std::unique_ptr<Db> db);
+  // fn(Db&) inside one write transaction (read: no transaction), retried while busy.
+  template <class Fn>
+  auto write(const char* what, Fn&& fn);
+  template <class Fn>
+  auto read(const char* what, Fn&& fn);
+  template <class Fn>
+  auto with_retry(const char* what, Fn&& fn);
   void migrate(Db& db);
   std::int64_t append_event_in_tx(Db& db, const std::string& id, int attempt, const std::string& type,
                                   const std::string& data);

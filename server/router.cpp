@@ -213,6 +213,20 @@ Reply route_checked(Service& svc, const Request& req) {
       c.who = *who;
     }
     return dispatch(c);
+  } catch (const DbError& e) {
+    // The store gave up (JobStore::Patience) or the disk is full: this one request fails,
+    // saying why, and nothing it would have written is half-stored (one transaction).
+    if (e.busy())
+      return problem(http::status::service_unavailable, "database-busy", "The database is busy", e.what())
+          .header("Retry-After", "5");
+    if (e.full())
+      return problem(http::status::insufficient_storage, "insufficient-storage", "The disk is full", e.what())
+          .header("Retry-After", "60");
+    return problem(http::status::internal_server_error, "database-error", "Database error", e.what());
+  } catch (const std::bad_alloc&) {
+    return problem(http::status::service_unavailable, "out-of-memory", "Out of memory",
+                   "the daemon could not get the memory for this request; try again later")
+        .header("Retry-After", "5");
   } catch (const std::exception& e) {
     return problem(http::status::internal_server_error, "internal", "Internal error", e.what());
   }

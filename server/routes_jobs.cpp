@@ -86,6 +86,9 @@ Reply submit(Ctx& c, const std::string& case_text) {
     return problem(http::status::service_unavailable, "shutting-down", "Shutting down",
                    "the daemon is draining; submit again after it restarts")
         .header("Retry-After", "5");
+  if (const auto why = svc.disk.refusal(); !why.empty())
+    return problem(http::status::insufficient_storage, "insufficient-storage", "No room for new jobs", why)
+        .header("Retry-After", "60");
   std::optional<std::string> key;
   if (const auto it = c.req.find("Idempotency-Key"); it != c.req.end()) {
     std::string k(it->value());

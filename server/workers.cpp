@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <new>
 
 #include "api/case_parser.hpp"
 #include "api/status_json.hpp"
@@ -13,10 +14,28 @@
 
 namespace liqsphd {
 
-WorkerPool::WorkerPool(const Config& config, JobStore& store, EventHub& hub, Metrics& metrics)
-    : config_(config), store_(store), hub_(hub), metrics_(metrics) {}
+WorkerPool::WorkerPool(const Config& config, JobStore& store, EventHub& hub, Metrics& metrics, DiskGuard& disk)
+    : config_(config), store_(store), hub_(hub), metrics_(metrics), disk_(disk) {}
 
 WorkerPool::~WorkerPool() { drain(); }
+
+bool WorkerPool::recover_interrupted() {
+  std::lock_guard lock(recover_m_);
+  if (!recover_pending_) return true;
+  try {
+    const auto r = store_.recover_interrupted("daemon restarted; re-queued", config_.max_interruptions);
+    if (r.requeued > 0) std::fprintf(stderr, "liqsphd: re-queued %d job(s) that were running\n", r.requeued);
+    if (r.given_up > 0)
+      std::fprintf(stderr,
+                   "liqsphd: failed %d job(s) that were running at %d daemon stops each (max-interruptions); "
+                   "they are not run again automatically\n",
+                   r.given_up, config_.max_interruptions);
+    recover_pending_ = false;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "liqsphd: cannot recover interrupted jobs yet (%s); no job is claimed until then\n", e.what());
+  }
+  return !recover_pending_;
+}
 
 void WorkerPool::start() {
   for (int i = 0; i < config_.workers; ++i) threads_.emplace_back([this, i] { loop(i); });
@@ -60,28 +79,55 @@ std::size_t WorkerPool::running() const {
 
 std::filesystem::path WorkerPool::job_dir(const std::string& id) const { return config_.data_dir / "jobs" / id; }
 
+void WorkerPool::note_refusal(const std::string& why) {
+  std::lock_guard lock(m_);
+  if (why == refusal_logged_) return;
+  refusal_logged_ = why;
+  std::fprintf(stderr, "liqsphd: %s\n", why.empty() ? "the data folder has room again: taking work" : why.c_str());
+}
+
 void WorkerPool::loop(int index) {
   const std::string name = "worker-" + std::to_string(index);
+  // A worker rides out a lock held by a backup; an HTTP thread must not (JobStore::Patience).
+  JobStore::Patience patience(config_.worker_db_patience_s);
   // OpenMP's thread count is per calling thread: each worker sets its own share.
   omp_set_num_threads(config_.threads_per_worker);
   while (!stopping_) {
-    std::optional<Claim> claim;
     try {
-      claim = store_.claim(name, config_.lease_s);
+      if (recover_interrupted()) {
+        disk_.keep_reserve();
+        const auto refusal = disk_.refusal();
+        note_refusal(refusal);
+        if (refusal.empty()) {
+          if (auto claim = store_.claim(name, config_.lease_s)) {
+            run_job(*claim);
+            continue;
+          }
+        }
+      }
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "liqsphd: %s: claim failed: %s\n", name.c_str(), e.what());
+      std::fprintf(stderr, "liqsphd: %s: %s\n", name.c_str(), e.what());
+    } catch (...) {
+      std::fprintf(stderr, "liqsphd: %s: unknown error\n", name.c_str());
     }
-    if (claim) {
-      run_job(*claim);
-      continue;
-    }
-    // Nothing queued: sleep until a submission (or a periodic re-check, which also picks
-    // up jobs re-queued by an expired lease).
+    // Nothing to do (or nothing possible): sleep until a submission, or a periodic re-check
+    // (which also picks up re-queued jobs and freed disk space).
     std::unique_lock lock(m_);
     cv_.wait_for(lock, std::chrono::seconds(1), [&] { return pending_ || stopping_.load(); });
     pending_ = false;
   }
 }
+
+namespace {
+
+bool is_disk_full(const std::exception& e) {
+  if (const auto* db = dynamic_cast<const DbError*>(&e)) return db->full();
+  const std::string what = e.what();
+  return what.find("No space left") != std::string::npos || what.find("Disk quota") != std::string::npos ||
+         what.find("disk is full") != std::string::npos;
+}
+
+}  // namespace
 
 void WorkerPool::run_job(const Claim& claim) {
   auto control = std::make_shared<Control>();
@@ -94,15 +140,22 @@ void WorkerPool::run_job(const Claim& claim) {
   const auto dir = job_dir(claim.id);
   const bool resume_mode = config_.recovery == "resume";
   const auto checkpoint = dir / "checkpoint.ckpt";
-  bool suspended = false;
+  bool suspended = false, disk_full = false;
   std::string status = "failed", message;
-  std::string summary_text;
+  std::string summary_text, disk_reason;
   try {
     auto spec = liqsph::api::parse_case(claim.case_json);
     spec.threads = config_.threads_per_worker;
     spec.max_steps = std::min(spec.max_steps, config_.limits.max_steps);
     auto sink = std::make_unique<JobSink>(store_, hub_, claim.id, claim.attempt, dir);
     auto progress = [&](const liqsph::Progress& p) {
+      // The free-space floor first: stop while there is room to record why.
+      if (auto why = disk_.refusal(); !why.empty()) {
+        disk_reason = why;
+        int expected = kRun;
+        control->stop.compare_exchange_strong(expected, kDiskLow);
+        return false;
+      }
       const auto live = liqsph::api::dump(liqsph::api::progress_json(p));
       const auto seq = store_.record_progress(claim.id, claim.attempt, liqsph::api::progress_percent(p), live,
                                               config_.lease_s);
@@ -155,27 +208,70 @@ void WorkerPool::run_job(const Claim& claim) {
     }
   } catch (const liqsph::api::ValidationError& e) {
     message = std::string("invalid case: ") + e.what();
+  } catch (const std::bad_alloc&) {
+    message = "out of memory: the run needed more memory than the daemon could get (std::bad_alloc); "
+              "lower the particle count or the outputs, or give the daemon more memory";
   } catch (const std::exception& e) {
-    message = e.what();
+    // A full disk may surface as SQLite's SQLITE_FULL or as an HDF5 write error: judge by
+    // the error and by what is left in the folder.
+    disk_full = is_disk_full(e) || disk_.free_bytes() < (std::uint64_t{4} << 20);
+    message = disk_full ? std::string("the data folder ran out of space (") + e.what() + ")" : e.what();
+  } catch (...) {
+    message = "unknown error in the run";
   }
   metrics_.clear_solver_rate(claim.id);
   const int stop = control->stop.load();
-  if (stop == kRequeue || suspended) {
-    store_.requeue(claim.id, suspended ? "daemon shutting down; checkpointed" : "daemon shutting down");
+  if (stop == kDiskLow || disk_full) {
+    // Its results are incomplete, and they are what used the space: remove them, so the
+    // outcome can be recorded and the daemon takes work again once the floor is clear.
+    std::error_code ec;
+    std::filesystem::remove_all(dir, ec);
+    message = "disk full: " + (stop == kDiskLow ? "stopped at the free-space floor: " + disk_reason : message) +
+              "; its partial results were removed to free the space";
+    status = "failed";
+    summary_text.clear();
+    record_outcome(claim, status, message, summary_text);
+  } else if (stop == kRequeue || suspended) {
+    try {
+      store_.requeue(claim.id, suspended ? "daemon shutting down; checkpointed" : "daemon shutting down");
+    } catch (const std::exception& e) {
+      // Still 'running' in the store: the next start-up's recovery re-queues it.
+      std::fprintf(stderr, "liqsphd: job %s: cannot re-queue (%s)\n", claim.id.c_str(), e.what());
+    }
   } else if (stop == kDismiss) {
     // Already dismissed in the store (that wrote the "end" event); drop its files.
     std::error_code ec;
     std::filesystem::remove_all(dir, ec);
-  } else if (std::error_code ec; store_.finish(claim.id, status, message, summary_text)) {
-    std::filesystem::remove(checkpoint, ec);  // run_case leaves it; a finished job needs none
-    nlohmann::json end{{"status", status}, {"message", message}};
-    if (!summary_text.empty()) end["summary"] = nlohmann::json::parse(summary_text);
-    const auto data = liqsph::api::dump(end);
-    const auto seq = store_.append_event(claim.id, claim.attempt, "end", data);
-    hub_.publish(claim.id, {seq, "end", data});
+  } else {
+    record_outcome(claim, status, message, summary_text);
   }
   std::lock_guard lock(m_);
   running_.erase(claim.id);
+}
+
+void WorkerPool::record_outcome(const Claim& claim, const std::string& status, const std::string& message,
+                                const std::string& summary_text) {
+  for (int attempt = 0;; ++attempt) {
+    try {
+      if (!store_.finish(claim.id, status, message, summary_text)) return;  // dismissed meanwhile
+      std::error_code ec;
+      std::filesystem::remove(job_dir(claim.id) / "checkpoint.ckpt", ec);  // a finished job needs none
+      nlohmann::json end{{"status", status}, {"message", message}};
+      if (!summary_text.empty()) end["summary"] = nlohmann::json::parse(summary_text);
+      const auto data = liqsph::api::dump(end);
+      const auto seq = store_.append_event(claim.id, claim.attempt, "end", data);
+      hub_.publish(claim.id, {seq, "end", data});
+      return;
+    } catch (const std::exception& e) {
+      if (attempt >= 4 || stopping_) {
+        // The job stays 'running' in the store; the next start-up's recovery deals with it.
+        std::fprintf(stderr, "liqsphd: job %s: cannot record its outcome (%s): %s\n", claim.id.c_str(),
+                     status.c_str(), e.what());
+        return;
+      }
+      std::this_thread::sleep_for(std::chrono::seconds(1 << attempt));
+    }
+  }
 }
 
 }  // namespace liqsphd

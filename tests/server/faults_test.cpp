@@ -336,4 +336,23 @@ TEST(Faults, OutOfMemoryFailsTheJobNotTheDaemon) {
   fs::remove_all(root);
 }
 
+TEST(Faults, HugeLineProbeUnderAnAddressSpaceLimitIsRefusedAtTheDoor) {
+  // The attack as reported: 2e6 line-probe samples in a 2 KB request, daemon under
+  // `prlimit --as` 3 GiB. It used to abort the daemon with std::bad_alloc.
+  auto root = make_temp_dir("asprobe");
+  Daemon d(root, {}, rlim_t{3} << 30);
+  auto doc = tiny_case(0.02);
+  doc["probes"].push_back({{"name", "huge"}, {"type", "line"}, {"from", {0.0, 0.01}}, {"to", {0.4, 0.01}},
+                           {"samples", 2000000}});
+  auto r = d.post("/jobs", doc.dump());
+  EXPECT_TRUE(r.status == 422) << r.body;
+  EXPECT_NE(r.body.find("/probes/2/samples"), std::string::npos) << r.body;
+  EXPECT_TRUE(d.alive());
+  EXPECT_EQ(d.get("/jobs").json()["jobs"].size(), 0u);
+  const auto ok = submit(d, tiny_case(0.02));
+  EXPECT_EQ(d.wait_done(ok)["status"], "successful");
+  EXPECT_EQ(d.terminate(), 0);
+  fs::remove_all(root);
+}
+
 }  // namespace
