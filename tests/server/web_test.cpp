@@ -85,6 +85,14 @@ TEST(Web, WildcardAddressNeedsAllowedHostsAndStarNeedsTokens) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("DNS rebinding"), std::string::npos) << e.what();
   }
+  for (const char* origin : {"*", "https://dash.example.org/app", "dash.example.org"}) {
+    try {
+      Daemon d(root, {"--allowed-origins", origin});
+      ADD_FAILURE() << "liqsphd accepted allowed-origins = " << origin;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("allowed-origins"), std::string::npos) << e.what();
+    }
+  }
   fs::remove_all(root);
 }
 
@@ -257,6 +265,17 @@ TEST(Web, UnknownTransferEncodingIs400AndClosesTheConnection) {
     EXPECT_TRUE(closed) << name << ": the server kept the connection open";
     EXPECT_EQ(r.body.find("HTTP/1.1"), std::string::npos) << name << ": a second answer followed";
   }
+  // Half a megabyte still on its way when the server answers: the answer arrives whole and
+  // the connection ends with a FIN. (The server drains such bytes briefly before closing,
+  // because over a real network the reset that closing on unread bytes sends can overtake
+  // the answer; Linux loopback delivers the answer either way, so that part is not proven.)
+  bool closed = false;
+  auto r = send_and_read(d.port(),
+                         "POST /jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nTransfer-Encoding: xchunked\r\n\r\n" +
+                             std::string(512 << 10, 'z'),
+                         closed);
+  EXPECT_EQ(r.status, 400) << r.raw.substr(0, 300);
+  EXPECT_TRUE(closed);
   EXPECT_EQ(job_count(d), 0u) << "the hidden submissions were not read";
   // A proper chunked body on a kept-alive connection still works.
   std::ostringstream chunked;
