@@ -118,7 +118,8 @@ std::optional<Reply> check_request(const Config& cfg, const Request& req) {
   std::optional<HostPort> host;
   if (!has_host) {
     if (req.version() >= 11)
-      return bad_framing("missing-host", "Host header required", "an HTTP/1.1 request must carry a Host field (RFC 9112 section 3.2)");
+      return bad_framing("missing-host", "Host header required",
+                         "an HTTP/1.1 request must carry a Host field (RFC 9112 section 3.2)");
   } else {
     host = split_host(value_of(req, http::field::host));
     if (!host)
