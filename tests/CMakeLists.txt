@@ -21,3 +21,9 @@ foreach(dir core api io sim validation clients server)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# libFuzzer targets (clang only, their own build folder): see tests/fuzz and deploy/fuzz.sh.
+option(LIQSPH_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; instruments every library)" OFF)
+if(LIQSPH_FUZZ)
+  add_subdirectory(fuzz)
+endif()
