@@ -11,4 +11,8 @@ if(TARGET liqsphd)
   add_executable(bench_service_load service_load.cpp)
   target_include_directories(bench_service_load PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(bench_service_load PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+
+  add_executable(bench_stalled_streams stalled_streams.cpp)
+  target_include_directories(bench_stalled_streams PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(bench_stalled_streams PRIVATE nlohmann_json::nlohmann_json)
 endif()

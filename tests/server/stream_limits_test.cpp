@@ -179,6 +179,44 @@ TEST(StreamLimits, StalledClientsAreDisconnectedAfterTheStallTimeout) {
   fs::remove_all(root);
 }
 
+// A client that reads, but far slower than the job logs, is told that it is dropped and
+// where to resume (after a second behind the live stream here); it resumes without loss.
+TEST(StreamLimits, ASlowClientIsToldWhereToResume) {
+  auto root = make_temp_dir("slow");
+  Daemon d(root, {"--stream-stall-timeout", "1", "--stream-buffer-bytes", "4096"});
+  const std::string id = d.post("/jobs", chatty_case(1.2).dump()).json()["jobID"];
+  const int fd = stalled_client(d.port(), "/jobs/" + id + "/events");
+  std::string raw;
+  char buf[2048];
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  for (;;) {  // about 40 KB/s against the job's megabytes per second
+    const auto n = ::recv(fd, buf, sizeof buf, 0);
+    if (n <= 0 || std::chrono::steady_clock::now() > deadline) break;
+    raw.append(buf, static_cast<std::size_t>(n));
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ::close(fd);
+  EXPECT_EQ(d.get("/jobs/" + id).json()["status"], "running") << "the job ended first: inconclusive";
+  const auto head = raw.find("\r\n\r\n");
+  ASSERT_NE(head, std::string::npos);
+  const auto text = dechunk(raw.substr(head + 4));
+  EXPECT_TRUE(raw.ends_with("\r\n0\r\n\r\n")) << "the stream did not end cleanly";
+  EXPECT_NE(text.find(": dropped: too far behind; reconnect with Last-Event-ID: "), std::string::npos);
+  auto got = parse_sse(text);
+  ASSERT_GE(got.size(), 2u);
+  ASSERT_EQ(got.back().event, "dropped");
+  const long resume = json::parse(got.back().data)["resume_after"];
+  got.pop_back();
+  EXPECT_GE(resume, got.back().id);  // (past it only by progress events a replay skips)
+  const auto rest = events_of_raw(d.get("/jobs/" + id + "/events", {{"Last-Event-ID", std::to_string(resume)}}).raw);
+  ASSERT_FALSE(rest.empty());
+  EXPECT_EQ(rest.back().event, "end");
+  got.insert(got.end(), rest.begin(), rest.end());
+  EXPECT_EQ(lasting_ids(got), lasting_ids(events_of_raw(d.get("/jobs/" + id + "/events").raw)));
+  EXPECT_EQ(d.terminate(), 0);
+  fs::remove_all(root);
+}
+
 // max-event-bytes = 4096: a probe batch of about 6 KB is split over several events, and a
 // sample of about 24 KB (a 400-point line) is logged as a reference to the result file,
 // whose values GET .../probes/{name} still returns in full.
