@@ -118,6 +118,17 @@ void StreamSession::go_behind() {
 }
 
 void StreamSession::pull() {
+  try {
+    read_log();
+  } catch (const std::exception& e) {
+    // The log could not be read (say, a lock held past busy_timeout): end this stream, not
+    // the daemon; the client resumes with Last-Event-ID.
+    std::fprintf(stderr, "liqsphd: stream of job %s closed: %s\n", start_.job_id.c_str(), e.what());
+    close();
+  }
+}
+
+void StreamSession::read_log() {
   bool full = false;
   while (!full && behind_ && !ended_ && !closed_ && out_.size() < budget_) {
     if (caught_up_once_ && std::chrono::steady_clock::now() - behind_since_ > stall_) {
@@ -203,6 +214,13 @@ void StreamSession::on_wake() {
     go_behind();
   } else {
     for (const auto& e : batch.events) {
+      if (e->seq <= last_sent_ && e->type == "end") {
+        // Live, not yet ended, and an end at or before Last-Event-ID: the client asked
+        // for events past the end. Send the real one again, with its real id.
+        last_sent_ = e->seq - 1;
+        if (e->attempt < 0 || !append(e->seq, e->type, e->data, e->attempt)) go_behind();  // then from the log
+        break;
+      }
       if (e->seq <= last_sent_) continue;
       // A gap (events the hub never saw, e.g. a claim's status), an attempt the hub does
       // not know, or a full buffer: the log has it all.
@@ -257,7 +275,11 @@ void StreamSession::arm_heartbeat() {
   heartbeat_.expires_after(std::chrono::milliseconds(static_cast<long>(svc_.config.heartbeat_s * 1000)));
   heartbeat_.async_wait([self = shared_from_this()](beast::error_code ec) {
     if (ec || self->closed_) return;
-    if (self->job_over_ && !self->behind_) self->end_without_live_event();
+    try {
+      if (self->job_over_ && !self->behind_) self->end_without_live_event();
+    } catch (const std::exception&) {
+      return self->close();
+    }
     if (self->out_.empty() && !self->in_flight_ && !self->ended_)
       self->out_ = self->start_.ndjson ? "{\"event\":\"heartbeat\"}\n" : ": heartbeat\n\n";
     self->flush();

@@ -34,6 +34,7 @@ class StreamSession : public std::enable_shared_from_this<StreamSession> {
   void on_wake();
   void go_behind();
   void pull();      // behind: the log after last_sent_, as much as the buffer has room for
+  void read_log();  // pull() without its guard against a failing store
   void caught_up();  // the log is sent: a job that is over ends its stream here
   void end_without_live_event();
   // False when it does not fit the buffer (nothing appended). seq <= 0: no id (not a log event).

@@ -300,6 +300,13 @@ TEST(StreamLimits, LastEventIdBeyondTheEndGetsTheRealEnd) {
     EXPECT_EQ(got[0].id, end.id);
     EXPECT_EQ(json::parse(got[0].data), json::parse(end.data));
   }
+  // The same while the job runs: nothing until its end, then that end.
+  const std::string running = d.post("/jobs", tiny_case(0.3).dump()).json()["jobID"];
+  const auto live = parse_sse(d.get("/jobs/" + running + "/events", {{"Last-Event-ID", "1000000"}}).body);
+  const auto whole = parse_sse(d.get("/jobs/" + running + "/events").body);
+  ASSERT_EQ(live.size(), 1u);
+  EXPECT_EQ(live[0].event, "end");
+  EXPECT_EQ(live[0].id, whole.back().id);
   const auto nd = d.get("/jobs/" + id + "/events?format=ndjson", {{"Last-Event-ID", std::to_string(end.id + 5)}}).body;
   const auto j = json::parse(nd.substr(0, nd.find('\n')));
   EXPECT_EQ(j["event"], "end");
