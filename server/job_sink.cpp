@@ -57,17 +57,25 @@ void JobSink::probe_samples(const std::vector<liqsph::ProbeSample>& samples) {
     batch.clear();
   };
   for (const auto& s : samples) {
-    const auto one = liqsph::api::probe_samples_json(header_, {s});
-    const auto& items = one["samples"];
-    if (items.empty()) continue;
-    std::string text = liqsph::api::dump(items[0]);
-    if (text.size() + kEnvelope > max_event_bytes_) {
-      const auto& name = header_.probes[s.probe].name;
-      nlohmann::json ref{{"probe", name},
-                         {"time", items[0]["time"]},
-                         {"in_results_file", true},
-                         {"href", "/jobs/" + id_ + "/results/probes/" + name}};
-      text = liqsph::api::dump(ref);
+    if (s.probe >= header_.probes.size()) continue;
+    const auto& name = header_.probes[s.probe].name;
+    auto reference = [&] {
+      return liqsph::api::dump(nlohmann::json{{"probe", name},
+                                              {"time", s.time},
+                                              {"in_results_file", true},
+                                              {"href", "/jobs/" + id_ + "/results/probes/" + name}});
+    };
+    std::string text;
+    // Every number takes at least two characters: a sample sure to be too large is not
+    // even turned into JSON (a million-point line would take some 100 MB to).
+    if (2 * s.values.size() + kEnvelope > max_event_bytes_) {
+      text = reference();
+    } else {
+      const auto one = liqsph::api::probe_samples_json(header_, {s});
+      const auto& items = one["samples"];
+      if (items.empty()) continue;
+      text = liqsph::api::dump(items[0]);
+      if (text.size() + kEnvelope > max_event_bytes_) text = reference();
     }
     if (!batch.empty() && batch.size() + 1 + text.size() + kEnvelope > max_event_bytes_) send();
     if (!batch.empty()) batch += ',';

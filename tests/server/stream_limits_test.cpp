@@ -230,6 +230,9 @@ TEST(StreamLimits, ProbeEventsStayUnderMaxEventBytes) {
                              {"to", {0.1, 0.01 * (k + 1)}}, {"samples", 30}, {"fields", {"velocity"}}});
   doc["probes"].push_back({{"name", "wide"}, {"type", "line"}, {"from", {0.0, 0.02}}, {"to", {0.4, 0.02}},
                            {"samples", 400}, {"fields", {"velocity"}}});
+  // So large that the sink does not even build its JSON.
+  doc["probes"].push_back({{"name", "huge"}, {"type", "line"}, {"from", {0.0, 0.03}}, {"to", {0.4, 0.03}},
+                           {"samples", 2000}, {"fields", {"velocity"}}});
   const std::string id = d.post("/jobs", doc.dump()).json()["jobID"];
   ASSERT_EQ(d.wait_done(id)["status"], "successful");
 
@@ -252,17 +255,20 @@ TEST(StreamLimits, ProbeEventsStayUnderMaxEventBytes) {
       const std::string probe = s["probe"];
       EXPECT_TRUE(seen.insert({probe, s["time"].get<double>()}).second) << "sample sent twice";
       times.insert(s["time"].get<double>());
-      if (probe == "wide") {
+      if (probe == "wide" || probe == "huge") {
         ++references;
         EXPECT_EQ(s.value("in_results_file", false), true);
-        EXPECT_EQ(s["href"], "/jobs/" + id + "/results/probes/wide");
+        EXPECT_EQ(s["href"], "/jobs/" + id + "/results/probes/" + probe);
         EXPECT_FALSE(s.contains("values"));
       }
     }
   }
-  EXPECT_EQ(references, static_cast<int>(times.size()));
+  EXPECT_EQ(references, 2 * static_cast<int>(times.size()));
   EXPECT_GT(probe_events, static_cast<int>(times.size())) << "no batch was split";
-  EXPECT_EQ(seen.size(), times.size() * 6);  // front, toe, mid0..2, wide at every time
+  EXPECT_EQ(seen.size(), times.size() * 7);  // front, toe, mid0..2, wide, huge at every time
+  const auto huge = d.get("/jobs/" + id + "/results/probes/huge").json();
+  ASSERT_EQ(huge["values"]["velocity_x"].size(), times.size());
+  EXPECT_EQ(huge["values"]["velocity_x"][0].size(), 2000u);
 
   // The full profile from the result file, equal to what results.h5 holds.
   auto wide = d.get("/jobs/" + id + "/results/probes/wide");
