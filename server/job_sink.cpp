@@ -18,12 +18,23 @@ std::int64_t JobSink::emit(const std::string& type, const std::string& data) {
   return seq;
 }
 
+// The header as an event: whole, unless its probe list (up to max-probes entries) takes it
+// past max-event-bytes; then the list is left out and the event says where it is.
+std::string JobSink::header_event(const std::string& text) const {
+  if (text.size() <= max_event_bytes_) return text;
+  auto j = liqsph::api::header_json(header_);
+  j["probe_count"] = j["probes"].size();
+  j.erase("probes");
+  j["probes_href"] = "/jobs/" + id_ + "/results/probes";
+  return liqsph::api::dump(j);
+}
+
 void JobSink::begin(const liqsph::RunHeader& header) {
   writer_.begin(header);
   header_ = header;
   const auto text = liqsph::api::dump(liqsph::api::header_json(header));
   store_.set_header(id_, text);
-  emit("header", text);
+  emit("header", header_event(text));
 }
 
 void JobSink::resume(const liqsph::RunHeader& header, const liqsph::CheckpointReader& in) {
@@ -33,7 +44,7 @@ void JobSink::resume(const liqsph::RunHeader& header, const liqsph::CheckpointRe
   snapshots_ = writer_.snapshots_written();
   const auto text = liqsph::api::dump(liqsph::api::header_json(header));
   store_.set_header(id_, text);
-  emit("header", text);
+  emit("header", header_event(text));
 }
 
 void JobSink::snapshot(const liqsph::SnapshotView& snap) {

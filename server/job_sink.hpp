@@ -29,6 +29,8 @@ class JobSink : public liqsph::ResultSink {
   std::int64_t emit(const std::string& type, const std::string& data);
 
  private:
+  std::string header_event(const std::string& text) const;
+
   JobStore& store_;
   EventHub& hub_;
   std::string id_;

@@ -230,6 +230,8 @@ TEST(StreamLimits, ProbeEventsStayUnderMaxEventBytes) {
                              {"to", {0.1, 0.01 * (k + 1)}}, {"samples", 30}, {"fields", {"velocity"}}});
   doc["probes"].push_back({{"name", "wide"}, {"type", "line"}, {"from", {0.0, 0.02}}, {"to", {0.4, 0.02}},
                            {"samples", 400}, {"fields", {"velocity"}}});
+  // Enough probes for the run header to exceed 4096 bytes too.
+  for (int k = 0; k < 40; ++k) doc["probes"].push_back({{"name", "f" + std::to_string(k)}, {"type", "surge_front"}});
   // So large that the sink does not even build its JSON.
   doc["probes"].push_back({{"name", "huge"}, {"type", "line"}, {"from", {0.0, 0.03}}, {"to", {0.4, 0.03}},
                            {"samples", 2000}, {"fields", {"velocity"}}});
@@ -246,11 +248,17 @@ TEST(StreamLimits, ProbeEventsStayUnderMaxEventBytes) {
     const auto line = body.substr(at, eol - at);
     at = eol + 1;
     auto j = json::parse(line);
-    if (j["event"] != "probe") continue;
-    ++probe_events;
     const auto data_at = line.find("\"data\":");
     ASSERT_NE(data_at, std::string::npos);
-    EXPECT_LE(line.size() - data_at - 8, 4096u) << "an event's data exceeds max-event-bytes";
+    EXPECT_LE(line.size() - data_at - 8, 4096u) << j["event"] << ": its data exceeds max-event-bytes";
+    if (j["event"] == "header") {
+      // Its probe list left out, and where to find it.
+      EXPECT_FALSE(j["data"].contains("probes"));
+      EXPECT_EQ(j["data"]["probe_count"], 47);
+      EXPECT_EQ(j["data"]["probes_href"], "/jobs/" + id + "/results/probes");
+    }
+    if (j["event"] != "probe") continue;
+    ++probe_events;
     for (const auto& s : j["data"]["samples"]) {
       const std::string probe = s["probe"];
       EXPECT_TRUE(seen.insert({probe, s["time"].get<double>()}).second) << "sample sent twice";
@@ -265,7 +273,7 @@ TEST(StreamLimits, ProbeEventsStayUnderMaxEventBytes) {
   }
   EXPECT_EQ(references, 2 * static_cast<int>(times.size()));
   EXPECT_GT(probe_events, static_cast<int>(times.size())) << "no batch was split";
-  EXPECT_EQ(seen.size(), times.size() * 7);  // front, toe, mid0..2, wide, huge at every time
+  EXPECT_EQ(seen.size(), times.size() * 47);  // front, toe, mid0..2, wide, huge, f0..39 at every time
   const auto huge = d.get("/jobs/" + id + "/results/probes/huge").json();
   ASSERT_EQ(huge["values"]["velocity_x"].size(), times.size());
   EXPECT_EQ(huge["values"]["velocity_x"][0].size(), 2000u);
