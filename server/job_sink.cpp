@@ -57,7 +57,9 @@ void JobSink::snapshot(const liqsph::SnapshotView& snap) {
 }
 
 void JobSink::probe_samples(const std::vector<liqsph::ProbeSample>& samples) {
-  // The file first: a reference in the log must find its sample there.
+  // The file first: the values a reference stands for go there (the writer buffers probe
+  // rows and flushes them at snapshots, checkpoints and the end; until then a running job's
+  // GET .../probes/{name} gives null for such a sample, a finished one's gives them all).
   writer_.probe_samples(samples);
   // {"samples":[...]}: the envelope's bytes, then each sample's and a comma between.
   constexpr std::size_t kEnvelope = sizeof("{\"samples\":[]}") - 1;
