@@ -66,7 +66,8 @@ void StreamSession::start() {
   std::string head =
       "HTTP/1.1 200 OK\r\nServer: liqsphd\r\nContent-Type: " +
       std::string(start_.ndjson ? "application/x-ndjson" : "text/event-stream; charset=utf-8") +
-      "\r\nCache-Control: no-cache\r\nX-Accel-Buffering: no\r\nConnection: close\r\nTransfer-Encoding: chunked\r\n\r\n";
+      "\r\nCache-Control: no-cache\r\nX-Accel-Buffering: no\r\n" + start_.extra_headers +  // CORS (router.cpp)
+      "Connection: close\r\nTransfer-Encoding: chunked\r\n\r\n";
   // retry: how long an SSE client waits before it reconnects with Last-Event-ID.
   out_ = start_.ndjson ? "" : "retry: 2000\n\n";
   net::dispatch(ex, [self = shared_from_this(), head = std::move(head)]() mutable {

@@ -195,7 +195,7 @@ class Client:
         return self._json("DELETE", self._job(job_id))
 
     def results(self, job_id):
-        """GET /jobs/{id}/results: the links to the result files (404 until the job ended)."""
+        """GET /jobs/{id}/results: the links to what exists now (404 until the run began; marked partial until it ended)."""
         return self._json("GET", self._job(job_id) + "/results")
 
     def wait(self, job_id, timeout=None, on_status=None, default_poll=1.0):

@@ -183,6 +183,14 @@ TEST(Web, ConfiguredOriginGetsCorsAndOthersNothing) {
   EXPECT_NE(post.header("access-control-expose-headers").find("Location"), std::string::npos);
   EXPECT_EQ(post.header("vary"), "Origin");
   const std::string id = post.json()["jobID"];
+  // The event stream (an EventSource on that page) carries them as well.
+  d.wait_done(id, 120, auth);
+  Headers hs = auth;
+  hs.emplace_back("Origin", dash);
+  auto stream = d.get("/jobs/" + id + "/events", hs);
+  EXPECT_EQ(stream.status, 200);
+  EXPECT_EQ(stream.header("access-control-allow-origin"), dash);
+  EXPECT_EQ(stream.header("vary"), "Origin");
   // Errors reach the allowed page too, so it can show why.
   auto unauth = d.get("/jobs", {{"Origin", dash}});
   EXPECT_EQ(unauth.status, 401);
