@@ -16,8 +16,10 @@ launcher=()
 if command -v ccache >/dev/null; then
   launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 fi
-# -O2 with debug information: fast enough to fuzz, and sanitizer reports name source lines.
+# -O1 with line tables only, asserts on (as OSS-Fuzz builds): sanitizer reports name source
+# lines, and the build takes about half the time of -O2 -g.
 CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLIQSPH_FUZZ=ON \
+  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
   "${launcher[@]}" >/dev/null
 cmake --build "$build" --target "${targets[@]}" -j "$(nproc)"
 

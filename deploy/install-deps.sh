@@ -9,6 +9,7 @@ packages=(
   libboost-dev libboost-system-dev
   libsqlite3-dev
   libgtest-dev libgmock-dev
+  clang libclang-rt-14-dev libomp-dev  # deploy/fuzz.sh: libFuzzer + sanitizer runtimes, clang's OpenMP
   python3 python3-h5py python3-numpy
   curl jq
 )

@@ -6,3 +6,4 @@ cd "$(dirname "$0")/.."
 bash deploy/build.sh
 cd build
 OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive ctest -j "$(nproc)" --output-on-failure --timeout 900
+bash ../deploy/fuzz.sh  # the libFuzzer targets (tests/fuzz), FUZZ_SECONDS (default 60) each
