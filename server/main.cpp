@@ -13,6 +13,7 @@
 #include <fstream>
 #include <thread>
 
+#include "core/io/hdf5_handles.hpp"
 #include "server/config.hpp"
 #include "server/http_server.hpp"
 #include "server/service.hpp"
@@ -54,6 +55,7 @@ void serve(boost::asio::io_context& ioc, double db_patience_s) {
 int main(int argc, char** argv) {
   std::signal(SIGPIPE, SIG_IGN);
   std::signal(SIGXFSZ, SIG_IGN);  // a file-size limit makes write() fail (EFBIG), not kill us
+  liqsph::io::skip_hdf5_teardown_at_exit();
   liqsphd::Config config;
   try {
     config = liqsphd::load_config(argc, argv);

@@ -21,6 +21,7 @@
 #include "clients/cli/progress_printer.hpp"
 #include "clients/cli/remote_commands.hpp"
 #include "core/error.hpp"
+#include "core/io/hdf5_handles.hpp"
 #include "core/io/hdf5_writer.hpp"
 #include "core/sim/checkpoint.hpp"
 #include "core/sim/run.hpp"
@@ -64,6 +65,7 @@ int report_invalid(const std::string& path, const liqsph::api::ValidationError& 
 }  // namespace
 
 int main(int argc, char** argv) {
+  liqsph::io::skip_hdf5_teardown_at_exit();  // a failed write must not turn into a crash at exit
   if (argc >= 2 && liqsph::cli::is_remote_command(argv[1])) return liqsph::cli::run_remote_command(argc, argv);
   if (argc < 3) return usage();
   const std::string command = argv[1], path = argv[2];

@@ -11,6 +11,8 @@ std::mutex& hdf5_mutex() {
 
 void silence_hdf5_errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 
+void skip_hdf5_teardown_at_exit() { H5dont_atexit(); }
+
 namespace {
 
 struct InnermostError {

@@ -55,6 +55,12 @@ std::mutex& hdf5_mutex();
 // Turns off HDF5's automatic printing of its error stack (we report errors ourselves).
 void silence_hdf5_errors();
 
+// For a program's main, before any other HDF5 call (H5dont_atexit). A result file whose
+// write failed (disk full) leaves HDF5 an identifier it can no longer close, and HDF5's own
+// atexit teardown then crashes on it (SIGSEGV in H5F__close_cb after a clean drain). Every
+// file this library opens is closed by its owner; nothing is lost by skipping the teardown.
+void skip_hdf5_teardown_at_exit();
+
 // The innermost message of HDF5's current error stack ("" when empty); clears the stack.
 std::string take_hdf5_error_message();
 

@@ -364,7 +364,9 @@ TEST(StreamLimits, EveryEventNamesItsAttemptAcrossARequeue) {
       requeued = true;
       EXPECT_EQ(a, 1) << "the re-queue closes attempt 1";
     }
-    if (e.event == "status" && data.value("status", "") == "running") EXPECT_EQ(a, data["attempt"]);
+    if (e.event == "status" && data.value("status", "") == "running") {
+      EXPECT_EQ(a, data["attempt"]);
+    }
   }
   EXPECT_TRUE(requeued);
   EXPECT_TRUE(saw[0] && saw[1] && saw[2]);
