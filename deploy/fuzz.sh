@@ -51,7 +51,7 @@ for t in "${targets[@]}"; do
     for a in "$work/artifacts/$t-"*; do
       [ -e "$a" ] || continue
       echo "!! input $(basename "$a") (base64):"
-      base64 -w 0 "$a" | head -c 20000
+      base64 -w 0 "$a" | head -c 20000 || true  # (head may cut base64 short: SIGPIPE)
       echo
     done
   fi
