@@ -98,6 +98,16 @@ std::string quoted(const std::string& d) {
   return b > a ? d.substr(a + 1, b - a - 1) : std::string();
 }
 
+std::string member_named_last(const std::string& d) {
+  static const std::string kMarker = "constraints: '";
+  const auto a = d.find(kMarker);
+  if (a == std::string::npos) return quoted(d);
+  auto name = d.substr(a + kMarker.size());
+  if (name.ends_with("'.")) name.resize(name.size() - 2);
+  else if (name.ends_with("'")) name.pop_back();
+  return name;
+}
+
 std::string show(const json& v) {
   std::string s = v.dump();
   if (s.size() > 60) s = s.substr(0, 57) + "...";
@@ -176,7 +186,9 @@ class Translator {
         if (!allowed->count(name)) unknown.push_back(name);
       }
     }
-    if (unknown.empty()) unknown.push_back(quoted(d));
+    // valijson names the member last: "... 'properties' or 'additionalProperties'
+    // constraints: 'name'." (a name may hold quotes itself, so from the known prefix on).
+    if (unknown.empty()) unknown.push_back(member_named_last(d));
     std::string hint;
     if (allowed) hint = allowed->empty() ? " (no members allowed here)"
                                          : " (allowed here: " +

@@ -114,22 +114,52 @@ const json* SchemaWalker::find_keyword(const SchemaNodes& nodes, const char* key
   return nullptr;
 }
 
+namespace {
+// The members a closed object schema (additionalProperties: false) names; nullopt if open.
+std::optional<std::set<std::string>> closed_members(const json& n) {
+  auto extra = n.find("additionalProperties");
+  if (extra == n.end() || !extra->is_boolean() || extra->get<bool>()) return std::nullopt;
+  std::set<std::string> here;
+  if (auto props = n.find("properties"); props != n.end() && props->is_object())
+    for (const auto& [name, unused] : props->items()) {
+      (void)unused;
+      here.insert(name);
+    }
+  return here;
+}
+}  // namespace
+
 std::optional<std::set<std::string>> SchemaWalker::allowed_members(const SchemaNodes& nodes) {
+  std::optional<std::set<std::string>> allowed = direct_members(nodes);
+  if (allowed) return allowed;
+  // A value whose object form is one branch of a oneOf/anyOf (yield_stress: a number, or an
+  // object with its own closed member list): the members of the closed object branches.
+  for (const json* n : nodes)
+    for (const char* combiner : {"oneOf", "anyOf"}) {
+      auto branches = n->find(combiner);
+      if (branches == n->end() || !branches->is_array()) continue;
+      for (const auto& b : *branches) {
+        if (!b.is_object()) continue;
+        auto here = closed_members(b);
+        if (!here) continue;
+        if (!allowed) allowed.emplace();
+        allowed->insert(here->begin(), here->end());
+      }
+    }
+  return allowed;
+}
+
+std::optional<std::set<std::string>> SchemaWalker::direct_members(const SchemaNodes& nodes) {
+  // Every closed node must allow a member (allOf-like intersection of the nodes here).
   std::optional<std::set<std::string>> allowed;
   for (const json* n : nodes) {
-    auto extra = n->find("additionalProperties");
-    if (extra == n->end() || !extra->is_boolean() || extra->get<bool>()) continue;
-    std::set<std::string> here;
-    if (auto props = n->find("properties"); props != n->end() && props->is_object())
-      for (const auto& [name, unused] : props->items()) {
-        (void)unused;
-        here.insert(name);
-      }
+    auto here = closed_members(*n);
+    if (!here) continue;
     if (!allowed) {
       allowed = std::move(here);
     } else {
       std::set<std::string> both;
-      std::set_intersection(allowed->begin(), allowed->end(), here.begin(), here.end(),
+      std::set_intersection(allowed->begin(), allowed->end(), here->begin(), here->end(),
                             std::inserter(both, both.begin()));
       allowed = std::move(both);
     }

@@ -30,6 +30,8 @@ class SchemaWalker {
   // Members an object may have: the intersection of the "properties" of every node that
   // sets additionalProperties to false; nullopt when no node restricts the members.
   static std::optional<std::set<std::string>> allowed_members(const SchemaNodes& nodes);
+  // Only the nodes' own closed member lists (no oneOf/anyOf branches).
+  static std::optional<std::set<std::string>> direct_members(const SchemaNodes& nodes);
 
  private:
   const nlohmann::json* resolve(const nlohmann::json* node) const;
