@@ -6,6 +6,8 @@
 #
 #   FUZZ_SECONDS=300 deploy/fuzz.sh          # a longer run
 #   FUZZ_KEEP=dir deploy/fuzz.sh             # keep the grown corpora in dir (for -merge=1)
+#   FUZZ_SEED=0 deploy/fuzz.sh               # a fresh random seed (CI uses 1, so that a red
+#                                            # run replays the same inputs when rerun)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${FUZZ_SECONDS:-60}
@@ -39,7 +41,7 @@ for t in "${targets[@]}"; do
   # One OpenMP thread: the start-up job of the HTTP target needs no more.
   rc=0
   OMP_NUM_THREADS=1 "$build/tests/fuzz/$t" "$work/$t" -dict="$dict" -max_len="$max_len" \
-    -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+    -seed="${FUZZ_SEED:-1}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="$work/artifacts/$t-" >"$work/$t.log" 2>&1 || rc=$?
   # The last status line ("#N DONE cov: .. ft: .. corp: .. exec/s: ..") and the final stats.
   grep -E '^#[0-9]+' "$work/$t.log" | tail -n 1 || true
