@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <limits>
 #include <optional>
 #include <stdexcept>
@@ -19,6 +20,20 @@
 namespace liqsph {
 
 namespace {
+
+// The first probe time on the `interval` grid after `last` that lies beyond t - tol (the
+// sample at t was just taken), or t itself where interval <= 0 (a probe every step).
+// Computed in one jump, not by stepping interval at a time: an interval far below the step
+// (1e-20, a denormal) would take ~t/interval additions, or never advance once
+// last + interval == last. Where rounding makes no progress the answer is t: "every step".
+double next_probe_after(double last, double interval, double t, double tol) {
+  if (!(interval > 0)) return t;
+  const double next = last + interval;
+  const double behind = t - tol - next;
+  if (behind < 0) return next;
+  const double jumped = next + (std::floor(behind / interval) + 1) * interval;
+  return std::isfinite(jumped) && jumped > t - tol ? jumped : t;
+}
 
 // Snapshot buffers in original-id order, so a particle keeps its row in every snapshot.
 template <int D>
@@ -124,8 +139,7 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
         pending_values += f.values.size();
         pending.push_back(std::move(f));
       }
-      next_probe = spec.output.probe_interval > 0 ? next_probe + spec.output.probe_interval : t;
-      while (spec.output.probe_interval > 0 && next_probe <= t - tol) next_probe += spec.output.probe_interval;
+      next_probe = next_probe_after(next_probe, spec.output.probe_interval, t, tol);
       if (pending.size() >= 256 || pending_values >= (std::size_t{1} << 20)) flush_probes();
     }
     bool snapped = false;

@@ -220,3 +220,20 @@ TEST(Cancel, BeforeEveryStep) {
 }
 
 }  // namespace
+
+// A probe interval far below the step (1e-20, 1e-300, the smallest denormal 5e-324) means
+// "a record every step": the schedule used to creep up by one interval at a time, ~1e16
+// additions per step, or forever once next + interval == next, and no cancel could stop it.
+TEST(ProbeSchedule, IntervalBelowTheStepRecordsEveryStep) {
+  for (const double interval : {1e-20, 1e-300, 5e-324}) {
+    auto doc = column();
+    doc["output"]["probe_interval"] = interval;
+    MemorySink sink;
+    const auto summary = liqsph::run_case(liqsph::api::parse_case(doc), sink);
+    ASSERT_EQ(summary.outcome, RunOutcome::Completed) << interval << ": " << summary.reason;
+    EXPECT_EQ(summary.steps, 20);
+    const auto front = sink.series("front");
+    ASSERT_EQ(front.size(), static_cast<std::size_t>(summary.steps) + 1) << interval;  // t = 0 and each step
+    for (std::size_t i = 1; i < front.size(); ++i) EXPECT_GT(front[i].first, front[i - 1].first) << interval;
+  }
+}
