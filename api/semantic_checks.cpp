@@ -30,6 +30,17 @@ std::string known_fields() {
   return out;
 }
 
+// Why `name` cannot be an HDF5 link name, or "" when it can. A probe is stored as the group
+// /probes/<name> (core/io/LAYOUT.md): HDF5 names are C strings split at '/', and "." and
+// ".." are the group itself and its parent. Refused here, not at run time, where the run
+// would fail after it was accepted ("x\u0000a" and "x\u0000b" would even collide as "x").
+std::string link_name_problem(const std::string& name) {
+  if (name.find('\0') != std::string::npos) return "holds a NUL character, which an HDF5 name cannot";
+  if (name.find('/') != std::string::npos) return "holds '/', which HDF5 reads as a path separator";
+  if (name == "." || name == "..") return "is reserved by HDF5 (the group itself or its parent)";
+  return {};
+}
+
 class Checker {
  public:
   Checker(const json& doc, const CaseSpec& spec) : doc_(doc), spec_(spec), dim_(spec.dimension) {}
@@ -99,6 +110,7 @@ class Checker {
     }
     if (!has("/domain/periodic")) return;
     const json& periodic = doc_["domain"]["periodic"];
+    unique_items("/domain/periodic", periodic);
     for (std::size_t k = 0; k < periodic.size(); ++k) {
       const std::string axis = periodic[k].get<std::string>();
       if (axis.at(0) - 'x' >= dim_)
@@ -215,7 +227,21 @@ class Checker {
           "dt_min = " + num(ts.dt_min) + " must be <= dt_max = " + num(ts.dt_max));
   }
 
+  // The schema's uniqueItems, done here: valijson compares every pair of items, about
+  // cubic in time on a long list. A set keeps it O(n log n); the rule name stays the same.
+  void unique_items(const std::string& pointer, const json& list) {
+    std::map<std::string, std::size_t> first;  // item's JSON text -> its first index
+    for (std::size_t j = 0; j < list.size(); ++j) {
+      const std::string text = list[j].dump();
+      const auto [it, fresh] = first.emplace(text, j);
+      if (!fresh)
+        add(child_pointer(pointer, j), "uniqueItems",
+            "item " + text + " repeats " + child_pointer(pointer, it->second) + "; items must be unique");
+    }
+  }
+
   void fields(const std::string& pointer, const json& list) {
+    unique_items(pointer, list);
     for (std::size_t j = 0; j < list.size(); ++j) {
       const std::string name = list[j].get<std::string>();
       if (!find_field(name))
@@ -229,6 +255,8 @@ class Checker {
     for (std::size_t i = 0; i < spec_.probes.size(); ++i) {
       const ProbeSpec& probe = spec_.probes[i];
       const std::string at = probe.json_pointer;
+      if (const std::string why = link_name_problem(probe.name); !why.empty() && has(at + "/name"))
+        add(at + "/name", "hdf5_name", "probe name " + json(probe.name).dump() + " " + why);
       if (!names.emplace(probe.name, i).second)
         add(at + "/name", "duplicate",
             "probe name '" + probe.name + "' is already used by /probes/" +
