@@ -203,8 +203,12 @@ namespace liqsph::io {
 
 void require_link_name(const std::string& file, const char* call, const std::string& what,
                        const std::string& name) {
-  if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos) {
-    throw IoError(file, call, what + " name '" + name + "' is not a valid HDF5 link name");
+  // HDF5 names are C strings: "x\0a" would silently become "x" (and collide with "x\0b").
+  if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos ||
+      name.find('\0') != std::string::npos) {
+    std::string shown;  // a raw NUL would cut the message short
+    for (const char c : name) shown += c == '\0' ? std::string("\\0") : std::string(1, c);
+    throw IoError(file, call, what + " name '" + shown + "' is not a valid HDF5 link name");
   }
 }
 

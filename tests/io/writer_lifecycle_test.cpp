@@ -199,3 +199,19 @@ TEST(Hdf5ResultWriter, FailedBeginClosesTheFile) {
   EXPECT_TRUE(fs::exists(w.partial_path()));
   EXPECT_THROW(w.finish({}), IoError);
 }
+
+// A NUL ends an HDF5 name: "x\0a" would be written as the group "x". The case parser refuses
+// such names (tests/api/test_list_and_name_checks.cpp); the writer refuses them too.
+TEST(Hdf5ResultWriter, ProbeNameWithNulIsRefused) {
+  const ScratchDir scratch("nul_name");
+  Hdf5ResultWriter w(scratch.path());
+  liqsph::RunHeader h = small_header();
+  h.probes.front().name = std::string("x\0a", 3);
+  try {
+    w.begin(h);
+    FAIL() << "expected IoError";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("probe name 'x\\0a' is not a valid HDF5 link name"), std::string::npos)
+        << e.what();
+  }
+}
