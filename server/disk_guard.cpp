@@ -16,6 +16,9 @@ std::uint64_t DiskGuard::free_bytes() const {
 }
 
 std::string DiskGuard::refusal() const {
+  // Not writable (a chmod, an operator's mistake): every job would fail in its set-up.
+  if (::access((dir_ / "jobs").c_str(), W_OK) != 0)
+    return "no permission to write " + (dir_ / "jobs").string() + "; no new work is taken until it is writable";
   if (min_free_ == 0) return "";
   const auto free = free_bytes();
   if (free >= min_free_) return "";

@@ -1,5 +1,7 @@
 #include "server/job_store.hpp"
 
+#include <sys/stat.h>
+
 #include <chrono>
 #include <random>
 #include <thread>
@@ -110,11 +112,19 @@ auto JobStore::with_retry(const char* what, Fn&& fn) {
     try {
       return fn();
     } catch (const DbError& e) {
-      if (!e.busy()) throw;
-      if (std::chrono::steady_clock::now() + pause >= deadline)
-        throw DbError(std::string(what) + ": the database stayed locked by another connection or process for " +
-                          std::to_string(static_cast<int>(Patience::current())) + " s (" + e.what() + ")",
-                      e.code());
+      if (!e.busy() || std::chrono::steady_clock::now() + pause >= deadline) {
+        DbError out = !e.busy() ? e
+                                : DbError(std::string(what) + ": the database stayed locked by another connection "
+                                                              "or process for " +
+                                              std::to_string(static_cast<int>(Patience::current())) + " s (" +
+                                              e.what() + ")",
+                                          e.code());
+        if (out.busy() || out.full()) {
+          std::lock_guard lock(failure_mutex_);
+          last_failure_ = {now(), out.what()};
+        }
+        throw out;
+      }
       std::this_thread::sleep_for(pause);
       pause = std::min(pause * 2, std::chrono::milliseconds(500));
     }
@@ -151,6 +161,22 @@ double JobStore::now() {
 
 JobStore::JobStore(std::string db_path) : path_(std::move(db_path)) {
   write("migrate", [&](Db& db) { migrate(db); });
+  struct stat st {};
+  if (::stat(path_.c_str(), &st) == 0) dev_ = st.st_dev, ino_ = st.st_ino;
+}
+
+std::string JobStore::file_problem() const {
+  struct stat st {};
+  if (::stat(path_.c_str(), &st) != 0)
+    return "the database file " + path_ + " was removed while the daemon ran; restore it and restart the daemon";
+  if (st.st_dev != dev_ || st.st_ino != ino_)
+    return "the database file " + path_ + " was replaced while the daemon ran; restart the daemon to use it";
+  return "";
+}
+
+JobStore::WriteFailure JobStore::last_write_failure() const {
+  std::lock_guard lock(failure_mutex_);
+  return last_failure_;
 }
 
 std::unique_ptr<Db> JobStore::acquire() {
@@ -333,36 +359,35 @@ bool JobStore::requeue(const std::string& id, const std::string& reason) {
   });
 }
 
-JobStore::Recovery JobStore::recover_interrupted(const std::string& reason, int max_interruptions) {
+JobStore::Recovery JobStore::recover_interrupted(const std::string& reason, int max_interruptions,
+                                                 const std::function<bool(const std::string&)>& stopped_cleanly) {
   return write("recover interrupted jobs", [&](Db& db) {
     Recovery out;
+    std::vector<std::tuple<std::string, int, int>> rows;  // id, attempt, interruptions
     {
-      Stmt q(db, "UPDATE jobs SET interruptions = interruptions + 1 WHERE status = 'running' "
-                 "RETURNING id, attempts, interruptions");
-      std::vector<std::tuple<std::string, int, int>> rows;
+      Stmt q(db, "SELECT id, attempts, interruptions FROM jobs WHERE status = 'running'");
       while (q.step()) rows.emplace_back(q.text(0), static_cast<int>(q.i64(1)), static_cast<int>(q.i64(2)));
-      q.reset();
-      for (const auto& [id, attempt, interruptions] : rows) {
-        const double t = now();
-        if (interruptions >= max_interruptions) {
-          const std::string msg = "not run again: the daemon stopped " + std::to_string(interruptions) +
-                                  " time(s) while running this job (poison-job limit max-interruptions = " +
-                                  std::to_string(max_interruptions) + "); resubmit it to try again";
-          Stmt(db, "UPDATE jobs SET status = 'failed', message = ?, finished = ?, updated = ?, lease_owner = NULL "
-                   "WHERE id = ?")
-              .bind(1, msg).bind(2, t).bind(3, t).bind(4, id).run();
-          add_history(db, id, "failed", msg);
-          append_event_in_tx(db, id, attempt, "end",
-                             nlohmann::json{{"status", "failed"}, {"message", msg}}.dump());
-          ++out.given_up;
-        } else {
-          Stmt(db, "UPDATE jobs SET status = 'accepted', updated = ?, lease_owner = NULL, lease_expires = NULL "
-                   "WHERE id = ?")
-              .bind(1, t).bind(2, id).run();
-          add_history(db, id, "accepted", reason);
-          append_event_in_tx(db, id, attempt, "status", R"({"status":"accepted","requeued":true})");
-          ++out.requeued;
-        }
+    }
+    for (auto [id, attempt, interruptions] : rows) {
+      const double t = now();
+      if (!(stopped_cleanly && stopped_cleanly(id))) ++interruptions;
+      if (interruptions >= max_interruptions) {
+        const std::string msg = "not run again: the daemon stopped " + std::to_string(interruptions) +
+                                " time(s) while running this job (poison-job limit max-interruptions = " +
+                                std::to_string(max_interruptions) + "); resubmit it to try again";
+        Stmt(db, "UPDATE jobs SET status = 'failed', message = ?, finished = ?, updated = ?, lease_owner = NULL, "
+                 "interruptions = ? WHERE id = ?")
+            .bind(1, msg).bind(2, t).bind(3, t).bind(4, interruptions).bind(5, id).run();
+        add_history(db, id, "failed", msg);
+        append_event_in_tx(db, id, attempt, "end", nlohmann::json{{"status", "failed"}, {"message", msg}}.dump());
+        ++out.given_up;
+      } else {
+        Stmt(db, "UPDATE jobs SET status = 'accepted', updated = ?, lease_owner = NULL, lease_expires = NULL, "
+                 "interruptions = ? WHERE id = ?")
+            .bind(1, t).bind(2, interruptions).bind(3, id).run();
+        add_history(db, id, "accepted", reason);
+        append_event_in_tx(db, id, attempt, "status", R"({"status":"accepted","requeued":true})");
+        ++out.requeued;
       }
     }
     return out;

@@ -12,6 +12,7 @@
 // busy() set; a full disk throws DbError with full() set. Callers fail the one request or
 // job; nothing here lets an exception take the daemon down.
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -77,6 +78,17 @@ class JobStore {
   // PRAGMA quick_check: "ok", or what SQLite found wrong (first lines).
   std::string quick_check();
 
+  // "" while the file this store opened is still the one at its path; otherwise what
+  // happened (removed, or replaced by another file): writes would go to a file nobody sees.
+  std::string file_problem() const;
+  // The last write that gave up (lock held elsewhere past the patience, or a full disk):
+  // when (unix seconds, 0 = never) and why, for /health.
+  struct WriteFailure {
+    double at = 0;
+    std::string what;
+  };
+  WriteFailure last_write_failure() const;
+
   // Inserts an accepted job (and its first event). With an idempotency key already used by
   // the same owner, returns that first job and false instead.
   std::pair<JobRow, bool> create(const NewJob& job);
@@ -112,7 +124,10 @@ class JobStore {
   struct Recovery {
     int requeued = 0, given_up = 0;
   };
-  Recovery recover_interrupted(const std::string& reason, int max_interruptions);
+  // stopped_cleanly(id): the daemon stopped this job on purpose (a drain) but could not
+  // record it; such a stop re-queues it without counting an interruption.
+  Recovery recover_interrupted(const std::string& reason, int max_interruptions,
+                               const std::function<bool(const std::string&)>& stopped_cleanly = {});
   int requeue_all_running(const std::string& reason);
   int requeue_expired_leases(const std::string& reason);
 
@@ -148,6 +163,9 @@ class JobStore {
   void add_history(Db& db, const std::string& id, const std::string& status, const std::string& message);
 
   std::string path_;
+  unsigned long long dev_ = 0, ino_ = 0;  // of the file as opened
+  mutable std::mutex failure_mutex_;
+  WriteFailure last_failure_;
   std::mutex pool_mutex_;
   std::vector<std::unique_ptr<Db>> pool_;  // one connection per concurrent user, reused
 };

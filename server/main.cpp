@@ -8,7 +8,9 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/signal_set.hpp>
 
+#include <cerrno>
 #include <csignal>
+#include <cstring>
 #include <cstdio>
 #include <fstream>
 #include <thread>
@@ -29,6 +31,7 @@ void write_port_file(const std::string& path, unsigned short port) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp);
+    if (!out) throw std::runtime_error("cannot write the port file " + tmp + ": " + std::strerror(errno));
     out << port << "\n";
   }
   std::filesystem::rename(tmp, path);  // readers never see a half-written file
@@ -73,12 +76,18 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "liqsphd: the disk is full: released the space reserve to open the database\n");
       try {
         owned = std::make_unique<liqsphd::Service>(config);
-      } catch (const liqsphd::DbError&) {
-        if (!disk.release_reserve()) throw;
+      } catch (const liqsphd::DbError& e) {
+        // Only room can help: a lock held elsewhere, say, keeps the reserve.
+        if (e.busy() || e.corrupt() || !disk.release_reserve()) throw;
         std::fprintf(stderr, "liqsphd: released the space reserve to open the database\n");
         owned = std::make_unique<liqsphd::Service>(config);
       }
-      liqsphd::check_database(owned->store, config.data_dir);
+      owned->orphan_job_folders = liqsphd::check_database(owned->store, config.data_dir);
+      if (owned->orphan_job_folders > 0)
+        std::fprintf(stderr,
+                     "liqsphd: warning: %zu job folder(s) under %s have no job in the database (an older backup "
+                     "restored?); they are left as they are\n",
+                     owned->orphan_job_folders, (config.data_dir / "jobs").c_str());
     } catch (const liqsphd::DbError& e) {
       throw liqsphd::StartupError(
           "cannot open the database " + (config.data_dir / "liqsphd.sqlite").string() + ": " + e.what() +

@@ -86,6 +86,8 @@ Reply submit(Ctx& c, const std::string& case_text) {
     return problem(http::status::service_unavailable, "shutting-down", "Shutting down",
                    "the daemon is draining; submit again after it restarts")
         .header("Retry-After", "5");
+  if (const auto gone = svc.store.file_problem(); !gone.empty())
+    return problem(http::status::service_unavailable, "database-missing", "The database is gone", gone);
   if (const auto why = svc.disk.refusal(); !why.empty())
     return problem(http::status::insufficient_storage, "insufficient-storage", "No room for new jobs", why)
         .header("Retry-After", "60");

@@ -131,16 +131,34 @@ Reply health(Ctx& c) {
     database = {{"state", "error"}, {"detail", e.what()}};
     reasons.push_back(std::string("the database does not answer: ") + e.what());
   }
-  const auto refusal = c.svc.disk.refusal();
+  if (const auto gone = c.svc.store.file_problem(); !gone.empty()) {
+    database = {{"state", "missing"}, {"detail", gone}};
+    reasons.push_back(gone);
+  }
+  // Writes that gave up lately (a lock held by another process, a full disk) while reads
+  // still answer: say so, or /health would look fine while every submission fails.
+  const auto failure = c.svc.store.last_write_failure();
+  const bool writes_failing = failure.at > 0 && JobStore::now() - failure.at < 60;
+  if (writes_failing && database["state"] == "ok") {
+    database = {{"state", "writes-failing"}, {"detail", failure.what}, {"since", rfc3339(failure.at)}};
+    reasons.push_back("database writes failed in the last minute: " + failure.what);
+  }
+  auto refusal = c.svc.disk.refusal();
+  const auto free = c.svc.disk.free_bytes();
+  if (refusal.empty() && free < (std::uint64_t{1} << 20))
+    refusal = "the data folder is full (" + human_bytes(free) + " free)";
   if (!refusal.empty()) reasons.push_back(refusal);
   if (c.svc.draining) reasons.push_back("draining: the daemon is shutting down");
-  const bool db_ok = database["state"] == "ok";
-  const char* status = !db_ok ? "unavailable" : c.svc.draining ? "draining" : refusal.empty() ? "ok" : "degraded";
-  const auto free = c.svc.disk.free_bytes();
+  if (c.svc.orphan_job_folders > 0)
+    reasons.push_back(std::to_string(c.svc.orphan_job_folders) +
+                      " job folder(s) under jobs/ have no job in the database (found at start-up)");
+  const bool db_ok = database["state"] == "ok" || database["state"] == "writes-failing";
+  const bool accepting = db_ok && !writes_failing && refusal.empty() && !c.svc.draining;
+  const char* status = !db_ok ? "unavailable" : c.svc.draining ? "draining" : reasons.empty() ? "ok" : "degraded";
   json disk = {{"min_free_bytes", c.svc.disk.min_free_bytes()}};
   if (free != UINT64_MAX) disk["free_bytes"] = free;
   json body = {{"status", status},
-               {"accepting_jobs", db_ok && refusal.empty() && !c.svc.draining},
+               {"accepting_jobs", accepting},
                {"reasons", reasons},
                {"database", database},
                {"disk", disk},

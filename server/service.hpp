@@ -25,6 +25,7 @@ struct Service {
   Metrics metrics;
   WorkerPool workers;
   std::atomic<bool> draining{false};  // SIGTERM received: refuse new jobs
+  std::size_t orphan_job_folders = 0;  // job folders the database does not know (start-up)
 };
 
 }  // namespace liqsphd

@@ -66,7 +66,7 @@ void prepare_data_dir(const fs::path& dir) {
                        4);
 }
 
-void check_database(JobStore& store, const fs::path& dir) {
+std::size_t check_database(JobStore& store, const fs::path& dir) {
   const auto integrity = store.quick_check();
   if (integrity != "ok")
     throw StartupError("the database " + (dir / "liqsphd.sqlite").string() +
@@ -78,6 +78,11 @@ void check_database(JobStore& store, const fs::path& dir) {
     throw StartupError(std::to_string(folders) + " job folder(s) exist under " + (dir / "jobs").string() +
                            " but the database holds no job" + kLostDatabase,
                        4);
+  std::size_t orphans = 0;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir / "jobs", ec))
+    if (e.is_directory() && !store.get(e.path().filename().string())) ++orphans;
+  return orphans;
 }
 
 }  // namespace liqsphd

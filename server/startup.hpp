@@ -27,6 +27,8 @@ class StartupError : public std::runtime_error {
 void prepare_data_dir(const std::filesystem::path& dir);
 
 // After the store opened it: integrity check, and job folders the database does not know.
-void check_database(JobStore& store, const std::filesystem::path& dir);
+// Returns how many folders are orphans (the database holds jobs, but not these: a restored
+// older backup, say); they are reported, not removed.
+std::size_t check_database(JobStore& store, const std::filesystem::path& dir);
 
 }  // namespace liqsphd

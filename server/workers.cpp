@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <fstream>
 #include <new>
 
 #include "api/case_parser.hpp"
@@ -14,6 +15,10 @@
 
 namespace liqsphd {
 
+namespace {
+constexpr const char* kStoppedCleanly = "stopped-cleanly";
+}
+
 WorkerPool::WorkerPool(const Config& config, JobStore& store, EventHub& hub, Metrics& metrics, DiskGuard& disk)
     : config_(config), store_(store), hub_(hub), metrics_(metrics), disk_(disk) {}
 
@@ -23,7 +28,17 @@ bool WorkerPool::recover_interrupted() {
   std::lock_guard lock(recover_m_);
   if (!recover_pending_) return true;
   try {
-    const auto r = store_.recover_interrupted("daemon restarted; re-queued", config_.max_interruptions);
+    // A drain that could not record its stop (the database was locked) left a marker: that
+    // stop was no crash, and must not count toward the poison-job limit.
+    auto stopped_cleanly = [this](const std::string& id) {
+      std::error_code ec;
+      return std::filesystem::exists(job_dir(id) / kStoppedCleanly, ec);
+    };
+    const auto r =
+        store_.recover_interrupted("daemon restarted; re-queued", config_.max_interruptions, stopped_cleanly);
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(config_.data_dir / "jobs", ec))
+      std::filesystem::remove(e.path() / kStoppedCleanly, ec);
     if (r.requeued > 0) std::fprintf(stderr, "liqsphd: re-queued %d job(s) that were running\n", r.requeued);
     if (r.given_up > 0)
       std::fprintf(stderr,
@@ -96,7 +111,8 @@ void WorkerPool::loop(int index) {
     try {
       if (recover_interrupted()) {
         disk_.keep_reserve();
-        const auto refusal = disk_.refusal();
+        auto refusal = store_.file_problem();
+        if (refusal.empty()) refusal = disk_.refusal();
         note_refusal(refusal);
         if (refusal.empty()) {
           if (auto claim = store_.claim(name, config_.lease_s)) {
@@ -226,7 +242,7 @@ void WorkerPool::run_job(const Claim& claim) {
     // outcome can be recorded and the daemon takes work again once the floor is clear.
     std::error_code ec;
     std::filesystem::remove_all(dir, ec);
-    message = "disk full: " + (stop == kDiskLow ? "stopped at the free-space floor: " + disk_reason : message) +
+    message = (stop == kDiskLow ? "stopped: " + disk_reason : "disk full: " + message) +
               "; its partial results were removed to free the space";
     status = "failed";
     summary_text.clear();
@@ -235,8 +251,10 @@ void WorkerPool::run_job(const Claim& claim) {
     try {
       store_.requeue(claim.id, suspended ? "daemon shutting down; checkpointed" : "daemon shutting down");
     } catch (const std::exception& e) {
-      // Still 'running' in the store: the next start-up's recovery re-queues it.
+      // Still 'running' in the store: the next start-up's recovery re-queues it, and the
+      // marker tells it this was a drain, not a crash.
       std::fprintf(stderr, "liqsphd: job %s: cannot re-queue (%s)\n", claim.id.c_str(), e.what());
+      std::ofstream(dir / kStoppedCleanly).put('\n');
     }
   } else if (stop == kDismiss) {
     // Already dismissed in the store (that wrote the "end" event); drop its files.
@@ -264,9 +282,11 @@ void WorkerPool::record_outcome(const Claim& claim, const std::string& status, c
       return;
     } catch (const std::exception& e) {
       if (attempt >= 4 || stopping_) {
-        // The job stays 'running' in the store; the next start-up's recovery deals with it.
+        // The job stays 'running' in the store; the next start-up re-queues it, and the
+        // marker says the daemon did not crash on it (no poison-job count).
         std::fprintf(stderr, "liqsphd: job %s: cannot record its outcome (%s): %s\n", claim.id.c_str(),
                      status.c_str(), e.what());
+        std::ofstream(job_dir(claim.id) / kStoppedCleanly).put('\n');
         return;
       }
       std::this_thread::sleep_for(std::chrono::seconds(1 << attempt));

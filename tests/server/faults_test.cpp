@@ -140,9 +140,12 @@ TEST(Faults, HeldLockFailsOneRequestNotTheDaemon) {
     EXPECT_EQ(d.del("/jobs/" + a).status, 503);
     // Reads go on: WAL readers do not wait for the writer.
     EXPECT_EQ(d.get("/jobs/" + a).json()["status"], "successful");
+    // Health says that writes fail, and why, while reads are served.
     auto h = d.get("/health");
     EXPECT_EQ(h.status, 200);
-    EXPECT_EQ(h.json()["database"]["state"], "ok");
+    EXPECT_EQ(h.json()["database"]["state"], "writes-failing") << h.body;
+    EXPECT_EQ(h.json()["accepting_jobs"], false);
+    EXPECT_NE(h.json()["reasons"].dump().find("locked"), std::string::npos) << h.body;
     EXPECT_TRUE(d.alive());
   }
   // Lock released: the refused requests stored nothing, and writes work again.
@@ -183,6 +186,53 @@ TEST(Faults, LockLongerThanWorkerPatienceFailsTheJobCleanly) {
   EXPECT_EQ(done["status"], "failed");
   EXPECT_NE(done.dump().find("locked"), std::string::npos) << done.dump();
   EXPECT_TRUE(d.alive());
+  const auto b = submit(d, tiny_case(0.02));
+  EXPECT_EQ(d.wait_done(b)["status"], "successful");
+  EXPECT_EQ(d.terminate(), 0);
+  fs::remove_all(root);
+}
+
+TEST(Faults, DrainWhileTheLockIsHeldIsNotCountedAsACrash) {
+  // With max-interruptions 1 a single counted stop would fail the job at the next start.
+  auto root = make_temp_dir("lockdrain");
+  Daemon d(root, {"--worker-db-patience", "1", "--max-interruptions", "1"});
+  const auto a = submit(d, long_case());
+  wait_running(d, a, 5);
+  {
+    LockHolder lock(d.data_dir() / "liqsphd.sqlite", 5);
+    ASSERT_TRUE(lock.held());
+    EXPECT_EQ(d.terminate(), 0);  // the drain cannot record the re-queue: it leaves a marker
+  }
+  const auto log = d.log();
+  EXPECT_TRUE(log.find("cannot re-queue") != std::string::npos ||
+              log.find("cannot record its outcome") != std::string::npos)
+      << "the lock did not meet the drain:\n" << log;
+  d.start();
+  auto done = d.wait_done(a);
+  EXPECT_EQ(done["status"], "successful") << done.dump();
+  EXPECT_EQ(done["summary"]["steps"], 6000);
+  EXPECT_EQ(d.terminate(), 0);
+  fs::remove_all(root);
+}
+
+TEST(Faults, DatabaseRemovedUnderARunningDaemonIsReportedAndRefusesWork) {
+  auto root = make_temp_dir("dbgone");
+  Daemon d(root);
+  const auto a = submit(d, tiny_case(0.02));
+  ASSERT_EQ(d.wait_done(a)["status"], "successful");
+  const auto db = d.data_dir() / "liqsphd.sqlite", aside = root / "aside.sqlite";
+  fs::rename(db, aside);
+  auto h = d.get("/health");
+  EXPECT_EQ(h.status, 503);
+  EXPECT_EQ(h.json()["database"]["state"], "missing") << h.body;
+  auto r = d.post("/jobs", tiny_case(0.02).dump());
+  EXPECT_EQ(r.status, 503) << r.body;
+  EXPECT_EQ(r.json()["type"], "/problems/database-missing");
+  EXPECT_TRUE(d.alive());
+  // Put back (the same file): the daemon takes work again, nothing was half-stored.
+  fs::rename(aside, db);
+  EXPECT_EQ(d.get("/health").json()["status"], "ok");
+  EXPECT_EQ(d.get("/jobs").json()["jobs"].size(), 1u);
   const auto b = submit(d, tiny_case(0.02));
   EXPECT_EQ(d.wait_done(b)["status"], "successful");
   EXPECT_EQ(d.terminate(), 0);

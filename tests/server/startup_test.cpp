@@ -86,6 +86,35 @@ TEST(Startup, ReadOnlyDataFolderSaysReadOnly) {
   fs::remove_all(root);
 }
 
+TEST(Startup, OrphanJobFoldersAreReportedNotHidden) {
+  // An older backup restored: the database holds jobs, but not every folder's.
+  auto root = folder_with_one_job("orphan");
+  std::string orphan;
+  {
+    Daemon d(root);
+    auto r = d.post("/jobs", tiny_case(0.02).dump());
+    orphan = r.json()["jobID"];
+    ASSERT_EQ(d.wait_done(orphan)["status"], "successful");
+    EXPECT_EQ(d.terminate(), 0);
+  }
+  const std::string sql = "import sqlite3, sys\nc = sqlite3.connect(sys.argv[1])\n"
+                          "for t in ('events', 'history'): c.execute('DELETE FROM ' + t + ' WHERE job_id = ?', (sys.argv[2],))\n"
+                          "c.execute('DELETE FROM jobs WHERE id = ?', (sys.argv[2],))\nc.commit()\n";
+  write_text(root / "forget.py", sql);
+  ASSERT_EQ(std::system((std::string(LIQSPH_PYTHON) + " '" + (root / "forget.py").string() + "' '" +
+                         (root / "var" / "liqsphd.sqlite").string() + "' " + orphan)
+                            .c_str()),
+            0);
+  Daemon d(root);
+  auto h = d.get("/health").json();
+  EXPECT_EQ(h["status"], "degraded") << h.dump();
+  EXPECT_NE(h["reasons"].dump().find("1 job folder(s)"), std::string::npos) << h.dump();
+  EXPECT_NE(d.log().find("have no job in the database"), std::string::npos);
+  EXPECT_TRUE(fs::exists(root / "var" / "jobs" / orphan)) << "reported, not removed";
+  EXPECT_EQ(d.terminate(), 0);
+  fs::remove_all(root);
+}
+
 TEST(Startup, SecondDaemonOnTheSameFolderIsToldItIsInUse) {
   auto root = make_temp_dir("inuse");
   Daemon first(root);
