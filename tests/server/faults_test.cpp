@@ -386,6 +386,23 @@ TEST(Faults, OutOfMemoryFailsTheJobNotTheDaemon) {
   fs::remove_all(root);
 }
 
+TEST(Faults, ProbeIntervalFarBelowTheStepDoesNotWedgeTheWorker) {
+  // Found by the hostile re-test: 1e-20 (or 5e-324) made the probe schedule loop forever,
+  // and neither DELETE nor SIGTERM could stop it. Below the step it means every step.
+  auto root = make_temp_dir("tinyinterval");
+  Daemon d(root);
+  for (double interval : {1e-20, 5e-324}) {
+    auto doc = tiny_case(0.02);
+    doc["output"]["probe_interval"] = interval;
+    const auto id = submit(d, doc);
+    auto done = d.wait_done(id, 60);
+    EXPECT_EQ(done["status"], "successful") << interval << ": " << done.dump();
+    EXPECT_EQ(done["summary"]["steps"], 200);
+  }
+  EXPECT_EQ(d.terminate(), 0);
+  fs::remove_all(root);
+}
+
 TEST(Faults, HugeLineProbeUnderAnAddressSpaceLimitIsRefusedAtTheDoor) {
   // The attack as reported: 2e6 line-probe samples in a 2 KB request, daemon under
   // `prlimit --as` 3 GiB. It used to abort the daemon with std::bad_alloc.
