@@ -12,6 +12,7 @@ add_library(liqsphd_lib STATIC
   job_json.cpp
   job_sink.cpp
   job_store.cpp
+  job_store_events.cpp
   metrics.cpp
   probe_reader.cpp
   problem.cpp

@@ -1,4 +1,5 @@
 #include "server/job_store.hpp"
+#include "server/job_store_access.hpp"
 
 #include <sys/stat.h>
 
@@ -81,19 +82,6 @@ std::string new_job_id() {
 
 }  // namespace
 
-// Borrowed connection, given back to the pool on scope exit.
-class JobStore::Lease {
- public:
-  explicit Lease(JobStore& s) : s_(s), db_(s.acquire()) {}
-  ~Lease() { s_.release(std::move(db_)); }
-  Db& operator*() { return *db_; }
-  Db* operator->() { return db_.get(); }
-
- private:
-  JobStore& s_;
-  std::unique_ptr<Db> db_;
-};
-
 namespace {
 thread_local double t_patience = JobStore::kDefaultPatience;
 }
@@ -101,59 +89,6 @@ thread_local double t_patience = JobStore::kDefaultPatience;
 JobStore::Patience::Patience(double seconds) : previous_(t_patience) { t_patience = seconds; }
 JobStore::Patience::~Patience() { t_patience = previous_; }
 double JobStore::Patience::current() { return t_patience; }
-
-// Retries while the lock is held elsewhere: 20 ms doubling to 500 ms between tries (each try
-// also waits SQLite's own busy_timeout), until this thread's patience is spent.
-template <class Fn>
-auto JobStore::with_retry(const char* what, Fn&& fn) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(Patience::current());
-  auto pause = std::chrono::milliseconds(20);
-  for (;;) {
-    try {
-      return fn();
-    } catch (const DbError& e) {
-      if (!e.busy() || std::chrono::steady_clock::now() + pause >= deadline) {
-        DbError out = !e.busy() ? e
-                                : DbError(std::string(what) + ": the database stayed locked by another connection "
-                                                              "or process for " +
-                                              std::to_string(static_cast<int>(Patience::current())) + " s (" +
-                                              e.what() + ")",
-                                          e.code());
-        if (out.busy() || out.full()) {
-          std::lock_guard lock(failure_mutex_);
-          last_failure_ = {now(), out.what()};
-        }
-        throw out;
-      }
-      std::this_thread::sleep_for(pause);
-      pause = std::min(pause * 2, std::chrono::milliseconds(500));
-    }
-  }
-}
-
-template <class Fn>
-auto JobStore::write(const char* what, Fn&& fn) {
-  return with_retry(what, [&] {
-    Lease db(*this);
-    WriteTx tx(*db);
-    if constexpr (std::is_void_v<decltype(fn(*db))>) {
-      fn(*db);
-      tx.commit();
-    } else {
-      auto out = fn(*db);
-      tx.commit();
-      return out;
-    }
-  });
-}
-
-template <class Fn>
-auto JobStore::read(const char* what, Fn&& fn) {
-  return with_retry(what, [&] {
-    Lease db(*this);
-    return fn(*db);
-  });
-}
 
 double JobStore::now() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
@@ -435,58 +370,6 @@ std::int64_t JobStore::job_count() {
     q.step();
     return q.i64(0);
   });
-}
-
-// ---- event log ----
-
-std::int64_t JobStore::append_event_in_tx(Db& db, const std::string& id, int attempt, const std::string& type,
-                                          const std::string& data) {
-  Stmt q(db, "INSERT INTO events(job_id, seq, attempt, type, data, at) "
-             "VALUES(?1, (SELECT COALESCE(MAX(seq), 0) + 1 FROM events WHERE job_id = ?1), ?2, ?3, ?4, ?5) "
-             "RETURNING seq");
-  q.bind(1, id).bind(2, attempt).bind(3, type).bind(4, data).bind(5, now());
-  q.step();
-  return q.i64(0);
-}
-
-std::int64_t JobStore::append_event(const std::string& id, int attempt, const std::string& type,
-                                    const std::string& data) {
-  return write("append event", [&](Db& db) { return append_event_in_tx(db, id, attempt, type, data); });
-}
-
-std::vector<Event> JobStore::events_after(const std::string& id, std::int64_t after, int limit,
-                                         std::size_t max_bytes) {
-  Lease db(*this);
-  Stmt q(*db, "SELECT seq, type, data, attempt FROM events WHERE job_id = ? AND seq > ? ORDER BY seq LIMIT ?");
-  q.bind(1, id).bind(2, after).bind(3, limit);
-  std::vector<Event> out;
-  std::size_t bytes = 0;
-  while (q.step()) {
-    Event e{q.i64(0), q.text(1), q.text(2), static_cast<int>(q.i64(3))};
-    bytes += e.data.size();
-    if (!out.empty() && bytes > max_bytes) break;
-    out.push_back(std::move(e));
-  }
-  return out;
-}
-
-std::vector<Event> JobStore::events_of(const std::string& id, int attempt, const std::string& type) {
-  Lease db(*this);
-  Stmt q(*db, "SELECT seq, type, data, attempt FROM events WHERE job_id = ? AND (attempt = ? OR ? < 0) "
-              "AND type = ? ORDER BY seq");
-  q.bind(1, id).bind(2, attempt).bind(3, attempt).bind(4, type);
-  std::vector<Event> out;
-  while (q.step()) out.push_back({q.i64(0), q.text(1), q.text(2), static_cast<int>(q.i64(3))});
-  return out;
-}
-
-std::vector<HistoryEntry> JobStore::history(const std::string& id) {
-  Lease db(*this);
-  Stmt q(*db, "SELECT at, status, message FROM history WHERE job_id = ? ORDER BY rowid");
-  q.bind(1, id);
-  std::vector<HistoryEntry> out;
-  while (q.step()) out.push_back({q.f64(0), q.text(1), q.text(2)});
-  return out;
 }
 
 }  // namespace liqsphd
