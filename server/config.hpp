@@ -43,6 +43,13 @@ struct Limits {
   std::size_t stream_buffer_bytes = 64 << 10;
   double stream_stall_timeout_s = 30;     // a stream that writes nothing for this long is closed
   std::size_t max_event_bytes = 64 << 10;  // one logged event's data; larger samples stay in the file
+  // Result replies (JSON/CSV snapshots and probe histories) are written as text straight
+  // from the file: one holds at most max_reply_values numbers (~20 bytes of text each, so
+  // 4e6 ~ 80 MB), refused with 413 before anything is read; and the string replies being
+  // written, all connections together, hold at most max_reply_bytes_in_flight (a reply over
+  // 1 MiB that would pass it gets 503 busy), so stalled readers cannot pile up memory.
+  double max_reply_values = 4e6;
+  std::size_t max_reply_bytes_in_flight = std::size_t{256} << 20;
 };
 
 struct Config {

@@ -27,7 +27,10 @@ std::chrono::milliseconds ms(double s) { return std::chrono::milliseconds(static
 class Session : public std::enable_shared_from_this<Session> {
  public:
   Session(tcp::socket&& socket, Service& svc) : stream_(std::move(socket)), svc_(svc) { ++svc_.metrics.open_connections; }
-  ~Session() { --svc_.metrics.open_connections; }
+  ~Session() {
+    release();
+    --svc_.metrics.open_connections;
+  }
   void start() {
     net::dispatch(stream_.get_executor(), [self = shared_from_this()] { self->read(); });
   }
@@ -66,14 +69,50 @@ class Session : public std::enable_shared_from_this<Session> {
     const auto t0 = std::chrono::steady_clock::now();
     Reply r = route(svc_, req);
     const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    svc_.metrics.observe_request(r.route, r.stream ? 200 : static_cast<int>(r.status), took);
     if (r.stream) {
+      svc_.metrics.observe_request(r.route, 200, took);
       stream_.expires_never();
       std::make_shared<StreamSession>(std::move(stream_), svc_, *r.stream, std::move(buffer_))->start();
       return;
     }
+    const bool head = req.method() == http::verb::head;
+    if (!r.file && !head && !hold(r.body.size())) {
+      const std::string route_name = r.route;
+      const bool close_after = r.close;
+      r = problem(http::status::service_unavailable, "busy", "Busy",
+                  "replies of " + std::to_string(svc_.metrics.reply_bytes_in_flight.load()) +
+                      " bytes are waiting for their readers, and this one of " + std::to_string(r.body.size()) +
+                      " bytes would pass max-reply-bytes-in-flight (" +
+                      std::to_string(svc_.config.limits.max_reply_bytes_in_flight) + "); try again later")
+              .header("Retry-After", "5");
+      r.route = route_name;
+      r.close = close_after;
+      ++svc_.metrics.replies_refused_busy;
+    }
+    svc_.metrics.observe_request(r.route, static_cast<int>(r.status), took);
     const bool keep_alive = req.keep_alive() && !r.close;
-    send(std::move(r), keep_alive, req.version(), req.method() == http::verb::head);
+    send(std::move(r), keep_alive, req.version(), head);
+  }
+
+  // A string reply's body counts in Metrics::reply_bytes_in_flight from here until its
+  // write ends (release(): written, failed, or the session died), so that clients which
+  // ask and never read cannot pile up memory: a reply over 1 MiB that would pass
+  // max-reply-bytes-in-flight is refused instead (unless none is in flight, so that any
+  // reply max-reply-values allows can be had). Files stream from disk and do not count.
+  bool hold(std::size_t n) {
+    constexpr std::size_t kSmall = std::size_t{1} << 20;
+    auto& total = svc_.metrics.reply_bytes_in_flight;
+    const std::size_t before = total.fetch_add(n);
+    if (n > kSmall && before > 0 && before + n > svc_.config.limits.max_reply_bytes_in_flight) {
+      total.fetch_sub(n);
+      return false;
+    }
+    held_ += n;
+    return true;
+  }
+  void release() {
+    svc_.metrics.reply_bytes_in_flight.fetch_sub(held_);
+    held_ = 0;
   }
 
   template <class Body>
@@ -116,6 +155,7 @@ class Session : public std::enable_shared_from_this<Session> {
   template <class Res>
   void write(std::shared_ptr<Res> res) {
     http::async_write(stream_, *res, [self = shared_from_this(), res](beast::error_code ec, std::size_t) {
+      self->release();
       if (ec) return self->close();
       if (!res->keep_alive()) return self->linger();
       self->read();
@@ -151,6 +191,7 @@ class Session : public std::enable_shared_from_this<Session> {
   std::array<char, 4096> discard_{};
   std::optional<http::request_parser<http::string_body>> parser_;
   Service& svc_;
+  std::size_t held_ = 0;  // bytes this session counts in reply_bytes_in_flight
 };
 
 }  // namespace

@@ -5,7 +5,8 @@
 // request Beast cannot parse gets a 400 and the connection is closed, as does one whose
 // Reply says `close` (framing in doubt, see request_checks.hpp); such a close drains the
 // client's remaining bytes briefly first. Event-stream requests hand their socket over to
-// a StreamSession.
+// a StreamSession. String replies being written count against max-reply-bytes-in-flight,
+// all connections together: past it a reply over 1 MiB gets 503 busy (stalled readers).
 #include <boost/asio/ip/tcp.hpp>
 
 #include "server/service.hpp"

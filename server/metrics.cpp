@@ -52,6 +52,12 @@ std::string Metrics::render() const {
        "liqsphd_open_streams " << open_streams.load() << "\n";
   o << "# HELP liqsphd_open_connections Open HTTP connections.\n# TYPE liqsphd_open_connections gauge\n"
        "liqsphd_open_connections " << open_connections.load() << "\n";
+  o << "# HELP liqsphd_reply_bytes_in_flight Bytes of reply bodies queued for slow readers.\n"
+       "# TYPE liqsphd_reply_bytes_in_flight gauge\nliqsphd_reply_bytes_in_flight "
+    << reply_bytes_in_flight.load() << "\n";
+  o << "# HELP liqsphd_replies_refused_busy_total Replies refused (503) because reply bodies in flight were at "
+       "max-reply-bytes-in-flight.\n# TYPE liqsphd_replies_refused_busy_total counter\nliqsphd_replies_refused_busy_total "
+    << replies_refused_busy.load() << "\n";
   o << "# HELP liqsphd_stream_events_dropped_total Events shed from slow stream clients' queues.\n"
        "# TYPE liqsphd_stream_events_dropped_total counter\n"
        "liqsphd_stream_events_dropped_total " << Subscription::dropped_total() << "\n";

@@ -21,6 +21,10 @@ class Metrics {
 
   std::atomic<long> open_streams{0};
   std::atomic<long> open_connections{0};
+  // Bytes of string reply bodies queued for writing and not yet written, all connections
+  // together (bounded by max-reply-bytes-in-flight), and the replies refused for it (503).
+  std::atomic<std::size_t> reply_bytes_in_flight{0};
+  std::atomic<long> replies_refused_busy{0};
 
   // The text of every metric this object holds (the store's gauges are added by the caller).
   std::string render() const;

@@ -15,9 +15,12 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <set>
 #include <sstream>
 
 #include "api/status_json.hpp"
+#include "server/json_text.hpp"
 #include "server/problem.hpp"
 #include "server/routes.hpp"
 #include "server/probe_reader.hpp"
@@ -221,22 +224,41 @@ std::map<std::string, ProbeHistory> probe_histories(Ctx& c, const JobRow& row) {
     // A sample too large for an event: its values are only in the result file (null here).
     it->second.values.push_back(s.value("in_results_file", false) ? json(nullptr) : s.value("values", json::object()));
   }
-  for (auto& [name, h] : out) {
-    std::vector<double> times;
-    for (std::size_t i = 0; i < h.values.size(); ++i)
-      if (h.values[i].is_null()) times.push_back(h.time[i]);
-    if (times.empty()) continue;
-    const auto rows = read_probe_rows(live_h5(c.svc.workers.job_dir(row.id)), name, times);
-    for (std::size_t i = 0; i < h.values.size(); ++i)
-      if (h.values[i].is_null()) {
-        auto r = rows.find(h.time[i]);
-        h.values[i] = r == rows.end() ? json::object() : r->second;
-      }
-  }
   return out;
 }
 
+// The samples of probe `name` whose values are only in the result file, read from it.
+void fill_from_file(Ctx& c, const JobRow& row, const std::string& name, ProbeHistory& h) {
+  std::vector<double> times;
+  for (std::size_t i = 0; i < h.values.size(); ++i)
+    if (h.values[i].is_null()) times.push_back(h.time[i]);
+  if (times.empty()) return;
+  const auto rows = read_probe_rows(live_h5(c.svc.workers.job_dir(row.id)), name, times);
+  for (std::size_t i = 0; i < h.values.size(); ++i)
+    if (h.values[i].is_null()) {
+      auto r = rows.find(h.time[i]);
+      h.values[i] = r == rows.end() ? json::object() : r->second;
+    }
+}
+
+// Numbers in a history: a time and each quantity's width a sample.
+double history_values(const ProbeHistory& h) {
+  double width = 1;
+  for (const auto& q : h.quantities) width += q.value("width", 1);
+  return width * static_cast<double>(h.time.size());
+}
+
 std::string csv_number(const json& v) { return v.is_number() ? v.dump() : ""; }
+
+// A result reply over max-reply-values numbers, refused before its values are read: as
+// text it would be ~20 bytes a number, built whole in memory.
+Reply too_large(const std::string& what, double values, double max_values, const std::string& how) {
+  char n[32], m[32];
+  std::snprintf(n, sizeof n, "%.0f", values);
+  std::snprintf(m, sizeof m, "%.0f", max_values);
+  return problem(http::status::payload_too_large, "reply-too-large", "Reply too large",
+                 what + " would be " + n + " numbers, over this service's max-reply-values of " + m + "; " + how);
+}
 
 }  // namespace
 
@@ -292,21 +314,48 @@ Reply probe_history(Ctx& c, const std::string& id, const std::string& raw) {
   bool csv = c.query.count("format") && c.query["format"] == "csv";
   if (name.ends_with(".csv")) name.resize(name.size() - 4), csv = true;
   else if (name.ends_with(".json")) name.resize(name.size() - 5);
-  const auto all = probe_histories(c, *row);
+  auto all = probe_histories(c, *row);
   const auto it = all.find(name);
   if (it == all.end()) return problem(http::status::not_found, "no-such-probe", "No such probe", "no probe '" + name + "'");
-  const auto& h = it->second;
+  auto& h = it->second;
+  const double max_values = c.svc.config.limits.max_reply_values;
+  if (const double n = history_values(h); n > max_values)
+    return too_large("the history of probe '" + name + "'", n, max_values,
+                     "download results.h5 (byte ranges are served; the probe is /probes/" + name +
+                         ") once the job finished");
+  fill_from_file(c, *row, name, h);
   if (!csv) {
-    json values = json::object();
-    for (const auto& q : h.quantities) {
-      const std::string qn = q.value("name", "");
-      json col = json::array();
-      for (const auto& v : h.values) col.push_back(v.value(qn, json(nullptr)));
-      values[qn] = std::move(col);
+    // Written as text, members in the order nlohmann's object gave them before.
+    std::set<std::string> names;
+    for (const auto& q : h.quantities) names.insert(q.value("name", ""));
+    std::string o = "{\"kind\":";
+    json_text::string(o, h.kind);
+    o += finished(*row) ? ",\"partial\":false" : ",\"partial\":true";
+    o += ",\"probe\":";
+    json_text::string(o, name);
+    o += ",\"quantities\":" + liqsph::api::dump(h.quantities) + ",\"time\":[";
+    for (std::size_t i = 0; i < h.time.size(); ++i) {
+      if (i) o += ',';
+      json_text::number(o, h.time[i]);
     }
-    return marked(json{{"probe", name}, {"kind", h.kind}, {"quantities", h.quantities}, {"time", h.time},
-                       {"values", values}},
-                  *row);
+    o += "],\"values\":{";
+    bool first = true;
+    for (const auto& qn : names) {
+      if (!first) o += ',';
+      first = false;
+      json_text::string(o, qn);
+      o += ":[";
+      for (std::size_t i = 0; i < h.values.size(); ++i) {
+        if (i) o += ',';
+        const auto v = h.values[i].find(qn);
+        o += v == h.values[i].end() ? "null" : liqsph::api::dump(*v);
+      }
+      o += ']';
+    }
+    o += "}}";
+    Reply r;
+    r.body = std::move(o);
+    return marked(std::move(r), *row);
   }
   std::ostringstream o;
   o << "time";
@@ -356,12 +405,17 @@ Reply snapshot_data(Ctx& c, const std::string& id, const std::string& index) {
     std::stringstream ss(it->second);
     for (std::string f; std::getline(ss, f, ',');) only.push_back(f);
   }
-  auto snap = read_snapshot(live_h5(c.svc.workers.job_dir(id)), k, only);
-  if (!snap) return problem(http::status::not_found, "no-such-snapshot", "No such snapshot", "snapshot " + index + " was not written");
-  (*snap)["jobID"] = id;
-  (*snap)["partial"] = !finished(*row);
+  const double max_values = c.svc.config.limits.max_reply_values;
+  auto snap = read_snapshot(live_h5(c.svc.workers.job_dir(id)), k, only, id, !finished(*row), max_values);
+  if (snap.status == SnapshotText::Status::Missing)
+    return problem(http::status::not_found, "no-such-snapshot", "No such snapshot", "snapshot " + index + " was not written");
+  if (snap.status == SnapshotText::Status::TooLarge)
+    return too_large("snapshot " + index + (only.empty() ? " with all its fields" : " with the fields asked for"),
+                     snap.values, max_values,
+                     "ask for fewer fields with ?fields=NAME,... (position is always included), or download "
+                     "results.h5 (byte ranges are served) once the job finished");
   Reply r;
-  r.body = liqsph::api::dump(*snap);
+  r.body = std::move(snap.json);
   return marked(std::move(r), *row);
 }
 

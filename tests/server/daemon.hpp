@@ -133,6 +133,7 @@ class Daemon {
   int last_exit() const { return last_exit_; }  // of a start() that threw: the daemon's exit code
   std::string log() const { return read_text(root_ / "daemon.log"); }
   int port() const { return port_; }
+  pid_t pid() const { return pid_; }  // for /proc/PID/status (memory checks)
   fs::path data_dir() const { return root_ / "var"; }
 
   Response get(const std::string& target, const Headers& h = {}) const { return request(port_, "GET", target, "", h); }
