@@ -124,7 +124,7 @@ void apply(Config& c, const std::string& key, const std::string& v) {
   else if (key == "max-end-time") L.max_end_time = to_double(key, v, 1e-6, 1e9);
   else if (key == "max-steps") L.max_steps = to_long(key, v, 1, 1L << 40);
   else if (key == "max-probe-samples") L.max_probe_samples = to_long(key, v, 2, 1000000);
-  else if (key == "max-probes") L.max_probes = to_long(key, v, 0, 100000);
+  else if (key == "max-probes") L.max_probes = to_long(key, v, 0, 10000);
   else if (key == "max-snapshot-values") L.max_snapshot_values = to_double(key, v, 1, 1e13);
   else if (key == "max-result-bytes") L.max_result_bytes = to_double(key, v, 1024, 1e15);
   else if (key == "max-grid-cells") L.max_grid_cells = to_double(key, v, 1, 2147483647.0);

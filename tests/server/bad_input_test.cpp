@@ -370,14 +370,15 @@ TEST(BadInput, LimitExceededNamesTheField) {
 // issue 8 section 2: a DELETE stops a running job within a bounded time, in its set-up
 // too (core/sim/cancel.hpp: polled every fill row, every 4096 particles placed, every probe
 // set up or sampled, every snapshot field, every step). The set-up here would take tens of
-// seconds on one core: 30000 particle probes each pick their particle among 250k.
+// seconds on one core: 10000 particle probes (the schema's most) each pick their particle
+// among 444k (7.3 s for set-up and one step with `liqsph run --threads 1` here).
 TEST(BadInput, DeleteDuringALongSetUpFreesTheWorker) {
   auto root = make_temp_dir("cancel");
-  Daemon d(root, {"--max-probes", "100000", "--max-body-bytes", "16777216"});
+  Daemon d(root, {"--max-probes", "10000", "--max-body-bytes", "16777216"});
   auto doc = tiny_case(0.01);
-  doc["spacing"] = 0.0002;  // 500 x 500 fluid particles
+  doc["spacing"] = 0.00015;  // 667 x 667 fluid particles
   doc["probes"] = json::array();
-  for (int i = 0; i < 30000; ++i)
+  for (int i = 0; i < 10000; ++i)
     doc["probes"].push_back({{"name", "p" + std::to_string(i)}, {"type", "particle"},
                              {"position", {0.001 * (i % 100), 0.05}}, {"fields", {"velocity"}}});
   auto sub = d.post("/jobs", doc.dump());
@@ -403,6 +404,11 @@ TEST(BadInput, DeleteDuringALongSetUpFreesTheWorker) {
   EXPECT_LT(waited, 5.0);
   std::printf("DELETE to second job done: %.2f s\n", waited);
   EXPECT_EQ(d.get("/jobs/" + id).json()["status"], "dismissed");
+  // Whatever the machine's speed: it stopped inside its set-up, before the run began (a
+  // run stopped only between steps would have logged its header first).
+  const auto log = d.get("/jobs/" + id + "/events?format=ndjson").body;
+  EXPECT_NE(log.find("\"event\":\"end\""), std::string::npos) << log.substr(0, 300);
+  EXPECT_EQ(log.find("\"event\":\"header\""), std::string::npos) << log.substr(0, 300);
   EXPECT_EQ(d.terminate(), 0);
   fs::remove_all(root);
 }
