@@ -4,6 +4,7 @@
 #include <sys/statvfs.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <limits>
 
@@ -17,7 +18,8 @@ std::uint64_t DiskGuard::free_bytes() const {
 
 std::string DiskGuard::refusal() const {
   // Not writable (a chmod, an operator's mistake): every job would fail in its set-up.
-  if (::access((dir_ / "jobs").c_str(), W_OK) != 0)
+  // (A missing jobs/ is no refusal: a run creates it with its own folder.)
+  if (::access((dir_ / "jobs").c_str(), W_OK) != 0 && errno != ENOENT)
     return "no permission to write " + (dir_ / "jobs").string() + "; no new work is taken until it is writable";
   if (min_free_ == 0) return "";
   const auto free = free_bytes();
