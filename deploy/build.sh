@@ -2,6 +2,8 @@
 # Installs dependencies (Debian 12) and builds liqsph in build/ (Release).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# ccache keys on paths relative to the checkout, so a clone elsewhere (CI's) reuses objects.
+export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=true
 bash deploy/install-deps.sh
 # ccache (when present) lets later builds, and builds in other folders, reuse objects.
 launcher=()
