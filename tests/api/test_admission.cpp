@@ -9,44 +9,33 @@
 
 #include "api/case_parser.hpp"
 #include "server/admission.hpp"
+#include "case_fixtures.hpp"
 
 namespace {
 
 using liqsph::api::Violation;
 using nlohmann::json;
 
-// 40 x 40 fluid + a 100-particle floor, 10^4 fixed steps.
-const char* kBase = R"({
-  "name": "base", "spacing": 0.01,
-  "domain": {"min": [0, 0], "max": [1, 1]},
-  "materials": {"water": {"density": 1000, "sound_speed": 20}},
-  "bodies": [
-    {"name": "column", "kind": "fluid", "material": "water", "box": {"min": [0, 0], "max": [0.4, 0.4]}},
-    {"name": "floor", "kind": "wall", "polyline": {"points": [[0, 0], [1, 0]]}}
-  ],
-  "physics": {"gravity": [0, -9.81]},
-  "numerics": {"end_time": 1.0, "time_step": {"mode": "fixed", "dt": 1e-4}},
-  "probes": [{"name": "line", "type": "line", "from": [0.1, 0.1], "to": [0.3, 0.1]}],
-  "output": {"snapshot_times": [0.5], "probe_interval": 0.01}
-})";
+// The shared minimal case (40 x 40 fluid + a 100-particle floor, 10^4 fixed steps) with a
+// probe record every 0.01 s.
+nlohmann::json base() {
+  auto doc = apitest::minimal_case();
+  doc["output"]["probe_interval"] = 0.01;
+  return doc;
+}
+using apitest::show;
 
 std::vector<Violation> limits_of(const json& doc, const liqsphd::Limits& limits = {}) {
   return liqsphd::admission_violations(liqsph::api::parse_case(doc), limits);
 }
 
-std::string show(const std::vector<Violation>& vs) {
-  std::string out;
-  for (const auto& v : vs) out += "\n  '" + v.pointer + "' [" + v.rule + "] " + v.message;
-  return out;
-}
-
 TEST(Admission, TheBaseCaseIsWithinEveryDefault) {
-  const auto vs = limits_of(json::parse(kBase));
+  const auto vs = limits_of(base());
   EXPECT_TRUE(vs.empty()) << show(vs);
 }
 
 TEST(Admission, LineProbeSamplesAreCappedAtTheBiggestProbe) {
-  auto doc = json::parse(kBase);
+  auto doc = base();
   doc["probes"][0]["samples"] = 1000000;  // within the schema's sanity bound, not this server's
   auto vs = limits_of(doc);
   ASSERT_EQ(vs.size(), 1u) << show(vs);
@@ -62,7 +51,7 @@ TEST(Admission, LineProbeSamplesAreCappedAtTheBiggestProbe) {
 }
 
 TEST(Admission, NumberOfProbesIsCapped) {
-  auto doc = json::parse(kBase);
+  auto doc = base();
   for (int i = 0; i < 1001; ++i) doc["probes"].push_back({{"name", "f" + std::to_string(i)}, {"type", "surge_front"}});
   const auto vs = limits_of(doc);
   ASSERT_EQ(vs.size(), 1u) << show(vs);
@@ -74,7 +63,7 @@ TEST(Admission, NumberOfProbesIsCapped) {
 }
 
 TEST(Admission, SnapshotValuesAreCapped) {
-  auto doc = json::parse(kBase);
+  auto doc = base();
   // 1700 particles x (3 + 3 velocity) values x (N + 1) snapshots
   doc["output"]["snapshot_fields"] = {"velocity"};
   doc["output"]["snapshot_times"] = json::array();
@@ -90,7 +79,7 @@ TEST(Admission, SnapshotValuesAreCapped) {
 }
 
 TEST(Admission, ResultSizeNamesTheBiggerPart) {
-  auto doc = json::parse(kBase);
+  auto doc = base();
   liqsphd::Limits limits;
   limits.max_result_bytes = 1 << 20;
   // Probes every step: 10^4 records of a 50-sample line probe (velocity x, y + support).
@@ -112,7 +101,7 @@ TEST(Admission, ResultSizeNamesTheBiggerPart) {
 }
 
 TEST(Admission, AdaptiveRunsEstimateTheirStepsFromTheCfl) {
-  auto doc = json::parse(kBase);
+  auto doc = base();
   doc["numerics"]["time_step"] = {{"mode", "adaptive"}};
   doc["output"]["probe_interval"] = 0;
   // dt <= 0.25 h / c0 = 0.25 x 0.0105 / 20: at least 7620 steps over 1 s
@@ -121,7 +110,7 @@ TEST(Admission, AdaptiveRunsEstimateTheirStepsFromTheCfl) {
 }
 
 TEST(Admission, NeighbourGridOverAVastDomainIsCapped) {
-  auto doc = json::parse(kBase);
+  auto doc = base();
   // 1700 particles in a 10 km tank: 634920 x 63 fluid-grid cells, 1.3e6 x 133 wall-grid cells
   doc["domain"]["max"] = {10000, 1};
   const auto vs = limits_of(doc);
@@ -131,7 +120,7 @@ TEST(Admission, NeighbourGridOverAVastDomainIsCapped) {
 }
 
 TEST(Admission, ParticleCountIsReportedAsAnEstimate) {
-  auto doc = json::parse(kBase);
+  auto doc = base();
   doc["spacing"] = 0.0005;  // 800 x 800 fluid + 2000 floor
   const auto vs = limits_of(doc);
   ASSERT_EQ(vs.size(), 1u) << show(vs);

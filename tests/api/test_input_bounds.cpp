@@ -10,6 +10,7 @@
 
 #include "api/case_mapping.hpp"
 #include "api/case_parser.hpp"
+#include "case_fixtures.hpp"
 #include "api/semantic_checks.hpp"
 
 namespace {
@@ -18,36 +19,9 @@ using liqsph::api::ValidationError;
 using liqsph::api::Violation;
 using nlohmann::json;
 
-const char* kBase = R"({
-  "name": "base", "spacing": 0.01,
-  "domain": {"min": [0, 0], "max": [1, 1]},
-  "materials": {"water": {"density": 1000, "sound_speed": 20}},
-  "bodies": [
-    {"name": "column", "kind": "fluid", "material": "water", "box": {"min": [0, 0], "max": [0.4, 0.4]}},
-    {"name": "floor", "kind": "wall", "polyline": {"points": [[0, 0], [1, 0]]}}
-  ],
-  "physics": {"gravity": [0, -9.81]},
-  "numerics": {"end_time": 1.0, "time_step": {"mode": "fixed", "dt": 1e-4}},
-  "probes": [{"name": "line", "type": "line", "from": [0.1, 0.1], "to": [0.3, 0.1]}],
-  "output": {"snapshot_times": [0.5]}
-})";
-
-json base() { return json::parse(kBase); }
-
-std::vector<Violation> violations(const json& doc) {
-  try {
-    liqsph::api::parse_case(doc);
-  } catch (const ValidationError& e) {
-    return e.violations();
-  }
-  return {};
-}
-
-std::string show(const std::vector<Violation>& vs) {
-  std::string out;
-  for (const auto& v : vs) out += "\n  '" + v.pointer + "' [" + v.rule + "] " + v.message;
-  return out;
-}
+json base() { return apitest::minimal_case(); }
+using apitest::show;
+using apitest::violations;
 
 bool has(const std::vector<Violation>& vs, const std::string& pointer, const std::string& rule) {
   for (const auto& v : vs)

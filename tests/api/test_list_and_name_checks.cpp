@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "api/case_parser.hpp"
+#include "case_fixtures.hpp"
 
 namespace {
 
@@ -15,35 +16,9 @@ using liqsph::api::ValidationError;
 using liqsph::api::Violation;
 using nlohmann::json;
 
-json base() {
-  return json::parse(R"({
-    "name": "base", "spacing": 0.01,
-    "domain": {"min": [0, 0], "max": [1, 1]},
-    "materials": {"water": {"density": 1000, "sound_speed": 20}},
-    "bodies": [
-      {"name": "column", "kind": "fluid", "material": "water", "box": {"min": [0, 0], "max": [0.4, 0.4]}},
-      {"name": "floor", "kind": "wall", "polyline": {"points": [[0, 0], [1, 0]]}}
-    ],
-    "numerics": {"end_time": 1.0, "time_step": {"mode": "fixed", "dt": 1e-4}},
-    "probes": [{"name": "line", "type": "line", "from": [0.1, 0.1], "to": [0.3, 0.1]}],
-    "output": {"snapshot_times": [0.5]}
-  })");
-}
-
-std::vector<Violation> violations(const json& doc) {
-  try {
-    liqsph::api::parse_case(doc);
-  } catch (const ValidationError& e) {
-    return e.violations();
-  }
-  return {};
-}
-
-std::string show(const std::vector<Violation>& vs) {
-  std::string out;
-  for (const auto& v : vs) out += "\n  '" + v.pointer + "' [" + v.rule + "] " + v.message;
-  return out;
-}
+json base() { return apitest::minimal_case(); }
+using apitest::show;
+using apitest::violations;
 
 const Violation* find(const std::vector<Violation>& vs, const std::string& pointer, const std::string& rule) {
   for (const auto& v : vs)
