@@ -16,6 +16,7 @@ liqsph_solver_bench(bench_recovery_large_dt recovery_large_dt.cpp)
 liqsph_solver_bench(bench_taylor_green taylor_green.cpp)
 liqsph_solver_bench(bench_dam_break_noise dam_break_noise.cpp)
 liqsph_solver_bench(bench_still_water_rest still_water_rest.cpp)
+liqsph_solver_bench(bench_lattice_stability lattice_stability.cpp)
 
 if(TARGET liqsphd)
   add_executable(bench_service_load service_load.cpp)

@@ -18,3 +18,7 @@ liqsph_test(core_monitors_test LABEL unit
 liqsph_test(core_rheology_test LABEL unit
   SOURCES rheology_test.cpp
   LIBS liqsph_core)
+
+liqsph_test(core_lattice_stability_test LABEL unit
+  SOURCES lattice_stability_test.cpp
+  LIBS liqsph_core)
