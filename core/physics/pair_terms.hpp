@@ -49,6 +49,7 @@
 #include "core/case_spec.hpp"
 #include "core/neighbours/cell_grid.hpp"
 #include "core/particles/particle_set.hpp"
+#include "core/physics/density_diffusion.hpp"
 #include "core/physics/no_slip.hpp"
 #include "core/physics/pair_viscosity.hpp"
 
@@ -145,20 +146,8 @@ void pair_forces(PairContext<D>& c) {
     [[maybe_unused]] double drho = 0.0;
     [[maybe_unused]] V xs = V::Zero();
     [[maybe_unused]] double diff = 0.0;  // density diffusion sum, times 2 delta h c0_i at the end
-    // Fourtakas: rho^H_j|i = rho0 (u_i + k g.x_ij)^e, u_i = (rho_i/rho0)^(gamma-1),
-    // k = -(gamma-1)/c0^2, e = 1/(gamma-1); gamma = 1 (e = 0 flags it): rho_i exp(-g.x_ij/c0^2)
-    [[maybe_unused]] double ddt_u = 0.0, ddt_k = 0.0, ddt_e = 0.0, ddt_rho0 = 0.0;
-    if constexpr ((Mask & kDensityDiffusion) != 0) {
-      if (c.ddt_fourtakas) {  // Molteni has no hydrostatic part
-        ddt_rho0 = Rho0[i];
-        const double gm1 = Gam[i] - 1.0;
-        ddt_k = -(gm1 != 0.0 ? gm1 : 1.0) / (ci * ci);
-        if (gm1 != 0.0) {
-          ddt_u = std::pow(rhoi / ddt_rho0, gm1);
-          ddt_e = 1.0 / gm1;
-        }
-      }
-    }
+    [[maybe_unused]] const DiffusionAtParticle ddt(
+        (Mask & kDensityDiffusion) != 0 && c.ddt_fourtakas, rhoi, Rho0[i], Gam[i], ci);
 
     Range ranges[CellGrid<D>::kMaxRanges];
     const int nr = c.grid->neighbour_ranges(xi, ranges);
@@ -178,13 +167,7 @@ void pair_forces(PairContext<D>& c) {
           if constexpr ((Mask & kContinuity) != 0) drho += mj * vij.dot(gw);
           if constexpr ((Mask & kDensityDiffusion) != 0) {
             if (Kind[j] == ParticleKind::Fluid) {
-              double psi = rhoi - rhoj;
-              if (c.ddt_fourtakas) {  // rho^H_j|i - rho_j, on the Tait hydrostatic profile through i
-                const double gx = c.ddt_gravity.dot(xij);
-                const double rho_h = ddt_e != 0.0 ? ddt_rho0 * std::pow(std::max(0.0, ddt_u + ddt_k * gx), ddt_e)
-                                                  : rhoi * std::exp(ddt_k * gx);
-                psi = rho_h - rhoj;
-              }
+              const double psi = ddt.psi(rhoj, c.ddt_gravity.dot(xij));
               diff += psi * (mj / rhoj) * xij.dot(gw) / (r2 + ddt_eta2);
             }
           }
