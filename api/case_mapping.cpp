@@ -9,6 +9,7 @@
 
 #include "api/json_pointer.hpp"
 #include "api/validation_error.hpp"
+#include "core/kernels/lattice_stability.hpp"
 
 namespace liqsph::api::detail {
 
@@ -202,7 +203,10 @@ void map_physics(const json& physics, CaseSpec& spec) {
     if (section(physics, "viscosity").contains("mean"))
       spec.viscosity_harmonic_mean = section(physics, "viscosity")["mean"].get<std::string>() == "harmonic";
   }
-  if (physics.contains("artificial_viscosity")) {
+  if (!physics.contains("artificial_viscosity")) {
+    // the default: DualSPHysics's alpha = 0.01 without the quadratic term (schema)
+    spec.artificial_viscosity = ArtificialViscositySpec{0.01, 0.0, ArtificialViscositySpec{}.phi_factor};
+  } else if (physics["artificial_viscosity"].is_object()) {
     const json& av = physics["artificial_viscosity"];
     ArtificialViscositySpec out;
     out.alpha = value_or(av, "alpha", out.alpha);
@@ -262,7 +266,7 @@ KernelKind kernel_of(const std::string& name) {
 
 void map_numerics(const json& n, CaseSpec& spec) {
   spec.kernel = kernel_of(value_or<std::string>(n, "kernel", "quintic"));
-  spec.smoothing_ratio = value_or(n, "smoothing_ratio", 1.05);
+  spec.smoothing_ratio = value_or(n, "smoothing_ratio", default_smoothing_ratio(spec.kernel, spec.dimension));
   TimeStepSpec ts;
   if (n.contains("time_step")) {
     const json& t = n["time_step"];
@@ -284,7 +288,10 @@ void map_numerics(const json& n, CaseSpec& spec) {
     out.max_iterations = int_or<long>(vs, "max_iterations", out.max_iterations, "/numerics/viscosity_solver");
     spec.viscosity_solver = out;
   }
-  if (n.contains("initial_settling")) {
+  if (!n.contains("initial_settling") || n["initial_settling"] == "auto") {
+    spec.initial_settling = SettlingSpec{};
+    spec.initial_settling->automatic = true;
+  } else if (n["initial_settling"].is_object()) {
     const json& st = n["initial_settling"];
     SettlingSpec out;
     out.duration = value_or(st, "duration", out.duration);

@@ -53,6 +53,7 @@ json summary_json(const RunSummary& s) {
           {"particle_steps_per_second", num(s.particle_steps_per_second)},
           {"peak_density_deviation", num(s.peak_density_deviation)},
           {"peak_speed", num(s.peak_speed)},
+          {"settling", s.settling},
           {"resumed", s.resumed},
           {"resume_count", s.resume_count},
           {"checkpoints_written", s.checkpoints_written},

@@ -1,17 +1,22 @@
 // Still water at rest (issue 9 §3): cases/still-water-tank.json (1 m x 0.5 m, dx = 0.02 m,
-// every option at its default) held for end_time, with the options a user may add.
-// Every `every` seconds it prints, over the fluid and that window: max |v| / sqrt(g H), and
-// the largest pressure error against the exact Tait hydrostatic profile from the surface
-// (core/scene/hydrostatic.hpp), as a fraction of rho0 g (H - y) for particles more than
-// 3 h below the surface. The bound of the issue: 1e-3 sqrt(g H) and 1 %.
-// `settle` > 0 adds numerics.initial_settling of that duration (damping time `tau`).
-//   bench_still_water_rest [end=60] [ddt: 0|1] [alpha=0] [walls: adami|adami_lj|zero_lj] [every=1]
-//                          [settle=0] [tau=0.1] [smoothing_ratio=1.05]
+// every option at its default) held for `end` seconds, with the options a user may change.
+// Every `every` seconds it prints, over the fluid and that window:
+//   - max |v| / sqrt(g H) and the kinetic energy per unit mass over g H (growth or decay);
+//   - the largest pressure error against the exact Tait hydrostatic profile
+//     (core/scene/hydrostatic.hpp), as a fraction of rho0 g (H - y), for particles more than
+//     3 h below the surface, with H the initial surface;
+//   - the floor pressure error: the mean over the bottom fluid row against the profile, as a
+//     fraction of rho0 g (H - y).
+// The bound of the issue: 1e-3 sqrt(g H) and 1 %.
+//   bench_still_water_rest [key=value ...]
+//     end=60 every=1 ddt=none|fourtakas|molteni delta=0.1 alpha=<0.01> beta=0
+//     walls=adami|adami_lj|zero_lj settle=<auto> tau=0.1 h=<1.21> dt=<fixed 1e-4 s>|cfl
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <string>
 
 #include "core/scene/hydrostatic.hpp"
@@ -21,17 +26,41 @@
 using namespace liqsph;
 
 int main(int argc, char** argv) {
+  std::map<std::string, std::string> opt;
+  for (int a = 1; a < argc; ++a) {
+    const std::string s = argv[a];
+    const auto eq = s.find('=');
+    if (eq == std::string::npos) {
+      std::fprintf(stderr, "argument '%s' is not key=value (see the comment at the top of bench/still_water_rest.cpp)\n", argv[a]);
+      return 2;
+    }
+    opt[s.substr(0, eq)] = s.substr(eq + 1);
+  }
+  auto num = [&](const char* k, double dflt) { return opt.count(k) ? std::atof(opt[k].c_str()) : dflt; };
+  auto str = [&](const char* k, const char* dflt) { return opt.count(k) ? opt[k] : std::string(dflt); };
+
   CaseSpec spec = testing::load_case("still-water-tank.json");
-  spec.end_time = argc > 1 ? std::atof(argv[1]) : 60.0;
-  const bool ddt = argc > 2 && std::atoi(argv[2]) != 0;
-  const double alpha = argc > 3 ? std::atof(argv[3]) : 0.0;
-  const std::string walls = argc > 4 ? argv[4] : "adami";
-  const double every = argc > 5 ? std::atof(argv[5]) : 1.0;
-  const double settle = argc > 6 ? std::atof(argv[6]) : 0.0;
-  if (settle > 0) spec.initial_settling = SettlingSpec{settle, argc > 7 ? std::atof(argv[7]) : 0.1};
-  if (argc > 8) spec.smoothing_ratio = std::atof(argv[8]);
-  if (ddt) spec.density_diffusion = DensityDiffusionSpec{};
-  if (alpha > 0) spec.artificial_viscosity = ArtificialViscositySpec{alpha, 0.0, 0.1};
+  spec.end_time = num("end", 60.0);
+  const double every = num("every", 1.0);
+  const std::string ddt = str("ddt", "none"), walls = str("walls", "adami"), dt = str("dt", "");
+  if (ddt != "none") {
+    spec.density_diffusion = DensityDiffusionSpec{};
+    spec.density_diffusion->form = ddt == "molteni" ? DensityDiffusionForm::Molteni : DensityDiffusionForm::Fourtakas;
+    spec.density_diffusion->delta = num("delta", 0.1);
+  }
+  // the case's defaults (artificial viscosity alpha = 0.01, auto settling, the kernel's
+  // smoothing ratio) unless an option replaces them; alpha=0 and settle=0 turn them off
+  if (opt.count("alpha")) {
+    if (num("alpha", 0) > 0) spec.artificial_viscosity = ArtificialViscositySpec{num("alpha", 0), num("beta", 0), 0.1};
+    else spec.artificial_viscosity.reset();
+  }
+  if (opt.count("settle")) {
+    if (num("settle", 0) > 0) spec.initial_settling = SettlingSpec{num("settle", 0), num("tau", 0.1)};
+    else spec.initial_settling.reset();
+  }
+  if (opt.count("h")) spec.smoothing_ratio = num("h", 1.21);
+  if (dt == "cfl") spec.time_step.adaptive = true;
+  else if (!dt.empty()) spec.time_step.fixed_dt = std::atof(dt.c_str());
   if (walls != "adami") {  // Monaghan 1994's D = 5 g H, r0 = dx, as the thesis's cases
     spec.walls.lennard_jones = LennardJonesSpec{5 * 9.81 * 0.5, spec.spacing, 12, 6};
     spec.walls.extrapolated_pressure = walls == "adami_lj";
@@ -43,8 +72,8 @@ int main(int argc, char** argv) {
   const double B = mat.density * mat.sound_speed * mat.sound_speed / mat.gamma;
   const auto t0 = std::chrono::steady_clock::now();
   Simulation<2> sim(spec);
-  const double deep = H - 3 * sim.smoothing_length();
-  double next = every, v_max = 0, p_err = 0, v_all = 0, p_all = 0;
+  const double deep = H - 3 * sim.smoothing_length(), floor_row = 1.5 * spec.spacing;
+  double next = every, v_max = 0, p_err = 0, v_all = 0, p_all = 0, floor_err = 0;
   while (sim.time() < spec.end_time - 1e-12) {
     if (auto stop = sim.step()) {
       std::printf("stopped at t = %.3f s: %s\n", sim.time(), stop->message.c_str());
@@ -62,7 +91,21 @@ int main(int argc, char** argv) {
       }
     }
     if (sim.time() >= next - 1e-9) {
-      std::printf("t=%6.2f  max|v|/sqrt(gH)=%.2e  max|p-p_h|/(rho0 g (H-y))=%.2e\n", sim.time(), v_max, p_err);
+      const auto& P = sim.particles();
+      double ke = 0, fsum = 0;
+      int fn = 0;
+      for (auto i : sim.fluid_slots()) {
+        ke += 0.5 * P.v[i].squaredNorm();
+        const double y = P.x[i][1];
+        if (y < floor_row) {
+          fsum += (P.p[i] - tait_hydrostatic_pressure(mat.density, B, mat.gamma, g, H - y)) / (mat.density * g * (H - y));
+          ++fn;
+        }
+      }
+      ke /= sim.fluid_slots().size() * g * H;
+      floor_err = fn ? fsum / fn : 0.0;
+      std::printf("t=%6.2f  max|v|/sqrt(gH)=%.2e  ke/(gH)=%.2e  max|p-p_h|/(rho0 g (H-y))=%.2e  floor=%+.2e\n",
+                  sim.time(), v_max, ke, p_err, floor_err);
       std::fflush(stdout);
       v_all = std::max(v_all, v_max), p_all = std::max(p_all, p_err);
       v_max = p_err = 0;
@@ -70,7 +113,10 @@ int main(int argc, char** argv) {
     }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("RESULT h/dx=%g settle=%g walls=%s ddt=%d alpha=%g end=%g max|v|/sqrt(gH)=%.2e max_p_err=%.2e steps=%ld particles=%zu wall=%.1fs\n",
-              spec.smoothing_ratio, settle, walls.c_str(), ddt ? 1 : 0, alpha, spec.end_time, v_all, p_all, sim.steps(), sim.fluid_slots().size(), wall);
+  std::printf("settling: %s\n", sim.settling_summary().c_str());
+  std::printf("RESULT h/dx=%g settle=%g walls=%s ddt=%s alpha=%g end=%g max|v|/sqrt(gH)=%.2e max_p_err=%.2e floor=%+.2e steps=%ld particles=%zu wall=%.1fs\n",
+              spec.smoothing_ratio, spec.initial_settling ? spec.initial_settling->duration : 0.0, walls.c_str(), ddt.c_str(),
+              spec.artificial_viscosity ? spec.artificial_viscosity->alpha : 0.0, spec.end_time, v_all, p_all,
+              floor_err, sim.steps(), sim.fluid_slots().size(), wall);
   return 0;
 }

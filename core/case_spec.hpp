@@ -189,6 +189,10 @@ struct SettlingSpec {
   // measured on a 0.5 m x 0.3 m tank at h = 1.3 dx (tests/validation/rest_test.cpp)
   double duration = 2.0;      // s
   double damping_time = 0.1;  // s: v *= exp(-dt / damping_time) after each step
+  // "auto" (the JSON default): settle only a scene that starts at rest in equilibrium, and
+  // give up (restoring the built state) once a particle moves give_up_move * spacing
+  bool automatic = false;
+  double give_up_move = 0.5;
 };
 
 struct StabilityLimits {
@@ -255,7 +259,9 @@ struct CaseSpec {
 
   // numerics
   KernelKind kernel = KernelKind::Quintic;
-  double smoothing_ratio = 1.05;   // h = ratio * spacing
+  // h = ratio * spacing. 1.05 is the thesis's; a JSON case that names none gets
+  // default_smoothing_ratio() (core/kernels/lattice_stability.hpp), 1.21 for the 2D quintic
+  double smoothing_ratio = 1.05;
   TimeStepSpec time_step;
   // unset: explicit (the pipeline's default); see ViscositySolverSpec
   std::optional<ViscositySolverSpec> viscosity_solver;

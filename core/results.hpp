@@ -106,6 +106,7 @@ struct RunSummary {
   double particle_steps_per_second = 0.0;
   double peak_density_deviation = 0.0;  // max |rho/rho0 - 1| over the whole run
   double peak_speed = 0.0;              // max |v| over the whole run, m/s
+  std::string settling;  // what numerics.initial_settling did (Simulation::settling_summary)
   ViscosityReport viscosity;
   std::vector<ModuleTiming> modules;
   // Checkpoints (core/sim/CHECKPOINTS.md). wall_seconds and the module timings count every

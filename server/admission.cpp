@@ -123,7 +123,8 @@ std::vector<liqsph::api::Violation> admission_violations(const liqsph::CaseSpec&
                    "the neighbour grids over this domain need " + liqsph::api::detail::approx_count(cells) +
                        " cells (8 bytes each); this server allows " + fmt(L.max_grid_cells) +
                        " (shrink the domain or raise spacing)"});
-  // The settling before t = 0 (numerics.initial_settling) is simulated time and steps too.
+  // The settling before t = 0 (numerics.initial_settling) is simulated time and steps too;
+  // an automatic one counts at its full length, since only the run knows if it settles.
   const double settle = spec.initial_settling ? spec.initial_settling->duration : 0.0;
   if (!(spec.end_time <= L.max_end_time))
     out.push_back({"/numerics/end_time", "server_time_limit",
@@ -131,7 +132,11 @@ std::vector<liqsph::api::Violation> admission_violations(const liqsph::CaseSpec&
   else if (!(spec.end_time + settle <= L.max_end_time))
     out.push_back({"/numerics/initial_settling/duration", "server_time_limit",
                    "end_time " + fmt(spec.end_time) + " s plus the settling's " + fmt(settle) +
-                       " s exceeds this server's limit of " + fmt(L.max_end_time) + " s of simulated time"});
+                       " s exceeds this server's limit of " + fmt(L.max_end_time) + " s of simulated time" +
+                       (spec.initial_settling->automatic
+                            ? " (the automatic settling of a scene at rest counts at its full length; "
+                              "numerics.initial_settling 'off' leaves it out)"
+                            : "")});
   if (!spec.time_step.adaptive) {
     const double dt = spec.time_step.fixed_dt;
     const double steps = std::min(static_cast<double>(spec.max_steps), std::ceil(spec.end_time / dt)) + std::ceil(settle / dt);

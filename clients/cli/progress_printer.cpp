@@ -28,6 +28,7 @@ void print_summary(std::FILE* out, const RunSummary& s) {
     std::fprintf(out, "checkpoints: %ld written, %.3f s in all, last %.3g MB\n", s.checkpoints_written,
                  s.checkpoint_seconds, s.checkpoint_bytes / 1e6);
   const ViscosityReport& v = s.viscosity;
+  if (!s.settling.empty()) std::fprintf(out, "initial settling: %s\n", s.settling.c_str());
   std::fprintf(out, "peak |rho/rho0 - 1| = %.3g, peak |v| = %.3g m/s\n", s.peak_density_deviation, s.peak_speed);
   if (v.rheology)
     std::fprintf(out,

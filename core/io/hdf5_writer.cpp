@@ -270,6 +270,7 @@ void Hdf5ResultWriter::finish(const RunSummary& summary) {
     h5::write_attr_double(file_, g, "peak_density_deviation", summary.peak_density_deviation);
     h5::write_attr_double(file_, g, "peak_speed", summary.peak_speed);
     h5::write_attr_string(file_, g, "peak_speed_unit", "m/s");
+    h5::write_attr_string(file_, g, "settling", summary.settling);
     h5::write_attr_int(file_, g, "resume_count", summary.resume_count);
     h5::write_attr_double(file_, g, "resumed_from_time", summary.resumed_from_time);
     {  // what the viscosity (a rheology's mu_eff) did to the run: core/results.hpp

@@ -110,6 +110,7 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
   double next_probe = 0.0;
   double earlier_wall_s = 0.0;  // wall time of the sessions before this one
   RunSummary summary;
+  summary.settling = sim.settling_summary();
   ViscosityReport& vr = summary.viscosity;
   vr.rheology = sim.has_rheology();
   vr.cap = sim.viscosity_cap();

@@ -8,9 +8,16 @@
 // exp(-dt / tau) after each (a drag -v/tau, as in Monaghan 1994's damped start of a tank at
 // rest), then the run starts at rest from where the particles came to rest: time, steps,
 // velocities, displacements and accumulated strains back to zero, forces evaluated again.
+//
+// "auto" (the JSON default) settles only a scene that starts at rest in equilibrium
+// (at_rest_reason), and gives up as soon as a particle has moved give_up_move spacings:
+// then the scene was not at rest after all (a dam-break column whose face the test let
+// through, a slope that creeps), and the built state comes back exactly as it was.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
+#include <vector>
 
 #include "core/error.hpp"
 #include "core/sim/cancel.hpp"
@@ -18,26 +25,105 @@
 
 namespace liqsph {
 
+namespace {
+std::string fmt(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
+}
+}  // namespace
+
+// Why the built state is not a scene at rest in equilibrium ("" when it is), from the
+// forces of the constructor's evaluation: the fluid's median net acceleration below 1e-3 g
+// (the interior balanced), and 99 % of it below 1e-2 g across gravity (only the free-surface
+// corners unbalanced sideways; a dam-break face, a slope or a driven flow is not).
+template <int D>
+std::string Simulation<D>::at_rest_reason() const {
+  const Vec<D> g = to_vec<D>(spec_.gravity);
+  const double gn = g.norm();
+  if (!(gn > 0)) return "no gravity";
+  for (const auto& b : spec_.bodies) {
+    if (b.kind != BodyKind::Fluid) continue;
+    if (b.initial) return "body '" + b.name + "' has initial fields";
+    if (to_vec<D>(b.velocity).squaredNorm() > 0) return "body '" + b.name + "' starts moving";
+  }
+  if (fluid_.empty()) return "no fluid";
+  const Vec<D> e = g / gn;
+  std::vector<double> net, across;
+  net.reserve(fluid_.size());
+  across.reserve(fluid_.size());
+  for (auto i : fluid_) {
+    const Vec<D> a = P_.a[i];
+    net.push_back(a.norm() / gn);
+    across.push_back((a - a.dot(e) * e).norm() / gn);
+  }
+  auto quantile = [](std::vector<double>& v, double q) {
+    const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+    return v[k];
+  };
+  const double median = quantile(net, 0.5), side = quantile(across, 0.99);
+  if (median > 1e-3) return "the median net force is " + fmt(median) + " g (a flow, not a scene at rest)";
+  if (side > 1e-2) return "1 % of the fluid feels more than " + fmt(side) + " g across gravity (a free face or slope)";
+  return "";
+}
+
 template <int D>
 void Simulation<D>::settle(const SettlingSpec& s) {
+  std::optional<ParticleSet<D>> built;  // auto: the state to come back to
+  MonitorValues built_monitors = monitors_;
+  if (s.automatic) {
+    if (const std::string why = at_rest_reason(); !why.empty()) {
+      settling_summary_ = "auto: not settled (" + why + ")";
+      return;
+    }
+    built = P_;
+  }
   const double tol = 1e-12 * std::max(1.0, s.duration);
+  const double give_up = s.give_up_move * dx_;
+  std::string gave_up;
   while (time_ < s.duration - tol) {
     if ((steps_ & 255) == 0) poll_cancel();
-    if (const auto stop = step())
-      throw CaseError("/numerics/initial_settling",
-                      "the settling before t = 0 stopped at " + std::to_string(time_) + " s: " + stop->message);
+    if (const auto stop = step()) {
+      if (!s.automatic)
+        throw CaseError("/numerics/initial_settling",
+                        "the settling before t = 0 stopped at " + std::to_string(time_) + " s: " + stop->message);
+      gave_up = "it stopped at " + fmt(time_) + " s: " + stop->message;
+      break;
+    }
     const double f = std::exp(-last_dt_ / s.damping_time);
+    double moved = 0.0;
     for (auto i : fluid_) {
       P_.v[i] *= f;
       P_.v_eval[i] = P_.v[i];
+      moved = std::max(moved, P_.disp[i].norm());
+    }
+    if (s.automatic && moved > give_up) {
+      gave_up = "a particle moved " + fmt(moved / dx_) + " spacings by " + fmt(time_) + " s";
+      break;
     }
   }
+  if (!gave_up.empty()) {
+    P_ = std::move(*built);  // the built state, slots and all
+    index_slots();
+    time_ = 0.0;
+    steps_ = 0;
+    last_dt_ = 0.0;
+    evaluate_forces();
+    monitors_ = built_monitors;
+    settling_summary_ = "auto: given up (" + gave_up + "), the run starts from the built state";
+    return;
+  }
+  double moved = 0.0;
   for (auto i : fluid_) {
+    moved = std::max(moved, P_.disp[i].norm());
     P_.rho_eval[i] = P_.rho[i];  // as the constructor leaves them: the state, not a predictor
     P_.v[i] = P_.v_eval[i] = Vec<D>::Zero();
     P_.disp[i] = Vec<D>::Zero();
     if (!P_.strain.empty()) P_.strain[i].setZero();
   }
+  settling_summary_ = std::string(s.automatic ? "auto: " : "") + "settled for " + fmt(time_) + " s in " +
+                      std::to_string(steps_) + " steps (largest move " + fmt(moved / dx_) + " spacings)";
   time_ = 0.0;
   steps_ = 0;
   evaluate_forces();  // a^0, drho^0 of the settled state at rest
@@ -45,5 +131,7 @@ void Simulation<D>::settle(const SettlingSpec& s) {
 
 template void Simulation<2>::settle(const SettlingSpec&);
 template void Simulation<3>::settle(const SettlingSpec&);
+template std::string Simulation<2>::at_rest_reason() const;
+template std::string Simulation<3>::at_rest_reason() const;
 
 }  // namespace liqsph

@@ -100,6 +100,9 @@ class Simulation {
   std::size_t fluid_count() const { return fluid_.size(); }
   std::size_t wall_count() const { return wall_count_; }
   double smoothing_length() const { return h_; }
+  // What numerics.initial_settling did ("" when the case names none): settled for how
+  // long, or (auto) why the scene was not settled or why the settling was given up.
+  const std::string& settling_summary() const { return settling_summary_; }
 
   // Module names in execution order; pair_forces carries the terms its loop was built with.
   std::vector<std::string> module_names() const;
@@ -136,6 +139,7 @@ class Simulation {
   void compile_pipeline();
   void evaluate_forces();  // neighbour search .. walls, at the current x, v_eval, rho_eval
   void settle(const SettlingSpec& s);  // damped settling before t = 0 (core/sim/settling.cpp)
+  std::string at_rest_reason() const;  // "" when the built state is a scene at rest
   void reorder_by_cell();
   double stable_dt() const;
   void dt_bounds(double& viscous, double& other) const;
@@ -183,6 +187,7 @@ class Simulation {
   ModuleClock monitor_clock_{"monitors"};
 
   double time_ = 0.0, last_dt_ = 0.0, dt_clamp_ = 0.0;
+  std::string settling_summary_;
   long steps_ = 0;
   MonitorValues monitors_;
   WallCrossing last_crossing_;

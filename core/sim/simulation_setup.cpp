@@ -14,14 +14,6 @@
 
 namespace liqsph {
 
-namespace {
-template <int D>
-Vec<D> to_vec(const Point& p) {
-  Vec<D> v;
-  for (int d = 0; d < D; ++d) v[d] = p[d];
-  return v;
-}
-}  // namespace
 
 template <int D>
 Simulation<D>::Simulation(const CaseSpec& spec) : spec_(spec) {

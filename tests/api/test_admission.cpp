@@ -104,9 +104,10 @@ TEST(Admission, AdaptiveRunsEstimateTheirStepsFromTheCfl) {
   auto doc = base();
   doc["numerics"]["time_step"] = {{"mode", "adaptive"}};
   doc["output"]["probe_interval"] = 0;
-  // dt <= 0.25 h / c0 = 0.25 x 0.0105 / 20: at least 7620 steps over 1 s
+  // dt <= 0.25 h / c0 = 0.25 x 0.0121 / 20 (h = 1.21 dx, the default): at least 6612 steps
+  // over 1 s (the settling before t = 0 records no probes)
   const auto est = liqsphd::estimate_results(liqsph::api::parse_case(doc), 10000000);
-  EXPECT_NEAR(est.probe_records, 7620 + 1, 1);
+  EXPECT_NEAR(est.probe_records, 6612 + 1, 1);
 }
 
 TEST(Admission, ALimitHitThroughADefaultNamesAMemberTheCaseHas) {

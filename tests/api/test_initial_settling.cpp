@@ -12,8 +12,17 @@ bool has_pointer(const std::vector<liqsph::api::Violation>& vs, const std::strin
   return false;
 }
 
-TEST(InitialSettling, AbsentMeansNone) {
-  EXPECT_FALSE(liqsph::api::parse_case(apitest::minimal_case()).initial_settling.has_value());
+TEST(InitialSettling, AbsentMeansAutoAndOffMeansNone) {
+  auto doc = apitest::minimal_case();
+  auto spec = liqsph::api::parse_case(doc);
+  ASSERT_TRUE(spec.initial_settling.has_value());
+  EXPECT_TRUE(spec.initial_settling->automatic);
+  doc["numerics"]["initial_settling"] = "auto";
+  EXPECT_TRUE(liqsph::api::parse_case(doc).initial_settling->automatic);
+  doc["numerics"]["initial_settling"] = "off";
+  EXPECT_FALSE(liqsph::api::parse_case(doc).initial_settling.has_value());
+  doc["numerics"]["initial_settling"] = "sometimes";
+  EXPECT_THROW(liqsph::api::parse_case(doc), liqsph::api::ValidationError);
 }
 
 TEST(InitialSettling, DefaultsAndGivenValues) {
@@ -21,6 +30,7 @@ TEST(InitialSettling, DefaultsAndGivenValues) {
   doc["numerics"]["initial_settling"] = nlohmann::json::object();
   auto spec = liqsph::api::parse_case(doc);
   ASSERT_TRUE(spec.initial_settling.has_value());
+  EXPECT_FALSE(spec.initial_settling->automatic);  // an object: always, for its duration
   EXPECT_DOUBLE_EQ(spec.initial_settling->duration, 2.0);
   EXPECT_DOUBLE_EQ(spec.initial_settling->damping_time, 0.1);
   doc["numerics"]["initial_settling"] = {{"duration", 2.5}, {"damping_time", 0.01}};

@@ -141,12 +141,17 @@ TEST(ParseValid, MinimalCaseGetsDefaults) {
   EXPECT_EQ(s.bodies[1].layers, 1);
   EXPECT_DOUBLE_EQ(s.gravity[1], 0.0);
   EXPECT_FALSE(s.viscosity.has_value());  // inviscid materials only
-  EXPECT_FALSE(s.artificial_viscosity.has_value());
+  // artificial viscosity alpha = 0.01, beta = 0 (DualSPHysics's default; schema)
+  ASSERT_TRUE(s.artificial_viscosity.has_value());
+  EXPECT_DOUBLE_EQ(s.artificial_viscosity->alpha, 0.01);
+  EXPECT_DOUBLE_EQ(s.artificial_viscosity->beta, 0.0);
   EXPECT_FALSE(s.xsph.has_value());
   EXPECT_FALSE(s.walls.lennard_jones.has_value());
   EXPECT_EQ(s.density, DensityMethod::Continuity);
   EXPECT_EQ(s.kernel, KernelKind::Quintic);
-  EXPECT_DOUBLE_EQ(s.smoothing_ratio, 1.05);
+  EXPECT_DOUBLE_EQ(s.smoothing_ratio, 1.21);  // the 2D quintic's most stable lattice
+  ASSERT_TRUE(s.initial_settling.has_value());
+  EXPECT_TRUE(s.initial_settling->automatic);
   EXPECT_FALSE(s.time_step.adaptive);
   EXPECT_DOUBLE_EQ(s.time_step.fixed_dt, 1e-4);
   EXPECT_EQ(s.probes[0].fields, (std::vector<std::string>{"displacement", "velocity"}));

@@ -24,3 +24,5 @@ liqsph_test(unit_shifting LABEL unit
   SOURCES shifting_test.cpp LIBS liqsph_core liqsph_api)
 liqsph_test(validation_rest LABEL validation
   SOURCES rest_test.cpp LIBS liqsph_core liqsph_api)
+liqsph_test(validation_long_rest LABEL validation
+  SOURCES long_rest_test.cpp LIBS liqsph_core liqsph_api)

@@ -4,12 +4,11 @@
 //    to round-off, and so do the rows by its floor and side walls (Adami walls weigh
 //    m_w = rho_w V_w, core/physics/pre_pass.hpp).
 //  - The profile's pieces against their closed forms.
-//  - Under the default settings alone the tank does not yet stay at rest (issue 9 §3 is
-//    open): the long holds of cases/still-water-tank.json are bench/still_water_rest.cpp,
-//    figures in bench/RESULTS.md.
 //  - A damped settling before t = 0 (numerics.initial_settling) removes what the profile
 //    cannot balance, the surface rows and the corners: with it (and h = 1.3 dx) the tank
 //    starts at rest and stays there.
+//  - The tank under the JSON defaults (h = 1.21 dx, alpha = 0.01, the automatic settling)
+//    is long_rest_test.cpp; its 60 s hold is bench/still_water_rest.cpp.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,0 +1,127 @@
+// Still water under the default settings (issue 9 §3, §6): a tank of water described in
+// JSON with nothing but its geometry, material and gravity stays at rest, and the automatic
+// settling that makes it so leaves every scene that is not at rest exactly as built.
+//
+// The defaults that do it (schemas/case.schema.json, bench/RESULTS.md "Still water at rest"):
+//   - smoothing_ratio 1.21, where the quintic's square start lattice is most stable under
+//     compression (core/kernels/lattice_stability.hpp; at the thesis's 1.05 a row-shear mode
+//     takes a tank away from rest within a second);
+//   - artificial viscosity alpha = 0.01 (without it the settled tank leaves rest after ~20 s);
+//   - initial_settling "auto": a damped settling for a scene at rest, which removes the
+//     free-surface rows' imbalance (0.1 g) that no starting profile can balance.
+// The long version (60 s of the 1 m x 0.5 m tank) is bench_still_water_rest.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "api/case_parser.hpp"
+#include "core/scene/hydrostatic.hpp"
+#include "core/sim/simulation.hpp"
+#include "tests/validation/case_files.hpp"
+
+namespace liqsph {
+namespace {
+
+constexpr double kG = 9.81;
+
+// A W x H tank behind 4 rows of wall particles, c0 = 10 sqrt(g H), every option at its
+// default: cases/still-water-tank.json at another size.
+std::string tank_json(double W, double H, double dx) {
+  char buf[1400];
+  std::snprintf(buf, sizeof buf, R"({
+    "name": "tank", "dimension": 2, "spacing": %g,
+    "domain": {"min": [%g, %g], "max": [%g, %g]},
+    "materials": {"water": {"density": 1000, "sound_speed": %g, "kinematic_viscosity": 1e-6}},
+    "bodies": [
+      {"name": "water", "kind": "fluid", "material": "water", "box": {"min": [0, 0], "max": [%g, %g]}},
+      {"name": "tank", "kind": "wall", "polyline": {"points": [[0, %g], [0, 0], [%g, 0], [%g, %g]]}, "layers": 4}
+    ],
+    "physics": {"gravity": [0, -9.81]},
+    "numerics": {"end_time": 4.0}
+  })",
+                dx, -6 * dx, -6 * dx, W + 6 * dx, 1.6 * H, 10 * std::sqrt(kG * H), W, H, 1.4 * H, W, W, 1.4 * H);
+  return buf;
+}
+
+TEST(LongRest, TheDefaultsHoldATankOfWaterAtRest) {
+  const double W = 0.5, H = 0.25, dx = 0.0125, scale = std::sqrt(kG * H);
+  const CaseSpec spec = api::parse_case(tank_json(W, H, dx));
+  EXPECT_DOUBLE_EQ(spec.smoothing_ratio, 1.21);
+  Simulation<2> sim(spec);
+  std::printf("settling: %s\n", sim.settling_summary().c_str());
+  EXPECT_EQ(sim.settling_summary().rfind("auto: settled", 0), 0u) << sim.settling_summary();
+  const MaterialSpec& mat = spec.materials[0];
+  const double B = mat.density * mat.sound_speed * mat.sound_speed / mat.gamma;
+  const double deep = H - 3 * sim.smoothing_length();
+  double v_max = 0, p_err = 0, next = 0.5;
+  while (sim.time() < spec.end_time - 1e-9) {
+    ASSERT_FALSE(sim.step().has_value()) << "t = " << sim.time();
+    if (sim.steps() % 20) continue;
+    for (auto i : sim.fluid_slots()) {
+      const auto& P = sim.particles();
+      v_max = std::max(v_max, P.v[i].norm() / scale);
+      if (P.x[i][1] < deep) {
+        const double ref = tait_hydrostatic_pressure(mat.density, B, mat.gamma, kG, H - P.x[i][1]);
+        p_err = std::max(p_err, std::abs(P.p[i] - ref) / (mat.density * kG * (H - P.x[i][1])));
+      }
+    }
+    if (sim.time() >= next) {
+      std::printf("t = %.1f s: max |v| / sqrt(g H) %.2e, pressure error %.2e\n", sim.time(), v_max, p_err);
+      next += 0.5;
+    }
+  }
+  // the issue's bounds: |v| below 1e-3 sqrt(g H), pressure within 1 % of rho0 g (H - y)
+  EXPECT_LT(v_max, 1e-3);
+  EXPECT_LT(p_err, 1e-2);
+}
+
+// Positions by particle id, to compare two builds of a case.
+std::map<std::int32_t, Vec<2>> positions(const Simulation<2>& sim) {
+  std::map<std::int32_t, Vec<2>> out;
+  for (auto i : sim.fluid_slots()) out[sim.particles().id[i]] = sim.particles().x[i];
+  return out;
+}
+
+TEST(LongRest, AutoSettlingLeavesADamBreakAsBuilt) {
+  CaseSpec spec = testing::load_case("dam-break.json");
+  ASSERT_TRUE(spec.initial_settling && spec.initial_settling->automatic);
+  Simulation<2> with(spec);
+  EXPECT_EQ(with.settling_summary().rfind("auto: not settled (1 % of the fluid", 0), 0u) << with.settling_summary();
+  spec.initial_settling.reset();
+  Simulation<2> without(spec);
+  EXPECT_EQ(positions(with), positions(without));
+}
+
+// A column so wide (4 m x 0.1 m, dx = 0.01 m) that the particles its free face unbalances
+// are under 1 % of the fluid passes the at-rest test;
+// the settling then gives up when the face has moved half a spacing, and the run starts
+// from the built state, bit for bit.
+TEST(LongRest, AutoSettlingGivesUpOnAWideColumnAndRestoresIt) {
+  std::string json = R"({
+    "name": "wide-column", "dimension": 2, "spacing": 0.01,
+    "domain": {"min": [-0.06, -0.06], "max": [5.0, 0.3]},
+    "materials": {"water": {"density": 1000, "sound_speed": 10, "kinematic_viscosity": 1e-6}},
+    "bodies": [
+      {"name": "water", "kind": "fluid", "material": "water", "box": {"min": [0, 0], "max": [4.0, 0.1]}},
+      {"name": "tank", "kind": "wall", "polyline": {"points": [[0, 0.2], [0, 0], [4.9, 0]]}, "layers": 4}
+    ],
+    "physics": {"gravity": [0, -9.81]},
+    "numerics": {"end_time": 0.1}
+  })";
+  CaseSpec spec = api::parse_case(json);
+  Simulation<2> with(spec);
+  std::printf("settling: %s\n", with.settling_summary().c_str());
+  EXPECT_EQ(with.settling_summary().rfind("auto: given up (a particle moved", 0), 0u) << with.settling_summary();
+  EXPECT_EQ(with.time(), 0.0);
+  EXPECT_EQ(with.steps(), 0);
+  spec.initial_settling.reset();
+  Simulation<2> without(spec);
+  EXPECT_EQ(positions(with), positions(without));
+  for (auto i : with.fluid_slots()) EXPECT_EQ(with.particles().v[i].norm(), 0.0);
+}
+
+}  // namespace
+}  // namespace liqsph
