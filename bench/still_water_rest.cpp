@@ -10,7 +10,7 @@
 // The bound of the issue: 1e-3 sqrt(g H) and 1 %.
 //   bench_still_water_rest [key=value ...]
 //     end=60 every=1 ddt=none|fourtakas|molteni delta=0.1 alpha=<0.01> beta=0
-//     walls=adami|adami_lj|zero_lj settle=<auto> tau=0.1 h=<1.21> dt=<fixed 1e-4 s>|cfl
+//     walls=adami|adami_lj|zero_lj lj_r0=1 (LJ cutoff in spacings) settle=<auto> tau=0.1 h=<1.21> dt=<fixed 1e-4 s>|cfl
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
   if (dt == "cfl") spec.time_step.adaptive = true;
   else if (!dt.empty()) spec.time_step.fixed_dt = std::atof(dt.c_str());
   if (walls != "adami") {  // Monaghan 1994's D = 5 g H, r0 = dx, as the thesis's cases
-    spec.walls.lennard_jones = LennardJonesSpec{5 * 9.81 * 0.5, spec.spacing, 12, 6};
+    spec.walls.lennard_jones = LennardJonesSpec{5 * 9.81 * 0.5, num("lj_r0", 1.0) * spec.spacing, 12, 6};
     spec.walls.extrapolated_pressure = walls == "adami_lj";
   }
   spec.output.snapshot_times.clear();

@@ -18,6 +18,17 @@
 
 namespace liqsph {
 
+// The LJ cut-off r0 a case gets when it names none: the initial spacing with zero wall
+// pressure (Monaghan 1994: the repulsion is the wall), half of it with extrapolated wall
+// pressure, where the pressure holds the fluid off the wall and LJ only guards against
+// penetration. With r0 = dx the settled rows of a tank sit right at r0 and the force's kink
+// there keeps them moving (1.7e-3 sqrt(g H) after settling, 3e-2 later); at dx / 2 it never
+// engages at rest (bench/RESULTS.md, "Still water at rest").
+inline double lennard_jones_cutoff(const WallSpec& w, double dx) {
+  if (w.lennard_jones && w.lennard_jones->cutoff > 0) return w.lennard_jones->cutoff;
+  return w.extrapolated_pressure ? 0.5 * dx : dx;
+}
+
 template <int D>
 struct WallSet {
   std::vector<Vec<D>> x, normal;

@@ -156,9 +156,7 @@ void Simulation<D>::build_particles() {
   try {
     grid_.configure(lo_, hi_, support_ * h_, spec_.periodic);
     if (!walls.x.empty()) {
-      const double r0 = spec_.walls.lennard_jones && spec_.walls.lennard_jones->cutoff > 0
-                            ? spec_.walls.lennard_jones->cutoff
-                            : dx_;
+      const double r0 = lennard_jones_cutoff(spec_.walls, dx_);
       walls.grid.configure(lo_, hi_, std::max(r0, 1.5 * dx_), spec_.periodic);
       walls.grid.build(walls.x);
       walls_ = std::move(walls);
@@ -326,7 +324,7 @@ void Simulation<D>::compile_pipeline() {
   if (walls_) {
     if (spec_.walls.lennard_jones) {
       lj_ = spec_.walls.lennard_jones;
-      if (!(lj_->cutoff > 0)) lj_->cutoff = dx_;
+      lj_->cutoff = lennard_jones_cutoff(spec_.walls, dx_);
       wall_clock_.emplace("walls.lennard_jones");
     } else {
       wall_clock_.emplace("walls.crossing_monitor");

@@ -29,7 +29,7 @@ constexpr double kG = 9.81;
 
 // A W x H tank behind 4 rows of wall particles, c0 = 10 sqrt(g H), every option at its
 // default: cases/still-water-tank.json at another size.
-std::string tank_json(double W, double H, double dx) {
+std::string tank_json(double W, double H, double dx, double end_time = 4.0, const char* walls = "") {
   char buf[1400];
   std::snprintf(buf, sizeof buf, R"({
     "name": "tank", "dimension": 2, "spacing": %g,
@@ -39,18 +39,22 @@ std::string tank_json(double W, double H, double dx) {
       {"name": "water", "kind": "fluid", "material": "water", "box": {"min": [0, 0], "max": [%g, %g]}},
       {"name": "tank", "kind": "wall", "polyline": {"points": [[0, %g], [0, 0], [%g, 0], [%g, %g]]}, "layers": 4}
     ],
-    "physics": {"gravity": [0, -9.81]},
-    "numerics": {"end_time": 4.0}
+    "physics": {"gravity": [0, -9.81]%s},
+    "numerics": {"end_time": %g}
   })",
-                dx, -6 * dx, -6 * dx, W + 6 * dx, 1.6 * H, 10 * std::sqrt(kG * H), W, H, 1.4 * H, W, W, 1.4 * H);
+                dx, -6 * dx, -6 * dx, W + 6 * dx, 1.6 * H, 10 * std::sqrt(kG * H), W, H, 1.4 * H, W, W, 1.4 * H, walls,
+                end_time);
   return buf;
 }
 
-TEST(LongRest, TheDefaultsHoldATankOfWaterAtRest) {
-  const double W = 0.5, H = 0.25, dx = 0.0125, scale = std::sqrt(kG * H);
-  const CaseSpec spec = api::parse_case(tank_json(W, H, dx));
-  EXPECT_DOUBLE_EQ(spec.smoothing_ratio, 1.21);
+// max |v| / sqrt(g H) and the largest pressure error deeper than 3 h, as a fraction of
+// rho0 g (H - y), of a W x H tank from the settled start to its end time.
+struct Rest {
+  double v_max = 0, p_err = 0;
+};
+Rest hold(const CaseSpec& spec, double H) {
   Simulation<2> sim(spec);
+  const double scale = std::sqrt(kG * H);
   std::printf("settling: %s\n", sim.settling_summary().c_str());
   EXPECT_EQ(sim.settling_summary().rfind("auto: settled", 0), 0u) << sim.settling_summary();
   const MaterialSpec& mat = spec.materials[0];
@@ -58,7 +62,10 @@ TEST(LongRest, TheDefaultsHoldATankOfWaterAtRest) {
   const double deep = H - 3 * sim.smoothing_length();
   double v_max = 0, p_err = 0, next = 0.5;
   while (sim.time() < spec.end_time - 1e-9) {
-    ASSERT_FALSE(sim.step().has_value()) << "t = " << sim.time();
+    if (const auto stop = sim.step()) {
+      ADD_FAILURE() << "stopped at t = " << sim.time() << " s: " << stop->message;
+      return {1e9, 1e9};
+    }
     if (sim.steps() % 20) continue;
     for (auto i : sim.fluid_slots()) {
       const auto& P = sim.particles();
@@ -73,9 +80,29 @@ TEST(LongRest, TheDefaultsHoldATankOfWaterAtRest) {
       next += 0.5;
     }
   }
+  return {v_max, p_err};
+}
+
+TEST(LongRest, TheDefaultsHoldATankOfWaterAtRest) {
+  const double H = 0.25;
+  const CaseSpec spec = api::parse_case(tank_json(0.5, H, 0.0125));
+  EXPECT_DOUBLE_EQ(spec.smoothing_ratio, 1.21);
+  const Rest r = hold(spec, H);
   // the issue's bounds: |v| below 1e-3 sqrt(g H), pressure within 1 % of rho0 g (H - y)
-  EXPECT_LT(v_max, 1e-3);
-  EXPECT_LT(p_err, 1e-2);
+  EXPECT_LT(r.v_max, 1e-3);
+  EXPECT_LT(r.p_err, 1e-2);
+}
+
+// Lennard-Jones walls on top of the extrapolated pressure (D = 5 g H, Monaghan 1994) with
+// their default cut-off, half a spacing: the repulsion never engages at rest.
+TEST(LongRest, LennardJonesOverExtrapolatedPressureStaysAtRest) {
+  const double H = 0.25;
+  const CaseSpec spec =
+      api::parse_case(tank_json(0.5, H, 0.0125, 2.0, R"(, "walls": {"lennard_jones": {"strength": 12.26}})"));
+  ASSERT_TRUE(spec.walls.lennard_jones && spec.walls.extrapolated_pressure);
+  const Rest r = hold(spec, H);
+  EXPECT_LT(r.v_max, 1e-3);
+  EXPECT_LT(r.p_err, 1e-2);
 }
 
 // Positions by particle id, to compare two builds of a case.
