@@ -203,12 +203,14 @@ void map_physics(const json& physics, CaseSpec& spec) {
     if (section(physics, "viscosity").contains("mean"))
       spec.viscosity_harmonic_mean = section(physics, "viscosity")["mean"].get<std::string>() == "harmonic";
   }
+  // the default, and the defaults of an object's missing members: DualSPHysics's
+  // alpha = 0.01 without the quadratic term (schema)
+  const ArtificialViscositySpec av_default{0.01, 0.0, ArtificialViscositySpec{}.phi_factor};
   if (!physics.contains("artificial_viscosity")) {
-    // the default: DualSPHysics's alpha = 0.01 without the quadratic term (schema)
-    spec.artificial_viscosity = ArtificialViscositySpec{0.01, 0.0, ArtificialViscositySpec{}.phi_factor};
+    spec.artificial_viscosity = av_default;
   } else if (physics["artificial_viscosity"].is_object()) {
     const json& av = physics["artificial_viscosity"];
-    ArtificialViscositySpec out;
+    ArtificialViscositySpec out = av_default;
     out.alpha = value_or(av, "alpha", out.alpha);
     out.beta = value_or(av, "beta", out.beta);
     out.phi_factor = value_or(av, "phi_factor", out.phi_factor);

@@ -149,6 +149,18 @@ class Translator {
     const json* value = locate(tokens);
     SchemaNodes nodes = walker_.nodes_at(doc_, tokens);
 
+    // A oneOf of typed branches ("off" or an object): the walker took the branch of the
+    // value's type, so a violation of another branch is not this value's. With no branch
+    // of its type, one message lists what the member may be.
+    if (const json* any = typed_branches(nodes); any && value) {
+      if (const json* t = SchemaWalker::find_keyword(nodes, "type"); t && SchemaWalker::value_has_type(*value, *t)) {
+        if (rule == "type" || rule == "oneOf" || rule == "anyOf") return;
+        if ((rule == "enum" || rule == "const") && !SchemaWalker::find_keyword(nodes, rule.c_str())) return;
+      } else {
+        if (rule == "enum" || rule == "const" || rule == "oneOf" || rule == "anyOf") return;
+        if (rule == "type") return push(pointer, "type", "must be " + alternatives(*any) + " (got " + show(*value) + ")");
+      }
+    }
     // oneOf/anyOf/not here only combine "required" lists, which say nothing about a value
     // that is not an object; its "type" violation is reported instead.
     if ((rule == "oneOf" || rule == "anyOf" || rule == "not") && !(value && value->is_object()))
@@ -197,6 +209,35 @@ class Translator {
     for (const auto& name : unknown)
       push(child_pointer(pointer, name), "additionalProperties",
            "unknown member '" + name + "'" + hint);
+  }
+
+  // The oneOf/anyOf at these nodes whose branches all name a "type", or nullptr.
+  static const json* typed_branches(const SchemaNodes& nodes) {
+    for (const json* n : nodes)
+      for (const char* combiner : {"oneOf", "anyOf"}) {
+        auto it = n->find(combiner);
+        if (it == n->end() || !it->is_array() || it->empty()) continue;
+        if (std::all_of(it->begin(), it->end(), [](const json& b) { return b.is_object() && b.contains("type"); }))
+          return &*it;
+      }
+    return nullptr;
+  }
+
+  // "'auto', 'off' or an object": what the branches allow, in their order.
+  static std::string alternatives(const json& branches) {
+    std::vector<std::string> alts;
+    for (const auto& b : branches) {
+      if (b.contains("enum"))
+        for (const auto& e : b["enum"]) alts.push_back(show(e));
+      else if (b.contains("const"))
+        alts.push_back(show(b["const"]));
+      else
+        alts.push_back(std::string(b["type"] == "object" || b["type"] == "array" || b["type"] == "integer" ? "an " : "a ") +
+                       b["type"].get<std::string>());
+    }
+    std::string out;
+    for (std::size_t i = 0; i < alts.size(); ++i) out += (i == 0 ? "" : i + 1 == alts.size() ? " or " : ", ") + alts[i];
+    return out;
   }
 
   // valijson reports "Missing required property 'box'" for every failed branch of a oneOf

@@ -52,6 +52,14 @@ bool SchemaWalker::if_matches(const json& condition, const json& value) {
   return true;
 }
 
+bool SchemaWalker::value_has_type(const json& value, const json& type) {
+  if (!type.is_string()) return false;
+  const std::string t = type.get<std::string>();
+  return (t == "object" && value.is_object()) || (t == "array" && value.is_array()) ||
+         (t == "string" && value.is_string()) || (t == "number" && value.is_number()) ||
+         (t == "integer" && value.is_number_integer()) || (t == "boolean" && value.is_boolean());
+}
+
 void SchemaWalker::expand(const json* node, const json& value, SchemaNodes& out,
                           int depth) const {
   node = resolve(node);
@@ -59,6 +67,12 @@ void SchemaWalker::expand(const json* node, const json& value, SchemaNodes& out,
   out.push_back(node);
   if (auto all = node->find("allOf"); all != node->end() && all->is_array())
     for (const auto& member : *all) expand(&member, value, out, depth + 1);
+  // a oneOf/anyOf of typed branches ("auto" or an object, a number or an object): the
+  // branch whose "type" the value has, so its members and keywords explain the violations
+  for (const char* combiner : {"oneOf", "anyOf"})
+    if (auto any = node->find(combiner); any != node->end() && any->is_array())
+      for (const auto& b : *any)
+        if (b.is_object() && b.contains("type") && value_has_type(value, b["type"])) expand(&b, value, out, depth + 1);
   if (auto cond = node->find("if"); cond != node->end()) {
     const char* branch = if_matches(*cond, value) ? "then" : "else";
     if (auto b = node->find(branch); b != node->end()) expand(&*b, value, out, depth + 1);

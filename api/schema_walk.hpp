@@ -24,6 +24,9 @@ class SchemaWalker {
   // location does not exist or the schema does not describe it.
   SchemaNodes nodes_at(const nlohmann::json& doc, const std::vector<std::string>& tokens) const;
 
+  // Whether `value` is of the JSON Schema type named by `type` (a string).
+  static bool value_has_type(const nlohmann::json& value, const nlohmann::json& type);
+
   // First node that has `keyword`, or nullptr.
   static const nlohmann::json* find_keyword(const SchemaNodes& nodes, const char* keyword);
 

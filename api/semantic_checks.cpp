@@ -10,6 +10,7 @@
 
 #include "api/json_pointer.hpp"
 #include "core/error.hpp"
+#include "core/physics/walls.hpp"
 #include "core/fields.hpp"
 #include "core/kernels/kernels.hpp"
 #include "core/rheology/rheology.hpp"
@@ -380,8 +381,7 @@ double estimate_grid_cells(const CaseSpec& spec) {
   const bool walls = std::any_of(spec.bodies.begin(), spec.bodies.end(),
                                  [](const BodySpec& b) { return b.kind == BodyKind::Wall; });
   if (walls) {
-    const auto& lj = spec.walls.lennard_jones;
-    const double r0 = lj && lj->cutoff > 0 ? lj->cutoff : spec.spacing;
+    const double r0 = lennard_jones_cutoff(spec.walls, spec.spacing);
     n += cells(std::max(r0, 1.5 * spec.spacing));
   }
   return n;

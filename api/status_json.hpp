@@ -22,7 +22,7 @@ int progress_percent(const Progress& p);
 nlohmann::json progress_json(const Progress& p);
 
 // {outcome, reason, monitor, value, limit, time, steps, wall_seconds,
-//  particle_steps_per_second, peak_density_deviation, peak_speed,
+//  particle_steps_per_second, peak_density_deviation, peak_speed, settling,
 //  modules: [{name, seconds, calls}]}
 nlohmann::json summary_json(const RunSummary& s);
 

@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
     if (num("alpha", 0) > 0) spec.artificial_viscosity = ArtificialViscositySpec{num("alpha", 0), num("beta", 0), 0.1};
     else spec.artificial_viscosity.reset();
   }
-  if (opt.count("settle")) {
+  if (opt.count("settle") && opt["settle"] != "auto") {
     if (num("settle", 0) > 0) spec.initial_settling = SettlingSpec{num("settle", 0), num("tau", 0.1)};
     else spec.initial_settling.reset();
   }

@@ -118,7 +118,7 @@ struct BodySpec {
 
 struct LennardJonesSpec {  // eq. 3.27
   double strength = 0.0;   // D, m^2/s^2 (Monaghan 1994: 5 g H)
-  double cutoff = 0.0;     // r0, m; 0 means "initial spacing"
+  double cutoff = 0.0;     // r0, m; 0: lennard_jones_cutoff() (core/physics/walls.hpp)
   int n1 = 12, n2 = 6;
 };
 

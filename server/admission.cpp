@@ -142,7 +142,12 @@ std::vector<liqsph::api::Violation> admission_violations(const liqsph::CaseSpec&
     const double steps = std::min(static_cast<double>(spec.max_steps), std::ceil(spec.end_time / dt)) + std::ceil(settle / dt);
     if (!(steps <= static_cast<double>(L.max_steps)))
       out.push_back({"/numerics/time_step/dt", "server_step_limit",
-                     "the run needs " + fmt(steps) + " steps" + (settle > 0 ? " (settling included)" : "") +
+                     "the run needs " + fmt(steps) + " steps" +
+                         (settle > 0 ? (spec.initial_settling->automatic
+                                            ? " (an automatic settling counted at its full length; "
+                                              "numerics.initial_settling 'off' leaves it out)"
+                                            : " (settling included)")
+                                     : "") +
                          "; this server runs at most " + fmt(static_cast<double>(L.max_steps)) +
                          " (raise dt or lower end_time)"});
   }

@@ -1,7 +1,7 @@
 #pragma once
-// delta-SPH density diffusion, the per-pair part shared by the fused pair loop
-// (pair_terms.hpp) and the staggered continuity pass (continuity_pass.hpp); the forms and
-// their sources are described in pair_terms.hpp.
+// delta-SPH density diffusion, the per-pair part of the fused pair loop (pair_terms.hpp,
+// which describes the forms and their sources), kept apart so that another loop over
+// pairs can share it.
 #include <algorithm>
 #include <cmath>
 

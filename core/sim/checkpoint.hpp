@@ -34,7 +34,9 @@ class CheckpointError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+// 2: the JSON defaults changed (smoothing ratio, artificial viscosity, settling, LJ
+// cut-off), so a version-1 checkpoint of a case that relied on them is not its state
+inline constexpr std::uint32_t kCheckpointVersion = 2;
 
 // 64-bit checksum used for the case text and the file's integrity (word-wise
 // multiply-rotate with MurmurHash3's 64-bit finaliser). It detects truncation and

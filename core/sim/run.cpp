@@ -83,7 +83,10 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
   if (checkpoints && control.checkpoint_path.empty())
     throw std::invalid_argument("RunControl: suspending or periodic checkpoints need a checkpoint_path");
 
-  Simulation<D> sim(spec);
+  // A resumed run's state comes from its checkpoint, so it does not settle again.
+  CaseSpec built_spec = spec;
+  if (!control.resume_from.empty()) built_spec.initial_settling.reset();
+  Simulation<D> sim(built_spec);
   // The probes pick their particles from the state at t = 0, so before any resume.
   ProbeRecorder<D> probes(spec, sim);
   SnapshotBuilder<D> snapshots(spec, sim);
@@ -110,7 +113,9 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
   double next_probe = 0.0;
   double earlier_wall_s = 0.0;  // wall time of the sessions before this one
   RunSummary summary;
-  summary.settling = sim.settling_summary();
+  summary.settling = control.resume_from.empty() || !spec.initial_settling
+                         ? sim.settling_summary()
+                         : "resumed from a checkpoint: the settling ran before the first session";
   ViscosityReport& vr = summary.viscosity;
   vr.rheology = sim.has_rheology();
   vr.cap = sim.viscosity_cap();

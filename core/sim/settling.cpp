@@ -34,7 +34,8 @@ std::string fmt(double v) {
 }  // namespace
 
 // Why the built state is not a scene at rest in equilibrium ("" when it is), from the
-// forces of the constructor's evaluation: the fluid's median net acceleration below 1e-3 g
+// forces of the constructor's evaluation (gravity on, no body moving or with initial
+// fields): the fluid's median net acceleration below 1e-3 g
 // (the interior balanced), and 99 % of it below 1e-2 g across gravity (only the free-surface
 // corners unbalanced sideways; a dam-break face, a slope or a driven flow is not).
 template <int D>
@@ -42,10 +43,9 @@ std::string Simulation<D>::at_rest_reason() const {
   const Vec<D> g = to_vec<D>(spec_.gravity);
   const double gn = g.norm();
   if (!(gn > 0)) return "no gravity";
-  for (const auto& b : spec_.bodies) {
-    if (b.kind != BodyKind::Fluid) continue;
+  for (const auto& b : spec_.bodies) {  // a moving wall drives the fluid too
     if (b.initial) return "body '" + b.name + "' has initial fields";
-    if (to_vec<D>(b.velocity).squaredNorm() > 0) return "body '" + b.name + "' starts moving";
+    if (to_vec<D>(b.velocity).squaredNorm() > 0) return "body '" + b.name + "' moves";
   }
   if (fluid_.empty()) return "no fluid";
   const Vec<D> e = g / gn;
@@ -70,8 +70,13 @@ std::string Simulation<D>::at_rest_reason() const {
 
 template <int D>
 void Simulation<D>::settle(const SettlingSpec& s) {
-  std::optional<ParticleSet<D>> built;  // auto: the state to come back to
-  MonitorValues built_monitors = monitors_;
+  // auto: the constructor's state to come back to, forces and wall fields included (the
+  // walls' masses and pressures are those its evaluation left, so nothing is re-evaluated)
+  std::optional<ParticleSet<D>> built;
+  const MonitorValues built_monitors = monitors_;
+  const rheology::ViscosityRange built_visc = visc_range_;
+  const WallCrossing built_crossing = last_crossing_;
+  const double built_dt_viscous = dt_viscous_, built_dt_other = dt_other_;
   if (s.automatic) {
     if (const std::string why = at_rest_reason(); !why.empty()) {
       settling_summary_ = "auto: not settled (" + why + ")";
@@ -104,13 +109,17 @@ void Simulation<D>::settle(const SettlingSpec& s) {
     }
   }
   if (!gave_up.empty()) {
-    P_ = std::move(*built);  // the built state, slots and all
+    P_ = std::move(*built);  // the built state, slots and all (as load_state restores one)
     index_slots();
+    grid_.build(P_.x);
     time_ = 0.0;
     steps_ = 0;
     last_dt_ = 0.0;
-    evaluate_forces();
     monitors_ = built_monitors;
+    visc_range_ = built_visc;
+    last_crossing_ = built_crossing;
+    dt_viscous_ = built_dt_viscous, dt_other_ = built_dt_other;
+    // the module clocks keep the abandoned settling's seconds: it was work this run did
     settling_summary_ = "auto: given up (" + gave_up + "), the run starts from the built state";
     return;
   }

@@ -58,4 +58,27 @@ TEST(InitialSettling, OutOfBoundsValuesNameTheirPointer) {
   }
 }
 
+// "auto", "off" or an object (and "off" or an object for artificial_viscosity): one message
+// each, from the branch of the value's type, and none from the other branch.
+TEST(InitialSettling, EachWrongShapeGetsOneClearMessage) {
+  struct Bad { const char* section; const char* member; nlohmann::json value; const char* pointer; const char* message; };
+  const Bad bad[] = {
+      {"numerics", "initial_settling", 3, "/numerics/initial_settling", "must be \"auto\", \"off\" or an object (got 3)"},
+      {"numerics", "initial_settling", "sometimes", "/numerics/initial_settling",
+       "must be one of \"auto\", \"off\" (got \"sometimes\")"},
+      {"numerics", "initial_settling", {{"duration", 0}}, "/numerics/initial_settling/duration", "must be > 0 (got 0)"},
+      {"physics", "artificial_viscosity", "on", "/physics/artificial_viscosity", "must be \"off\" (got \"on\")"},
+      {"physics", "artificial_viscosity", {{"alpha", -1}}, "/physics/artificial_viscosity/alpha", "must be >= 0 (got -1)"},
+  };
+  for (const auto& b : bad) {
+    auto doc = apitest::minimal_case();
+    if (!doc.contains(b.section)) doc[b.section] = nlohmann::json::object();
+    doc[b.section][b.member] = b.value;
+    const auto vs = apitest::violations(doc);
+    ASSERT_EQ(vs.size(), 1u) << b.value.dump() << apitest::show(vs);
+    EXPECT_EQ(vs[0].pointer, b.pointer);
+    EXPECT_EQ(vs[0].message, b.message) << apitest::show(vs);
+  }
+}
+
 }  // namespace

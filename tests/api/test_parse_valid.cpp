@@ -88,7 +88,7 @@ TEST(ParseValid, FullCaseValues) {
   EXPECT_EQ(*s.viscosity, ViscosityForm::Stress);
   ASSERT_TRUE(s.artificial_viscosity.has_value());
   EXPECT_DOUBLE_EQ(s.artificial_viscosity->alpha, 0.05);
-  EXPECT_DOUBLE_EQ(s.artificial_viscosity->beta, 1.0);
+  EXPECT_DOUBLE_EQ(s.artificial_viscosity->beta, 0.0);  // a missing member: the default
   EXPECT_DOUBLE_EQ(s.artificial_viscosity->phi_factor, 0.1);
   ASSERT_TRUE(s.xsph.has_value());
   EXPECT_DOUBLE_EQ(s.xsph->epsilon, 0.5);

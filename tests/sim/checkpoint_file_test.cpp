@@ -295,7 +295,7 @@ TEST(CheckpointFile, CorruptFilesAreRefused) {
   std::string version = bytes;
   version[8] = 99;  // the u32 version follows the 8-byte magic
   write(version);
-  EXPECT_NE(refusal().find("format version 99; this build reads version 1"), std::string::npos) << refusal();
+  EXPECT_NE(refusal().find("format version 99; this build reads version 2"), std::string::npos) << refusal();
 
   write("this is a text file, not a checkpoint at all, but long enough to have a header");
   EXPECT_NE(refusal().find("bad magic"), std::string::npos);

@@ -113,8 +113,9 @@ std::map<std::int32_t, Vec<2>> positions(const Simulation<2>& sim) {
 }
 
 TEST(LongRest, AutoSettlingLeavesADamBreakAsBuilt) {
-  CaseSpec spec = testing::load_case("dam-break.json");
-  ASSERT_TRUE(spec.initial_settling && spec.initial_settling->automatic);
+  CaseSpec spec = testing::load_case("dam-break.json");  // it says "off", as the thesis's cases do
+  spec.initial_settling = SettlingSpec{};                 // the default a new case gets
+  spec.initial_settling->automatic = true;
   Simulation<2> with(spec);
   EXPECT_EQ(with.settling_summary().rfind("auto: not settled (1 % of the fluid", 0), 0u) << with.settling_summary();
   spec.initial_settling.reset();
