@@ -103,7 +103,7 @@ struct RunSummary {
   double time = 0.0;     // simulated time reached, s
   long steps = 0;
   double wall_seconds = 0.0;
-  double particle_steps_per_second = 0.0;
+  double particle_steps_per_second = 0.0;  // fluid particles x steps / the wall time from t = 0 (settling left out)
   double peak_density_deviation = 0.0;  // max |rho/rho0 - 1| over the whole run
   double peak_speed = 0.0;              // max |v| over the whole run, m/s
   std::string settling;  // what numerics.initial_settling did (Simulation::settling_summary)

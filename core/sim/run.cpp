@@ -87,6 +87,9 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
   CaseSpec built_spec = spec;
   if (!control.resume_from.empty()) built_spec.initial_settling.reset();
   Simulation<D> sim(built_spec);
+  // Building the particles and the settling before t = 0: wall time, but not the steps'
+  // (the rate and the ETA count only the time spent stepping from t = 0)
+  const double setup_s = std::chrono::duration<double>(clock::now() - t_start).count();
   // The probes pick their particles from the state at t = 0, so before any resume.
   ProbeRecorder<D> probes(spec, sim);
   SnapshotBuilder<D> snapshots(spec, sim);
@@ -176,13 +179,14 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
     summary.limit = r.limit;
   };
   auto wall_so_far = [&] { return earlier_wall_s + std::chrono::duration<double>(clock::now() - t_start).count(); };
+  auto stepping_so_far = [&] { return wall_so_far() - setup_s; };
   // Where the run ended and what it cost, for every way out of the loop.
   auto close_summary = [&] {
     summary.time = sim.time();
     summary.steps = sim.steps();
     summary.wall_seconds = wall_so_far();
-    summary.particle_steps_per_second =
-        summary.wall_seconds > 0 ? double(sim.fluid_count()) * summary.steps / summary.wall_seconds : 0.0;
+    const double stepping = stepping_so_far();
+    summary.particle_steps_per_second = stepping > 0 ? double(sim.fluid_count()) * summary.steps / stepping : 0.0;
     summary.modules = sim.module_timings();
     if (sim.implicit_viscosity()) {
       const ImplicitViscosityStats st = sim.implicit_viscosity_stats();
@@ -326,8 +330,9 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
         p.dt = sim.last_dt();
         p.step = sim.steps();
         p.elapsed_s = wall_so_far();
-        p.eta_s = p.time > 0 ? p.elapsed_s * (end - p.time) / p.time : 0.0;
-        p.particle_steps_per_second = p.elapsed_s > 0 ? double(sim.fluid_count()) * p.step / p.elapsed_s : 0.0;
+        const double stepping = stepping_so_far();
+        p.eta_s = p.time > 0 ? stepping * (end - p.time) / p.time : 0.0;
+        p.particle_steps_per_second = stepping > 0 ? double(sim.fluid_count()) * p.step / stepping : 0.0;
         p.monitors = sim.monitors();
         if (!progress(p)) {
           summary.outcome = RunOutcome::Cancelled;

@@ -35,9 +35,10 @@ std::string fmt(double v) {
 
 // Why the built state is not a scene at rest in equilibrium ("" when it is), from the
 // forces of the constructor's evaluation (gravity on, no body moving or with initial
-// fields): the fluid's median net acceleration below 1e-3 g
-// (the interior balanced), and 99 % of it below 1e-2 g across gravity (only the free-surface
-// corners unbalanced sideways; a dam-break face, a slope or a driven flow is not).
+// fields): the fluid's median net acceleration below 1e-3 g (the interior balanced: a
+// slope of 0.1 % or a driven flow is not) and no particle above 0.5 g across gravity (a
+// free face is not: a dam-break column's face feels 20-30 g, while the corners where a
+// tank's free surface meets its walls feel about 0.06 g, in 2D and in 3D).
 template <int D>
 std::string Simulation<D>::at_rest_reason() const {
   const Vec<D> g = to_vec<D>(spec_.gravity);
@@ -49,22 +50,18 @@ std::string Simulation<D>::at_rest_reason() const {
   }
   if (fluid_.empty()) return "no fluid";
   const Vec<D> e = g / gn;
-  std::vector<double> net, across;
+  std::vector<double> net;
   net.reserve(fluid_.size());
-  across.reserve(fluid_.size());
+  double across = 0.0;
   for (auto i : fluid_) {
     const Vec<D> a = P_.a[i];
     net.push_back(a.norm() / gn);
-    across.push_back((a - a.dot(e) * e).norm() / gn);
+    across = std::max(across, (a - a.dot(e) * e).norm() / gn);
   }
-  auto quantile = [](std::vector<double>& v, double q) {
-    const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
-    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-    return v[k];
-  };
-  const double median = quantile(net, 0.5), side = quantile(across, 0.99);
-  if (median > 1e-3) return "the median net force is " + fmt(median) + " g (a flow, not a scene at rest)";
-  if (side > 1e-2) return "1 % of the fluid feels more than " + fmt(side) + " g across gravity (a free face or slope)";
+  const auto mid = net.begin() + static_cast<std::ptrdiff_t>(net.size() / 2);
+  std::nth_element(net.begin(), mid, net.end());
+  if (*mid > 1e-3) return "the median net force is " + fmt(*mid) + " g (a flow, not a scene at rest)";
+  if (across > 0.5) return "a particle feels " + fmt(across) + " g across gravity (a free face)";
   return "";
 }
 

@@ -117,17 +117,38 @@ TEST(LongRest, AutoSettlingLeavesADamBreakAsBuilt) {
   spec.initial_settling = SettlingSpec{};                 // the default a new case gets
   spec.initial_settling->automatic = true;
   Simulation<2> with(spec);
-  EXPECT_EQ(with.settling_summary().rfind("auto: not settled (1 % of the fluid", 0), 0u) << with.settling_summary();
+  EXPECT_EQ(with.settling_summary().rfind("auto: not settled (a particle feels", 0), 0u) << with.settling_summary();
   spec.initial_settling.reset();
   Simulation<2> without(spec);
   EXPECT_EQ(positions(with), positions(without));
 }
 
-// A column so wide (4 m x 0.1 m, dx = 0.01 m) that the particles its free face unbalances
-// are under 1 % of the fluid passes the at-rest test;
-// the settling then gives up when the face has moved half a spacing, and the run starts
-// from the built state, bit for bit.
-TEST(LongRest, AutoSettlingGivesUpOnAWideColumnAndRestoresIt) {
+// A free face is refused up front; a scene that passes the test and still moves more than
+// give_up_move spacings during the settling gets it given up, and the run starts from the
+// built state bit for bit. The tank's surface rows move 0.23 spacings while they settle, so a
+// give_up_move of 0.05 takes that path.
+TEST(LongRest, AutoSettlingGivesUpWhenAParticleMovesAndRestoresTheBuiltState) {
+  CaseSpec spec = api::parse_case(tank_json(0.5, 0.25, 0.0125, 0.1));
+  spec.initial_settling->give_up_move = 0.05;
+  Simulation<2> with(spec);
+  std::printf("settling: %s\n", with.settling_summary().c_str());
+  EXPECT_EQ(with.settling_summary().rfind("auto: given up (a particle moved", 0), 0u) << with.settling_summary();
+  EXPECT_EQ(with.time(), 0.0);
+  EXPECT_EQ(with.steps(), 0);
+  spec.initial_settling.reset();
+  Simulation<2> without(spec);
+  EXPECT_EQ(positions(with), positions(without));
+  for (auto i : with.fluid_slots()) EXPECT_EQ(with.particles().v[i].norm(), 0.0);
+  // the forces of t = 0 are the built state's too
+  std::map<std::int32_t, Vec<2>> a_with, a_without;
+  for (auto i : with.fluid_slots()) a_with[with.particles().id[i]] = with.particles().a[i];
+  for (auto i : without.fluid_slots()) a_without[without.particles().id[i]] = without.particles().a[i];
+  EXPECT_EQ(a_with, a_without);
+}
+
+// A wide column (4 m x 0.1 m) with a free face: its face feels more than 0.5 g across
+// gravity, so it is not settled at all.
+TEST(LongRest, AutoSettlingRefusesAFreeFace) {
   std::string json = R"({
     "name": "wide-column", "dimension": 2, "spacing": 0.01,
     "domain": {"min": [-0.06, -0.06], "max": [5.0, 0.3]},
@@ -139,16 +160,8 @@ TEST(LongRest, AutoSettlingGivesUpOnAWideColumnAndRestoresIt) {
     "physics": {"gravity": [0, -9.81]},
     "numerics": {"end_time": 0.1}
   })";
-  CaseSpec spec = api::parse_case(json);
-  Simulation<2> with(spec);
-  std::printf("settling: %s\n", with.settling_summary().c_str());
-  EXPECT_EQ(with.settling_summary().rfind("auto: given up (a particle moved", 0), 0u) << with.settling_summary();
-  EXPECT_EQ(with.time(), 0.0);
-  EXPECT_EQ(with.steps(), 0);
-  spec.initial_settling.reset();
-  Simulation<2> without(spec);
-  EXPECT_EQ(positions(with), positions(without));
-  for (auto i : with.fluid_slots()) EXPECT_EQ(with.particles().v[i].norm(), 0.0);
+  Simulation<2> sim(api::parse_case(json));
+  EXPECT_EQ(sim.settling_summary().rfind("auto: not settled (a particle feels", 0), 0u) << sim.settling_summary();
 }
 
 }  // namespace
