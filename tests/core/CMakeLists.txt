@@ -22,3 +22,7 @@ liqsph_test(core_rheology_test LABEL unit
 liqsph_test(core_lattice_stability_test LABEL unit
   SOURCES lattice_stability_test.cpp
   LIBS liqsph_core)
+
+liqsph_test(core_convergence_test LABEL unit
+  SOURCES convergence_test.cpp
+  LIBS liqsph_core)
