@@ -115,9 +115,21 @@ class Checker {
     unique_items("/domain/periodic", periodic);
     for (std::size_t k = 0; k < periodic.size(); ++k) {
       const std::string axis = periodic[k].get<std::string>();
-      if (axis.at(0) - 'x' >= dim_)
+      const int d = axis.at(0) - 'x';
+      if (d >= dim_) {
         add(child_pointer("/domain/periodic", k), "dimension",
             "periodic axis '" + axis + "' does not exist in " + std::to_string(dim_) + "D");
+        continue;
+      }
+      // the neighbour grid (core/neighbours/cell_grid.hpp) needs 5 half-support cells
+      // along a periodic axis, or its block of cells would wrap onto itself
+      const double support = kernels::kernel_support(spec_.kernel) * spec_.smoothing_ratio * spec_.spacing;
+      const double length = spec_.domain_max[d] - spec_.domain_min[d];
+      if (support > 0 && std::floor(length * 2 / support) < 5)
+        add(child_pointer("/domain/periodic", k), "periodic_length",
+            "periodic axis '" + axis + "' is " + num(length) + " m long, shorter than 2.5 kernel supports (" +
+                num(2.5 * support) + " m at spacing " + num(spec_.spacing) + " m and h = " +
+                num(spec_.smoothing_ratio) + " spacing)");
     }
   }
 

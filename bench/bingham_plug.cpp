@@ -14,7 +14,7 @@
 #include <string>
 
 #include "core/sim/simulation.hpp"
-#include "tests/validation/analytic.hpp"
+#include "core/studies/analytic_references.hpp"
 #include "tests/validation/bingham_scene.hpp"
 
 using namespace liqsph;

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "core/sim/simulation.hpp"
-#include "tests/validation/analytic.hpp"
+#include "core/studies/analytic_references.hpp"
 #include "tests/validation/case_files.hpp"
 
 using namespace liqsph;

@@ -9,7 +9,7 @@
 #include <cmath>
 
 #include "core/sim/simulation.hpp"
-#include "tests/validation/analytic.hpp"
+#include "core/studies/analytic_references.hpp"
 #include "tests/validation/case_files.hpp"
 
 namespace liqsph::testing {

@@ -8,7 +8,7 @@
 #include <cstdio>
 
 #include "core/sim/run.hpp"
-#include "tests/validation/analytic.hpp"
+#include "core/studies/analytic_references.hpp"
 #include "tests/validation/case_files.hpp"
 #include "tests/validation/memory_sink.hpp"
 

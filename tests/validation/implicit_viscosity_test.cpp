@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "core/sim/simulation.hpp"
-#include "tests/validation/analytic.hpp"
+#include "core/studies/analytic_references.hpp"
 #include "tests/validation/case_files.hpp"
 
 namespace liqsph {

@@ -8,7 +8,7 @@
 #include <cstdio>
 
 #include "core/sim/simulation.hpp"
-#include "tests/validation/analytic.hpp"
+#include "core/studies/analytic_references.hpp"
 #include "tests/validation/case_files.hpp"
 
 namespace liqsph {

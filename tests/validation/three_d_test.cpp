@@ -8,7 +8,7 @@
 
 #include "core/sim/run.hpp"
 #include "core/sim/simulation.hpp"
-#include "tests/validation/analytic.hpp"
+#include "core/studies/analytic_references.hpp"
 #include "tests/validation/memory_sink.hpp"
 #include "tests/validation/scenes.hpp"
 

@@ -1,5 +1,6 @@
 #pragma once
-// Reference solutions used by the validation tests and benchmarks.
+// Reference solutions the code provides: used by the studies (core/studies/quantity.hpp),
+// the validation tests and the benchmarks.
 #include <algorithm>
 #include <cmath>
 #include <numbers>
