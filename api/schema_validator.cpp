@@ -1,5 +1,8 @@
 #include "api/schema_validator.hpp"
 
+#include <map>
+#include <memory>
+#include <mutex>
 #include <set>
 #include <string>
 #include <tuple>
@@ -336,28 +339,50 @@ const json& case_schema_json() {
   return schema;
 }
 
-std::vector<Violation> validate_case_schema(const json& doc) {
-  // valijson schemas are read-only during validation, so one compiled copy is shared.
-  static const valijson::Schema& schema = [] () -> const valijson::Schema& {
-    static valijson::Schema compiled;
-    valijson::SchemaParser parser(valijson::SchemaParser::kDraft7);
-    valijson::adapters::NlohmannJsonAdapter schema_adapter(case_schema_json());
-    parser.populateSchema(schema_adapter, compiled);
-    return compiled;
-  }();
+namespace {
 
+const valijson::Schema& compiled(const json& schema_doc) {
+  // one compiled copy per schema document (they live for the program), shared read-only
+  static std::mutex lock;
+  static std::map<const json*, std::unique_ptr<valijson::Schema>> cache;
+  std::lock_guard<std::mutex> guard(lock);
+  auto& slot = cache[&schema_doc];
+  if (!slot) {
+    slot = std::make_unique<valijson::Schema>();
+    valijson::SchemaParser parser(valijson::SchemaParser::kDraft7);
+    valijson::adapters::NlohmannJsonAdapter schema_adapter(schema_doc);
+    parser.populateSchema(schema_adapter, *slot);
+  }
+  return *slot;
+}
+
+std::vector<Violation> validate_against(const json& schema_doc, const json& doc, const char* what) {
+  const valijson::Schema& schema = compiled(schema_doc);
   valijson::Validator validator(valijson::Validator::kStrongTypes);
   valijson::ValidationResults results;
   valijson::adapters::NlohmannJsonAdapter target(doc);
   if (validator.validate(schema, target, &results)) return {};
 
-  Translator translator(case_schema_json(), doc);
+  Translator translator(schema_doc, doc);
   valijson::ValidationResults::Error error;
   while (results.popError(error)) translator.add(error);
   auto violations = translator.take();
-  if (violations.empty())  // should not happen; never let an invalid case through silently
-    violations.push_back({"", "schema", "document does not conform to the case schema"});
+  if (violations.empty())  // should not happen; never let an invalid document through silently
+    violations.push_back({"", "schema", std::string("document does not conform to the ") + what + " schema"});
   return violations;
+}
+
+}  // namespace
+
+std::vector<Violation> validate_case_schema(const json& doc) { return validate_against(case_schema_json(), doc, "case"); }
+
+const json& study_schema_json() {
+  static const json schema = json::parse(embedded_study_schema());
+  return schema;
+}
+
+std::vector<Violation> validate_study_schema(const json& doc) {
+  return validate_against(study_schema_json(), doc, "study");
 }
 
 }  // namespace liqsph::api::detail

@@ -20,4 +20,9 @@ const nlohmann::json& case_schema_json();
 // each failed oneOf/anyOf branch are folded into the one oneOf/anyOf violation.
 std::vector<Violation> validate_case_schema(const nlohmann::json& doc);
 
+// The same for a study (schemas/study.schema.json, issue 10).
+const char* embedded_study_schema();
+const nlohmann::json& study_schema_json();
+std::vector<Violation> validate_study_schema(const nlohmann::json& doc);
+
 }  // namespace liqsph::api::detail

@@ -1,0 +1,297 @@
+#include "api/study_spec.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <set>
+
+#include "api/case_parser.hpp"
+#include "api/schema_validator.hpp"
+#include "api/study_refine.hpp"
+#include "api/validation_error.hpp"
+
+namespace liqsph::api {
+
+using nlohmann::json;
+
+namespace {
+
+std::string fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+std::string show(const json& v) { return v.is_number_float() ? fmt(v.get<double>()) : v.dump(); }
+
+// The base's violations as violations of the study: their pointers under "/base".
+std::vector<Violation> under_base(const std::vector<Violation>& in, const std::string& prefix) {
+  std::vector<Violation> out;
+  for (const Violation& v : in) out.push_back({"/base" + v.pointer, v.rule, prefix + v.message});
+  return out;
+}
+
+studies::Reduction reduction_of(const std::string& s) {
+  if (s == "max") return studies::Reduction::Max;
+  if (s == "min") return studies::Reduction::Min;
+  if (s == "time_of_max") return studies::Reduction::TimeOfMax;
+  if (s == "at_time") return studies::Reduction::AtTime;
+  return studies::Reduction::Final;
+}
+
+// Fluid particles x steps, roughly: the fluid boxes' and disks' volume over spacing^D, and
+// end_time over the fixed dt (or an acoustic CFL step of 0.25 h / c0).
+double estimate_particle_steps(const CaseSpec& spec) {
+  double volume = 0.0;
+  for (const BodySpec& b : spec.bodies) {
+    if (b.kind != BodyKind::Fluid) continue;
+    if (const auto* box = std::get_if<BoxShape>(&b.shape)) {
+      double v = 1.0;
+      for (int d = 0; d < spec.dimension; ++d) v *= box->max[d] - box->min[d];
+      volume += v;
+    } else if (const auto* c = std::get_if<CircleShape>(&b.shape)) {
+      volume += 3.14159265358979 * c->radius * c->radius;
+    }
+  }
+  const double particles = volume / std::pow(spec.spacing, spec.dimension);
+  double dt = spec.time_step.fixed_dt;
+  if (spec.time_step.adaptive) {
+    double c0 = 0.0;
+    for (const MaterialSpec& m : spec.materials) c0 = std::max(c0, m.sound_speed);
+    dt = c0 > 0 ? spec.time_step.cfl * spec.spacing * spec.smoothing_ratio / c0 : spec.time_step.dt_max;
+  }
+  return particles * spec.end_time / std::max(dt, 1e-300);
+}
+
+// Fields a reference error reads from the last snapshot.
+std::vector<std::string> reference_fields(studies::Reference r) {
+  if (r == studies::Reference::Poiseuille) return {"velocity", "kind"};
+  if (r == studies::Reference::Hydrostatic) return {"pressure", "kind"};
+  return {};
+}
+
+}  // namespace
+
+std::string describe_axis_values(const json& axis_values) {
+  std::string out;
+  for (auto it = axis_values.begin(); it != axis_values.end(); ++it)
+    out += (out.empty() ? "" : ", ") + it.key() + " = " + show(it.value());
+  return out;
+}
+
+std::vector<std::size_t> Study::run_order() const {
+  std::vector<std::size_t> order(members.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return members[a].estimated_particle_steps < members[b].estimated_particle_steps;
+  });
+  return order;
+}
+
+std::optional<std::size_t> Study::refine_axis() const {
+  for (std::size_t a = 0; a < axes.size(); ++a)
+    if (axes[a].refine) return a;
+  return std::nullopt;
+}
+
+Study parse_study(const std::string& json_text, const CaseResolver& resolve, const StudyLimits& limits) {
+  json doc;
+  try {
+    doc = json::parse(json_text);
+  } catch (const json::parse_error& e) {
+    throw ValidationError({{"", "syntax", std::string("malformed JSON: ") + e.what()}});
+  }
+  return parse_study(doc, resolve, limits);
+}
+
+Study parse_study(const json& doc, const CaseResolver& resolve, const StudyLimits& limits) {
+  if (auto v = detail::validate_study_schema(doc); !v.empty()) throw ValidationError(std::move(v));
+  Study study;
+  std::vector<Violation> problems;
+
+  // the base case
+  if (doc["base"].is_string()) {
+    const std::string name = doc["base"].get<std::string>();
+    auto found = resolve ? resolve(name) : std::nullopt;
+    if (!found) throw ValidationError({{"/base", "reference", "no shipped case is called '" + name + "'"}});
+    study.base = std::move(*found);
+  } else {
+    study.base = doc["base"];
+  }
+  CaseSpec base;
+  try {
+    base = parse_case(study.base);
+  } catch (const ValidationError& e) {
+    throw ValidationError(under_base(e.violations(), "the base case: "));
+  }
+  study.name = doc.value("name", base.name + "-study");
+  study.description = doc.value("description", std::string());
+  study.zip = doc.value("combine", std::string("grid")) == "zip";
+
+  // the axes
+  std::set<std::string> names;
+  const json& axes = doc["axes"];
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    const json& ax = axes[a];
+    const std::string at = "/axes/" + std::to_string(a);
+    StudyAxis axis;
+    if (ax.contains("refine")) {
+      const json& r = ax["refine"];
+      RefineAxis ref;
+      ref.levels = r["levels"].get<int>();
+      ref.ratio = r.value("ratio", 1.4142);
+      ref.base_is_finest = r.value("base_level", std::string("coarsest")) == "finest";
+      if (r.contains("time_step_exponent") && r["time_step_exponent"].is_number())
+        ref.time_step_exponent = r["time_step_exponent"].get<int>();
+      axis.refine = ref;
+      axis.name = ax.value("name", std::string("spacing"));
+      if (study.refine_axis())
+        problems.push_back({at, "duplicate", "a study has at most one refine axis (the first is /axes/" +
+                                                 std::to_string(*study.refine_axis()) + ")"});
+    } else {
+      axis.pointer = ax["pointer"].get<std::string>();
+      axis.values = ax["values"].get<std::vector<json>>();
+      axis.name = ax.value("name", axis.pointer);
+      try {
+        (void)json::json_pointer(axis.pointer);
+      } catch (const json::exception& e) {
+        problems.push_back({at + "/pointer", "pointer", "'" + axis.pointer + "' is not a JSON pointer: " + e.what()});
+      }
+    }
+    if (!names.insert(axis.name).second)
+      problems.push_back({at + "/name", "duplicate", "two axes are called '" + axis.name + "'"});
+    study.axes.push_back(std::move(axis));
+  }
+  std::size_t count = study.zip ? study.axes[0].size() : 1;
+  for (std::size_t a = 0; a < study.axes.size(); ++a) {
+    if (study.zip && study.axes[a].size() != count)
+      problems.push_back({"/axes/" + std::to_string(a), "zip", "'zip' needs every axis to have " +
+                                                               std::to_string(count) + " values (this one has " +
+                                                               std::to_string(study.axes[a].size()) + ")"});
+    if (!study.zip) count = count * study.axes[a].size();
+    if (count > limits.max_members) break;
+  }
+  if (count > limits.max_members)
+    problems.push_back({"/axes", "limit", "the axes make more than " + std::to_string(limits.max_members) +
+                                              " members, the most this server runs in one study"});
+
+  // the quantities of interest
+  std::set<std::string> probe_names;
+  for (const ProbeSpec& p : base.probes) probe_names.insert(p.name);
+  if (doc.contains("quantities")) {
+    std::set<std::string> qnames;
+    for (std::size_t q = 0; q < doc["quantities"].size(); ++q) {
+      const json& j = doc["quantities"][q];
+      const std::string at = "/quantities/" + std::to_string(q);
+      studies::QuantitySpec s;
+      s.name = j["name"].get<std::string>();
+      if (!qnames.insert(s.name).second) problems.push_back({at + "/name", "duplicate", "two quantities are called '" + s.name + "'"});
+      if (j.contains("reference")) {
+        const std::string r = j["reference"].get<std::string>();
+        s.reference = r == "poiseuille" ? studies::Reference::Poiseuille : studies::Reference::Hydrostatic;
+        if (j.contains("probe")) problems.push_back({at, "exclusive", "give 'probe' or 'reference', not both"});
+      } else if (!j.contains("probe")) {
+        problems.push_back({at, "required", "needs 'probe' (a probe of the case) or 'reference'"});
+      } else {
+        s.probe = j["probe"].get<std::string>();
+        if (!probe_names.count(s.probe))
+          problems.push_back({at + "/probe", "reference", "the base case has no probe '" + s.probe + "'"});
+        s.field = j.value("field", std::string());
+        if (j.contains("component")) {
+          if (j["component"].is_string()) s.norm = true;
+          else s.component = j["component"].get<int>();
+        }
+        s.reduction = reduction_of(j.value("reduction", std::string("final")));
+        if (s.reduction == studies::Reduction::AtTime) {
+          if (!j.contains("time")) problems.push_back({at, "required", "'at_time' needs 'time'"});
+          else s.time = j["time"].get<double>();
+        }
+      }
+      study.quantities.push_back(s);
+    }
+  } else {
+    for (const ProbeSpec& p : base.probes) {
+      studies::QuantitySpec s;
+      s.name = p.name;
+      s.probe = p.name;
+      study.quantities.push_back(s);
+    }
+  }
+  if (!problems.empty()) throw ValidationError(std::move(problems));
+
+  // the members
+  std::vector<std::string> extra_fields;
+  for (const auto& q : study.quantities)
+    for (const auto& f : reference_fields(q.reference)) extra_fields.push_back(f);
+  for (std::size_t m = 0; m < count; ++m) {
+    StudyMember member;
+    member.index = m;
+    member.axis_values = json::object();
+    std::vector<std::size_t> at(study.axes.size());
+    std::size_t rest = m;
+    for (std::size_t a = study.axes.size(); a-- > 0;) {
+      at[a] = study.zip ? m : rest % study.axes[a].size();
+      if (!study.zip) rest /= study.axes[a].size();
+    }
+    json doc_m = study.base;
+    // the refinement first, so that a pointer axis can still set what it scaled
+    if (const auto r = study.refine_axis()) {
+      const RefineAxis& ref = *study.axes[*r].refine;
+      const int k = static_cast<int>(at[*r]);  // levels listed coarse to fine
+      const int steps_from_base = ref.base_is_finest ? (ref.levels - 1 - k) : -k;
+      const RefinedCase rc = refine_case(study.base, base, std::pow(ref.ratio, steps_from_base), ref.time_step_exponent);
+      doc_m = rc.doc;
+      member.axis_values[study.axes[*r].name] = rc.spacing;
+      member.notes = rc.notes;
+    }
+    std::vector<Violation> member_problems;
+    for (std::size_t a = 0; a < study.axes.size(); ++a) {
+      const StudyAxis& axis = study.axes[a];
+      if (axis.refine) continue;
+      const json& value = axis.values[at[a]];
+      member.axis_values[axis.name] = value;
+      try {
+        doc_m[json::json_pointer(axis.pointer)] = value;
+      } catch (const json::exception& e) {
+        member_problems.push_back({"/axes/" + std::to_string(a) + "/pointer", "pointer",
+                                   "cannot set " + axis.pointer + " in the case: " + e.what()});
+      }
+    }
+    const std::string who = "member " + std::to_string(m) + " (" + describe_axis_values(member.axis_values) + "): ";
+    if (!member_problems.empty()) {
+      for (auto& v : member_problems) v.message = who + v.message;
+      problems.insert(problems.end(), member_problems.begin(), member_problems.end());
+      continue;
+    }
+    try {
+      member.spec = parse_case(doc_m);
+      if (!extra_fields.empty()) {
+        // a reference error reads the last snapshot: make sure there is one at the end
+        json& out = doc_m["output"];
+        json& times = out["snapshot_times"];
+        if (!times.is_array()) times = json::array();
+        bool has_end = false;
+        for (const json& t : times) has_end |= std::abs(t.get<double>() - member.spec.end_time) < 1e-12;
+        if (!has_end) times.push_back(member.spec.end_time);
+        if (out.contains("snapshot_fields")) {
+          for (const auto& f : extra_fields)
+            if (std::find(out["snapshot_fields"].begin(), out["snapshot_fields"].end(), json(f)) == out["snapshot_fields"].end())
+              out["snapshot_fields"].push_back(f);
+        }
+        member.spec = parse_case(doc_m);
+      }
+    } catch (const ValidationError& e) {
+      auto v = under_base(e.violations(), who);
+      problems.insert(problems.end(), v.begin(), v.end());
+      continue;
+    }
+    member.case_doc = std::move(doc_m);
+    member.estimated_particle_steps = estimate_particle_steps(member.spec);
+    study.members.push_back(std::move(member));
+  }
+  if (!problems.empty()) throw ValidationError(std::move(problems));
+  return study;
+}
+
+}  // namespace liqsph::api

@@ -1,0 +1,180 @@
+// Reading a study (api/study_spec.hpp, issue 10 §1): axes expand into member cases, each
+// validated like any case; the refine ladder keeps the geometry; bad studies are refused with
+// the pointer of each violation and, for a bad member, its axis values.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "api/study_spec.hpp"
+#include "api/validation_error.hpp"
+
+namespace liqsph::api {
+namespace {
+
+using nlohmann::json;
+
+std::optional<json> shipped(const std::string& name) {
+  std::ifstream in(std::string(LIQSPH_SOURCE_DIR) + "/cases/" + name + ".json");
+  if (!in) return std::nullopt;
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return json::parse(ss.str());
+}
+
+json tank() {
+  return json::parse(R"({
+    "name": "tank", "dimension": 2, "spacing": 0.05,
+    "domain": {"min": [-0.3, -0.3], "max": [1.3, 1.0]},
+    "materials": {"water": {"density": 1000, "sound_speed": 20}},
+    "bodies": [
+      {"name": "water", "kind": "fluid", "material": "water", "box": {"min": [0, 0], "max": [1.0, 0.5]}},
+      {"name": "tank", "kind": "wall", "polyline": {"points": [[0, 0.8], [0, 0], [1.0, 0], [1.0, 0.8]]}, "layers": 3}
+    ],
+    "physics": {"gravity": [0, -9.81]},
+    "numerics": {"end_time": 0.1, "time_step": {"mode": "fixed", "dt": 1e-4}},
+    "probes": [{"name": "floor", "type": "particle", "position": [0.5, 0.025], "fields": ["pressure", "velocity"]}]
+  })");
+}
+
+std::vector<Violation> violations_of(const json& study) {
+  try {
+    parse_study(study, shipped);
+  } catch (const ValidationError& e) {
+    return e.violations();
+  }
+  return {};
+}
+
+TEST(StudySpec, AGridExpandsEveryCombinationInOrder) {
+  json s{{"base", tank()},
+         {"axes", json::array({json{{"pointer", "/materials/water/sound_speed"}, {"values", {10, 20, 30}}},
+                               json{{"name", "dt"}, {"pointer", "/numerics/time_step/dt"}, {"values", {1e-4, 5e-5}}}})}};
+  const Study st = parse_study(s, shipped);
+  ASSERT_EQ(st.members.size(), 6u);
+  EXPECT_EQ(st.name, "tank-study");
+  // the last axis varies fastest
+  EXPECT_EQ(st.members[1].axis_values["/materials/water/sound_speed"], 10);
+  EXPECT_EQ(st.members[1].axis_values["dt"], 5e-5);
+  EXPECT_DOUBLE_EQ(st.members[1].spec.materials[0].sound_speed, 10.0);
+  EXPECT_DOUBLE_EQ(st.members[1].spec.time_step.fixed_dt, 5e-5);
+  EXPECT_DOUBLE_EQ(st.members[4].spec.materials[0].sound_speed, 30.0);
+  EXPECT_DOUBLE_EQ(st.members[4].spec.time_step.fixed_dt, 1e-4);
+  // default quantities: each probe, its final value
+  ASSERT_EQ(st.quantities.size(), 1u);
+  EXPECT_EQ(st.quantities[0].probe, "floor");
+  // cheapest first: the halved dt costs twice the steps
+  const auto order = st.run_order();
+  EXPECT_LT(st.members[order[0]].estimated_particle_steps, st.members[order[5]].estimated_particle_steps);
+  EXPECT_DOUBLE_EQ(st.members[order[0]].spec.time_step.fixed_dt, 1e-4);
+}
+
+TEST(StudySpec, ZipPairsTheValuesAndNeedsEqualLengths) {
+  json s{{"base", tank()},
+         {"combine", "zip"},
+         {"axes", json::array({json{{"pointer", "/materials/water/sound_speed"}, {"values", {10, 20}}},
+                               json{{"pointer", "/numerics/time_step/dt"}, {"values", {2e-4, 1e-4}}}})}};
+  const Study st = parse_study(s, shipped);
+  ASSERT_EQ(st.members.size(), 2u);
+  EXPECT_DOUBLE_EQ(st.members[1].spec.materials[0].sound_speed, 20.0);
+  EXPECT_DOUBLE_EQ(st.members[1].spec.time_step.fixed_dt, 1e-4);
+  s["axes"][1]["values"] = {2e-4, 1e-4, 5e-5};
+  const auto v = violations_of(s);
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_EQ(v[0].pointer, "/axes/1");
+  EXPECT_EQ(v[0].rule, "zip");
+}
+
+// cases/poiseuille.json has 40 particles across a 1 mm channel, box plates 4 rows deep and a
+// periodic length of 20 spacings.
+TEST(StudySpec, TheRefineLadderKeepsTheGeometryAndScalesAViscousDtAsDxSquared) {
+  json s{{"base", "poiseuille"}, {"axes", json::array({json{{"refine", {{"levels", 4}, {"ratio", 1.2599}, {"base_level", "finest"}}}}})}};
+  const Study st = parse_study(s, shipped);
+  ASSERT_EQ(st.members.size(), 4u);
+  const int across[] = {20, 26, 32, 40};  // snapped: the periodic 0.5 mm stays whole (10, 13, 16, 20)
+  for (int k = 0; k < 4; ++k) {
+    const CaseSpec& c = st.members[k].spec;
+    const double s_k = 1e-3 / across[k];
+    EXPECT_NEAR(c.spacing, s_k, 1e-15) << k;
+    EXPECT_NEAR(st.members[k].axis_values["spacing"].get<double>(), s_k, 1e-15);
+    EXPECT_NEAR(c.time_step.fixed_dt, 1e-4 * std::pow(s_k / 2.5e-5, 2), 1e-15) << k;
+    for (const BodySpec& b : c.bodies) {
+      const auto& box = std::get<BoxShape>(b.shape);
+      if (b.kind == BodyKind::Fluid) {
+        EXPECT_DOUBLE_EQ(box.max[1], 1e-3);
+        EXPECT_DOUBLE_EQ(box.min[1], 0.0);
+      } else if (box.max[1] <= 0) {
+        EXPECT_NEAR(box.min[1], -4 * s_k, 1e-15);  // 4 rows, the face on the fluid fixed
+        EXPECT_DOUBLE_EQ(box.max[1], 0.0);
+      } else {
+        EXPECT_DOUBLE_EQ(box.min[1], 1e-3);
+        EXPECT_NEAR(box.max[1], 1e-3 + 4 * s_k, 1e-15);
+      }
+    }
+    EXPECT_LE(c.domain_min[1], -4 * s_k);  // the domain holds the thicker coarse plates
+    EXPECT_GE(c.domain_max[1], 1e-3 + 4 * s_k);
+    EXPECT_DOUBLE_EQ(c.probes[0].position[1], 5e-4);  // probes stay put
+  }
+  EXPECT_TRUE(st.members[3].notes.empty());
+}
+
+TEST(StudySpec, AnAcousticDtScalesLinearly) {
+  json base = tank();  // inviscid: the fixed dt is acoustic
+  json s{{"base", base}, {"axes", json::array({json{{"refine", {{"levels", 3}, {"ratio", 2}}}}})}};
+  const Study st = parse_study(s, shipped);
+  ASSERT_EQ(st.members.size(), 3u);
+  EXPECT_DOUBLE_EQ(st.members[0].spec.spacing, 0.05);  // base_level coarsest: the base first
+  EXPECT_DOUBLE_EQ(st.members[2].spec.spacing, 0.0125);
+  EXPECT_DOUBLE_EQ(st.members[2].spec.time_step.fixed_dt, 2.5e-5);
+  EXPECT_EQ(st.members[2].spec.bodies[1].layers, 3);  // polyline walls keep their layers
+}
+
+TEST(StudySpec, ABadMemberIsNamedByItsAxisValuesAndThePointerOfItsViolation) {
+  json s{{"base", tank()},
+         {"axes", json::array({json{{"name", "dt"}, {"pointer", "/numerics/time_step/dt"}, {"values", {1e-4, -1}}}})}};
+  const auto v = violations_of(s);
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_EQ(v[0].pointer, "/base/numerics/time_step/dt");
+  EXPECT_NE(v[0].message.find("member 1 (dt = -1)"), std::string::npos) << v[0].message;
+}
+
+TEST(StudySpec, RefusesWhatCannotBeRun) {
+  // an axis that is not a pointer (schema), an unknown probe, an unknown shipped case
+  json s{{"base", tank()}, {"axes", json::array({json{{"pointer", "numerics"}, {"values", {1}}}})}};
+  auto v = violations_of(s);
+  ASSERT_FALSE(v.empty());
+  EXPECT_EQ(v[0].pointer, "/axes/0/pointer");
+  s = json{{"base", tank()},
+           {"axes", json::array({json{{"pointer", "/numerics/end_time"}, {"values", {0.1}}}})},
+           {"quantities", json::array({json{{"name", "p"}, {"probe", "nope"}}})}};
+  v = violations_of(s);
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_EQ(v[0].pointer, "/quantities/0/probe");
+  s = json{{"base", "no-such-case"}, {"axes", json::array({json{{"pointer", "/numerics/end_time"}, {"values", {0.1}}}})}};
+  v = violations_of(s);
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_EQ(v[0].pointer, "/base");
+  // a million members
+  json axis{{"pointer", "/numerics/end_time"}, {"values", json::array()}};
+  for (int i = 1; i <= 64; ++i) axis["values"].push_back(0.01 * i);
+  s = json{{"base", tank()}, {"axes", json::array({axis, axis, axis, axis})}};
+  v = violations_of(s);
+  ASSERT_FALSE(v.empty());
+  EXPECT_EQ(v.back().pointer, "/axes");
+  EXPECT_EQ(v.back().rule, "limit");
+}
+
+TEST(StudySpec, AReferenceQuantityGetsASnapshotAtTheEnd) {
+  json s{{"base", tank()},
+         {"axes", json::array({json{{"pointer", "/numerics/end_time"}, {"values", {0.05, 0.1}}}})},
+         {"quantities", json::array({json{{"name", "p_err"}, {"reference", "hydrostatic"}}})}};
+  const Study st = parse_study(s, shipped);
+  for (const auto& m : st.members) {
+    ASSERT_FALSE(m.spec.output.snapshot_times.empty());
+    EXPECT_DOUBLE_EQ(m.spec.output.snapshot_times.back(), m.spec.end_time);
+  }
+}
+
+}  // namespace
+}  // namespace liqsph::api
