@@ -11,10 +11,13 @@ add_library(liqsph_cli_lib STATIC
   http_client.cpp
   download.cpp
   remote_commands.cpp
-  watch_command.cpp)
+  watch_command.cpp
+  study_command.cpp)
 target_include_directories(liqsph_cli_lib PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(liqsph_cli_lib PUBLIC liqsph_core liqsph_io nlohmann_json::nlohmann_json Boost::boost
+target_link_libraries(liqsph_cli_lib PUBLIC liqsph_api liqsph_core liqsph_io nlohmann_json::nlohmann_json Boost::boost
   Threads::Threads)
+# liqsph study: a base case named in a study is looked up here last (study_command.hpp)
+target_compile_definitions(liqsph_cli_lib PRIVATE LIQSPH_SOURCE_CASES_DIR="${PROJECT_SOURCE_DIR}/cases")
 
 add_executable(liqsph main.cpp)
 target_link_libraries(liqsph PRIVATE liqsph_cli_lib liqsph_api liqsph_io liqsph_core)
