@@ -5,7 +5,8 @@ add_library(liqsph_io STATIC
   probe_recorder.cpp
   xdmf_writer.cpp
   snapshot_index.cpp
-  hdf5_writer.cpp)
+  hdf5_writer.cpp
+  results_replay.cpp)
 target_include_directories(liqsph_io PUBLIC ${PROJECT_SOURCE_DIR})
 # checkpoint() and resume() go through the core's checkpoint files (core/sim/checkpoint.hpp).
 target_link_libraries(liqsph_io PUBLIC liqsph_core)

@@ -28,4 +28,4 @@ liqsph_test(validation_long_rest LABEL validation
   SOURCES long_rest_test.cpp LIBS liqsph_core liqsph_api)
 # issue 10: the shipped Poiseuille study through `liqsph study` (about 10 s on one core)
 liqsph_test(validation_study_poiseuille LABEL validation
-  SOURCES study_poiseuille_test.cpp LIBS liqsph_cli_lib liqsph_api liqsph_core)
+  SOURCES study_poiseuille_test.cpp LIBS liqsph_cli_lib liqsph_api liqsph_io liqsph_core)

@@ -14,7 +14,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/study_spec.hpp"
 #include "clients/cli/study_command.hpp"
+#include "core/io/results_replay.hpp"
 #include "core/studies/analytic_references.hpp"
 
 namespace liqsph {
@@ -71,6 +73,22 @@ TEST(PoiseuilleStudy, ObservesSecondOrderAndExtrapolatesTheCentreVelocity) {
   int lines = 0;
   for (std::string line; std::getline(csv, line);) ++lines;
   EXPECT_EQ(lines, 5);
+
+  // the service computes a member's quantities from its results.h5 afterwards: played back
+  // into a recorder, the file gives the values the live run gave
+  std::ifstream sf(study);
+  std::stringstream st;
+  st << sf.rdbuf();
+  const api::Study parsed = api::parse_study(st.str(), [&](const std::string& n) { return cli::find_shipped_case(n, cases); });
+  const api::StudyMember& finest_member = parsed.members[3];
+  studies::QuantityRecorder replayed(finest_member.spec, parsed.quantities);
+  ASSERT_EQ(io::replay_results(out / "member-003" / "results.h5", replayed), "");
+  const auto values = replayed.values();
+  const json& row = t["members"][3];
+  ASSERT_EQ(row["member"], 3);
+  ASSERT_TRUE(values[0] && values[1]);
+  EXPECT_DOUBLE_EQ(*values[0], row["quantities"]["linf_error"].get<double>());
+  EXPECT_DOUBLE_EQ(*values[1], row["quantities"]["centre_velocity"].get<double>());
   fs::remove_all(out);
 }
 
