@@ -13,12 +13,14 @@ add_library(liqsphd_lib STATIC
   job_sink.cpp
   job_store.cpp
   job_store_events.cpp
+  job_store_studies.cpp
   metrics.cpp
   probe_reader.cpp
   problem.cpp
   request_checks.cpp
   router.cpp
   routes_jobs.cpp
+  routes_studies.cpp
   routes_meta.cpp
   routes_results.cpp
   snapshot_reader.cpp

@@ -131,6 +131,7 @@ void apply(Config& c, const std::string& key, const std::string& v) {
   else if (key == "max-grid-cells") L.max_grid_cells = to_double(key, v, 1, 2147483647.0);
   else if (key == "max-streams") L.max_streams = static_cast<int>(to_long(key, v, 0, 100000));
   else if (key == "max-queued") L.max_queued = static_cast<int>(to_long(key, v, 1, 10000000));
+  else if (key == "max-study-members") L.max_study_members = static_cast<int>(to_long(key, v, 1, 100000));
   else if (key == "request-timeout") L.request_timeout_s = to_double(key, v, 0.1, 3600);
   else if (key == "stream-queue") L.stream_queue = static_cast<std::size_t>(to_long(key, v, 2, 1 << 20));
   else if (key == "stream-buffer-bytes") L.stream_buffer_bytes = static_cast<std::size_t>(to_long(key, v, 1024, 1L << 30));

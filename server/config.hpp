@@ -34,6 +34,7 @@ struct Limits {
   double max_grid_cells = 5e7;
   int max_streams = 64;                   // open SSE/NDJSON streams, all jobs together
   int max_queued = 1000;                  // accepted jobs waiting
+  int max_study_members = 64;             // members of one study (issue 10)
   // Whole request (headers + body), and the wait for the next request on a kept-alive
   // connection: a slowloris client trickling bytes is cut off after this.
   double request_timeout_s = 10;

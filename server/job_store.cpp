@@ -36,38 +36,54 @@ CREATE TABLE IF NOT EXISTS history(
   job_id TEXT NOT NULL REFERENCES jobs(id), at REAL NOT NULL, status TEXT NOT NULL,
   message TEXT NOT NULL);
 CREATE INDEX IF NOT EXISTS history_by_job ON history(job_id);
+CREATE TABLE IF NOT EXISTS studies(
+  n INTEGER PRIMARY KEY AUTOINCREMENT,
+  id TEXT NOT NULL UNIQUE,
+  owner TEXT NOT NULL,
+  name TEXT NOT NULL,
+  study_json TEXT NOT NULL,
+  created REAL NOT NULL,
+  dismissed INTEGER NOT NULL DEFAULT 0);
+CREATE TABLE IF NOT EXISTS study_members(
+  study_id TEXT NOT NULL REFERENCES studies(id), member INTEGER NOT NULL,
+  job_id TEXT NOT NULL UNIQUE REFERENCES jobs(id), axis_values_json TEXT NOT NULL,
+  PRIMARY KEY(study_id, member)) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS events(
   job_id TEXT NOT NULL REFERENCES jobs(id), seq INTEGER NOT NULL, attempt INTEGER NOT NULL,
   type TEXT NOT NULL, data TEXT NOT NULL, at REAL NOT NULL,
   PRIMARY KEY(job_id, seq)) WITHOUT ROWID;
 )sql";
 
-constexpr const char* kColumns =
+}  // namespace
+
+namespace store_detail {
+
+const char* const kColumns =
     "id, n, owner, status, case_name, case_json, created, started, finished, updated, progress, "
     "live_json, summary_json, header_json, message, attempts, interruptions";
 
-JobRow read_row(const Stmt& s) {
+JobRow read_row(const Stmt& s, int first) {
+  const int o = first;
   JobRow r;
-  r.id = s.text(0);
-  r.n = s.i64(1);
-  r.owner = s.text(2);
-  r.status = s.text(3);
-  r.case_name = s.text(4);
-  r.case_json = s.text(5);
-  r.created = s.f64(6);
-  r.started = s.f64(7);
-  r.finished = s.f64(8);
-  r.updated = s.f64(9);
-  r.progress = static_cast<int>(s.i64(10));
-  r.live_json = s.text(11);
-  r.summary_json = s.text(12);
-  r.header_json = s.text(13);
-  r.message = s.text(14);
-  r.attempts = static_cast<int>(s.i64(15));
-  r.interruptions = static_cast<int>(s.i64(16));
+  r.id = s.text(o + 0);
+  r.n = s.i64(o + 1);
+  r.owner = s.text(o + 2);
+  r.status = s.text(o + 3);
+  r.case_name = s.text(o + 4);
+  r.case_json = s.text(o + 5);
+  r.created = s.f64(o + 6);
+  r.started = s.f64(o + 7);
+  r.finished = s.f64(o + 8);
+  r.updated = s.f64(o + 9);
+  r.progress = static_cast<int>(s.i64(o + 10));
+  r.live_json = s.text(o + 11);
+  r.summary_json = s.text(o + 12);
+  r.header_json = s.text(o + 13);
+  r.message = s.text(o + 14);
+  r.attempts = static_cast<int>(s.i64(o + 15));
+  r.interruptions = static_cast<int>(s.i64(o + 16));
   return r;
 }
-
 // 128 random bits: ids are not guessable, so knowing one job's id says nothing of another's.
 std::string new_job_id() {
   static thread_local std::mt19937_64 rng{std::random_device{}()};
@@ -80,7 +96,11 @@ std::string new_job_id() {
   return id;
 }
 
-}  // namespace
+}  // namespace store_detail
+
+using store_detail::kColumns;
+using store_detail::new_job_id;
+using store_detail::read_row;
 
 namespace {
 thread_local double t_patience = JobStore::kDefaultPatience;
@@ -155,6 +175,18 @@ void JobStore::add_history(Db& db, const std::string& id, const std::string& sta
       .bind(1, id).bind(2, now()).bind(3, status).bind(4, message).run();
 }
 
+std::string JobStore::insert_job_in_tx(Db& db, const NewJob& job) {
+  const std::string id = new_job_id();
+  const double t = now();
+  Stmt(db, "INSERT INTO jobs(id, owner, status, case_name, case_json, idempotency_key, created, updated) "
+           "VALUES(?,?,'accepted',?,?,?,?,?)")
+      .bind(1, id).bind(2, job.owner).bind(3, job.case_name).bind(4, job.case_json)
+      .bind(5, job.idempotency_key).bind(6, t).bind(7, t).run();
+  add_history(db, id, "accepted", "");
+  append_event_in_tx(db, id, 0, "status", R"({"status":"accepted"})");
+  return id;
+}
+
 std::pair<JobRow, bool> JobStore::create(const NewJob& job) {
   return write("create job", [&](Db& db) -> std::pair<JobRow, bool> {
     if (job.idempotency_key) {
@@ -162,14 +194,7 @@ std::pair<JobRow, bool> JobStore::create(const NewJob& job) {
       q.bind(1, job.owner).bind(2, *job.idempotency_key);
       if (q.step()) return {read_row(q), false};
     }
-    const std::string id = new_job_id();
-    const double t = now();
-    Stmt(db, "INSERT INTO jobs(id, owner, status, case_name, case_json, idempotency_key, created, updated) "
-             "VALUES(?,?,'accepted',?,?,?,?,?)")
-        .bind(1, id).bind(2, job.owner).bind(3, job.case_name).bind(4, job.case_json)
-        .bind(5, job.idempotency_key).bind(6, t).bind(7, t).run();
-    add_history(db, id, "accepted", "");
-    append_event_in_tx(db, id, 0, "status", R"({"status":"accepted"})");
+    const std::string id = insert_job_in_tx(db, job);
     Stmt q(db, std::string("SELECT ") + kColumns + " FROM jobs WHERE id = ?");
     q.bind(1, id);
     q.step();

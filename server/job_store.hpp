@@ -51,6 +51,26 @@ struct Event {
   int attempt = 0;
 };
 
+// A study (issue 10): its members are ordinary jobs, created with it in one transaction.
+struct NewStudy {
+  std::string owner, name, study_json;
+  struct Member {
+    int member = 0;  // index in the study's expansion
+    std::string case_name, case_json, axis_values_json;
+  };
+  std::vector<Member> members;  // in the order to run them (cheapest first)
+};
+struct StudyRow {
+  std::string id, owner, name, study_json;
+  double created = 0;
+  bool dismissed = false;
+};
+struct StudyMemberRow {
+  int member = 0;
+  std::string axis_values_json;
+  JobRow job;
+};
+
 struct HistoryEntry {
   double at = 0;
   std::string status, message;
@@ -151,6 +171,14 @@ class JobStore {
   std::vector<Event> events_of(const std::string& id, int attempt, const std::string& type);
   std::vector<HistoryEntry> history(const std::string& id);
 
+  // Studies (job_store_studies.cpp). create_study inserts the study and every member job
+  // (each accepted, with its first event) in one transaction: a crash leaves all or none.
+  StudyRow create_study(const NewStudy& study);
+  std::optional<StudyRow> get_study(const std::string& id);
+  // In member order.
+  std::vector<StudyMemberRow> study_members(const std::string& id);
+  void mark_study_dismissed(const std::string& id);
+
   std::map<std::string, std::int64_t> count_by_status();
   std::int64_t job_count();
 
@@ -171,6 +199,7 @@ class JobStore {
   std::int64_t append_event_in_tx(Db& db, const std::string& id, int attempt, const std::string& type,
                                   const std::string& data);
   void add_history(Db& db, const std::string& id, const std::string& status, const std::string& message);
+  std::string insert_job_in_tx(Db& db, const NewJob& job);
 
   std::string path_;
   unsigned long long dev_ = 0, ino_ = 0;  // of the file as opened

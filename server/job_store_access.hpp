@@ -10,6 +10,14 @@
 
 namespace liqsphd {
 
+namespace store_detail {
+// The jobs table's columns as read_row() reads them, from column `first` of a statement.
+extern const char* const kColumns;
+JobRow read_row(const Stmt& s, int first = 0);
+// 128 random bits as 32 hex digits: ids are not guessable (jobs and studies).
+std::string new_job_id();
+}  // namespace store_detail
+
 // Borrowed connection, given back to the pool on scope exit.
 class JobStore::Lease {
  public:

@@ -105,6 +105,12 @@ Reply dispatch(Ctx& c) {
     return only(m == http::verb::post, "POST", "/processes/sph/execution", [&] { return execute_process(c); });
   if (n == 2 && s[0] == "schemas" && s[1] == "case")
     return only(get, "GET", "/schemas/case", [&] { return case_schema(c); });
+  if (n == 1 && s[0] == "studies")
+    return only(m == http::verb::post, "POST", "/studies", [&] { return submit_study(c); });
+  if (n == 2 && s[0] == "studies") {
+    if (m == http::verb::delete_) return only(true, "", "/studies/{id}", [&] { return study_dismiss(c, s[1]); });
+    return only(get, "GET, DELETE", "/studies/{id}", [&] { return study_status(c, s[1]); });
+  }
   if (n == 1 && s[0] == "cases") return only(get, "GET", "/cases", [&] { return case_list(c); });
   if (n == 2 && s[0] == "cases") return only(get, "GET", "/cases/{name}", [&] { return case_file(c, s[1]); });
   if (s[0] == "jobs") {

@@ -3,11 +3,13 @@
 // conformance, processes, schemas, cases, health, metrics), routes_jobs.cpp (submit, list,
 // status, cancel, dismiss, events), routes_results.cpp (results, downloads, probes, snapshots).
 // router.cpp matches the path and method, authenticates, and calls one of these.
+#include <filesystem>
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "api/validation_error.hpp"
 #include "server/job_store.hpp"
 #include "server/reply.hpp"
 #include "server/service.hpp"
@@ -46,8 +48,19 @@ Reply process_description(Ctx& c);
 Reply case_schema(Ctx& c);
 Reply case_list(Ctx& c);
 Reply case_file(Ctx& c, const std::string& name);
+// A case of the cases folder by name (as GET /cases lists them), parsed; nullopt otherwise.
+std::optional<nlohmann::json> shipped_case(const std::filesystem::path& dir, const std::string& name);
 Reply health(Ctx& c);
 Reply metrics_text(Ctx& c);
+
+// Submission checks shared by /jobs and /studies (routes_jobs.cpp).
+bool json_content_type(const Request& req);
+Reply not_json(const Request& req, const char* what);
+bool nesting_within(const std::string& text, int max_depth);
+Reply too_deep();
+Reply invalid_case(const liqsph::api::ValidationError& e);
+// Draining, the database file gone, the disk below its floor: why no new job is taken now.
+std::optional<Reply> new_work_refusal(Service& svc);
 
 Reply submit_case(Ctx& c);       // POST /jobs: the body is the case
 Reply execute_process(Ctx& c);   // POST /processes/sph/execution: OGC execute request
@@ -56,6 +69,11 @@ Reply job_status(Ctx& c, const std::string& id);
 Reply job_dismiss(Ctx& c, const std::string& id);  // DELETE /jobs/{id}: end it, free its results
 Reply job_cancel(Ctx& c, const std::string& id);   // POST /jobs/{id}/cancel: stop it, keep its results
 Reply job_events(Ctx& c, const std::string& id);
+
+// routes_studies.cpp (issue 10): POST /studies, GET and DELETE /studies/{id}
+Reply submit_study(Ctx& c);
+Reply study_status(Ctx& c, const std::string& id);
+Reply study_dismiss(Ctx& c, const std::string& id);
 
 Reply results_index(Ctx& c, const std::string& id);
 Reply results_file(Ctx& c, const std::string& id, const std::string& file);

@@ -21,6 +21,8 @@ bool parse_int(const std::string& s, std::int64_t& out) {
   return ec == std::errc() && p == end && !s.empty();
 }
 
+}  // namespace
+
 // A case is JSON and must say so. Neither a missing Content-Type nor a form encoding is
 // taken: those are what a cross-site <form> or a "simple" fetch() can send without a CORS
 // preflight, so accepting them would let any web page submit jobs (issue 8 section 4).
@@ -65,7 +67,7 @@ bool nesting_within(const std::string& text, int max_depth) {
 
 Reply too_deep() {
   return problem(http::status::bad_request, "malformed-json", "JSON nested too deeply",
-                 "a case nests at most 32 levels",
+                 "a case or study nests at most 32 levels",
                  {{"violations", json::array({{{"pointer", ""}, {"rule", "syntax"}, {"message", "nesting too deep"}}})}});
 }
 
@@ -80,9 +82,7 @@ Reply invalid_case(const liqsph::api::ValidationError& e) {
                  {{"violations", liqsph::api::violations_json(e.violations())}});
 }
 
-// Shared by both submission routes: `case_text` is the case document as it will be stored.
-Reply submit(Ctx& c, const std::string& case_text) {
-  auto& svc = c.svc;
+std::optional<Reply> new_work_refusal(Service& svc) {
   if (svc.draining)
     return problem(http::status::service_unavailable, "shutting-down", "Shutting down",
                    "the daemon is draining; submit again after it restarts")
@@ -92,6 +92,15 @@ Reply submit(Ctx& c, const std::string& case_text) {
   if (const auto why = svc.disk.refusal(); !why.empty())
     return problem(http::status::insufficient_storage, "insufficient-storage", "No room for new jobs", why)
         .header("Retry-After", "60");
+  return std::nullopt;
+}
+
+namespace {
+
+// Shared by both submission routes: `case_text` is the case document as it will be stored.
+Reply submit(Ctx& c, const std::string& case_text) {
+  auto& svc = c.svc;
+  if (auto refused = new_work_refusal(svc)) return *refused;
   std::optional<std::string> key;
   if (const auto it = c.req.find("Idempotency-Key"); it != c.req.end()) {
     std::string k(it->value());

@@ -97,6 +97,20 @@ std::vector<std::string> case_names(const std::filesystem::path& dir) {
 }
 }  // namespace
 
+std::optional<nlohmann::json> shipped_case(const std::filesystem::path& dir, const std::string& name) {
+  // only names listed by /cases: a name cannot reach outside the cases folder
+  const auto names = case_names(dir);
+  if (std::find(names.begin(), names.end(), name) == names.end()) return std::nullopt;
+  std::ifstream in(dir / (name + ".json"), std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  try {
+    return nlohmann::json::parse(ss.str());
+  } catch (const nlohmann::json::exception&) {
+    return std::nullopt;
+  }
+}
+
 Reply case_list(Ctx& c) {
   json list = json::array();
   for (const auto& n : case_names(c.svc.config.cases_dir))

@@ -1,0 +1,170 @@
+// Routes: studies (issue 10). POST /studies validates every member (as a case, then
+// against this server's limits) before any is queued, and queues them all in one
+// transaction, cheapest first. GET /studies/{id} gives each member's job and status and the
+// table so far: each finished member's quantities are computed from its results.h5 (so a
+// resumed member counts its whole run), with the analysis of api/study_table.hpp.
+// DELETE /studies/{id} dismisses every member, as DELETE /jobs/{id} does one job.
+#include <algorithm>
+
+#include "api/case_parser.hpp"
+#include "api/status_json.hpp"
+#include "api/study_spec.hpp"
+#include "api/study_table.hpp"
+#include "core/io/results_replay.hpp"
+#include "core/studies/quantity.hpp"
+#include "server/admission.hpp"
+#include "server/job_json.hpp"
+#include "server/problem.hpp"
+#include "server/routes.hpp"
+
+namespace liqsphd {
+
+using nlohmann::json;
+namespace api = liqsph::api;
+
+namespace {
+
+Reply invalid_study(const api::ValidationError& e) {
+  bool syntax = false;
+  for (const auto& v : e.violations()) syntax |= v.rule == "syntax";
+  const auto n = e.violations().size();
+  return problem(syntax ? http::status::bad_request : http::status::unprocessable_entity,
+                 syntax ? "malformed-json" : "invalid-study",
+                 syntax ? "The body is not valid JSON" : "The study or one of its members is invalid",
+                 std::to_string(n) + " problem" + (n == 1 ? "" : "s") + " found; see 'violations'",
+                 {{"violations", api::violations_json(e.violations())}});
+}
+
+std::optional<StudyRow> visible_study(Ctx& c, const std::string& id) {
+  auto s = c.svc.store.get_study(id);
+  if (!s || (!c.who.admin && s->owner != c.who.name)) return std::nullopt;
+  return s;
+}
+
+Reply no_such_study(const std::string& id) {
+  return problem(http::status::not_found, "no-such-study", "No such study", "no study '" + id + "'");
+}
+
+// The study as the client sees it: overall status, members, the table so far.
+json study_json(Ctx& c, const StudyRow& row) {
+  const json doc = json::parse(row.study_json);
+  const api::Study study = api::parse_study(doc, {}, {static_cast<std::size_t>(1) << 20});  // base stored inline
+  const auto members = c.svc.store.study_members(row.id);
+  json out{{"studyID", row.id}, {"name", row.name}, {"created", rfc3339(row.created)}};
+  json list = json::array();
+  std::vector<api::MemberResult> rows;
+  std::map<std::string, int> count;
+  for (const auto& m : members) {
+    const JobRow& job = m.job;
+    ++count[job.status];
+    list.push_back({{"member", m.member},
+                    {"jobID", job.id},
+                    {"status", job.status},
+                    {"progress", job.progress},
+                    {"axis_values", json::parse(m.axis_values_json)},
+                    {"links", json::array({{{"href", c.base() + "/jobs/" + job.id}, {"rel", "monitor"},
+                                            {"type", "application/json"}}})}});
+    if (job.status != "successful" && job.status != "failed") continue;
+    if (job.summary_json.empty() || m.member < 0 || static_cast<std::size_t>(m.member) >= study.members.size()) continue;
+    const json summary = json::parse(job.summary_json);
+    const json header = job.header_json.empty() ? json::object() : json::parse(job.header_json);
+    const api::StudyMember& spec_member = study.members[static_cast<std::size_t>(m.member)];
+    liqsph::studies::QuantityRecorder recorder(spec_member.spec, study.quantities);
+    const auto why = liqsph::io::replay_results(c.svc.workers.job_dir(job.id) / "results.h5", recorder);
+    api::MemberResult r;
+    r.index = spec_member.index;
+    r.axis_values = spec_member.axis_values;
+    r.outcome = summary.value("outcome", std::string("failed"));
+    r.reason = why.empty() ? summary.value("reason", std::string()) : why;
+    r.particles = header.value("fluid_particles", std::size_t{0});
+    r.steps = summary.value("steps", 0L);
+    r.time = summary.value("time", 0.0);
+    r.wall_seconds = summary.value("wall_seconds", 0.0);
+    r.cpu_seconds = 0.0;  // a worker's threads share the process: not measured per job
+    r.mean_dt = r.steps > 0 ? r.time / static_cast<double>(r.steps) : 0.0;
+    const long viscous = summary.contains("viscosity") ? summary["viscosity"].value("viscous_limited_steps", 0L) : 0L;
+    r.dt_bound = !spec_member.spec.time_step.adaptive ? "fixed" : 2 * viscous > r.steps ? "viscous" : "CFL/force";
+    r.particle_steps_per_second = summary.value("particle_steps_per_second", 0.0);
+    r.quantities = why.empty() ? recorder.values() : std::vector<std::optional<double>>(study.quantities.size());
+    rows.push_back(std::move(r));
+  }
+  const auto n = static_cast<int>(members.size());
+  std::string status;
+  if (row.dismissed) status = "dismissed";
+  else if (count["successful"] == n) status = "successful";
+  else if (count["accepted"] == n) status = "accepted";
+  else if (count["accepted"] + count["running"] > 0) status = "running";
+  else status = "failed";  // every member finished, not all successfully (or some dismissed)
+  out["status"] = status;
+  out["counts"] = count;
+  out["members"] = list;
+  out["table"] = api::study_table_json(study, rows);
+  out["links"] = json::array({{{"href", c.base() + "/studies/" + row.id}, {"rel", "self"}, {"type", "application/json"}}});
+  return out;
+}
+
+}  // namespace
+
+Reply submit_study(Ctx& c) {
+  if (!json_content_type(c.req)) return not_json(c.req, "the study");
+  if (auto refused = new_work_refusal(c.svc)) return *refused;
+  const std::string& text = c.req.body();
+  if (!nesting_within(text, 32)) return too_deep();
+  api::Study study;
+  try {
+    const auto resolve = [&](const std::string& name) { return shipped_case(c.svc.config.cases_dir, name); };
+    study = api::parse_study(text, resolve,
+                             {static_cast<std::size_t>(std::max(1, c.svc.config.limits.max_study_members))});
+  } catch (const api::ValidationError& e) {
+    return invalid_study(e);
+  } catch (const json::exception& e) {
+    return problem(http::status::bad_request, "malformed-json", "The body is not valid JSON", e.what());
+  }
+  // this server's limits, member by member, before anything is stored
+  std::vector<api::Violation> over;
+  for (const auto& m : study.members)
+    for (auto v : admission_violations(m.spec, c.svc.config.limits)) {
+      v.pointer = "/base" + v.pointer;
+      v.message = "member " + std::to_string(m.index) + " (" + api::describe_axis_values(m.axis_values) + "): " + v.message;
+      over.push_back(std::move(v));
+    }
+  if (!over.empty())
+    return problem(http::status::unprocessable_entity, "limit-exceeded", "A member exceeds this server's limits",
+                   over.front().message, {{"violations", api::violations_json(over)}});
+  if (c.svc.store.count_by_status()["accepted"] + static_cast<std::int64_t>(study.members.size()) >
+      c.svc.config.limits.max_queued)
+    return problem(http::status::service_unavailable, "queue-full", "The queue is full",
+                   "the study's " + std::to_string(study.members.size()) + " members do not fit in the queue now")
+        .header("Retry-After", "30");
+
+  // stored self-contained: the base inline, so a changed shipped case cannot change the study
+  json stored = json::parse(text);
+  stored["base"] = study.base;
+  NewStudy ns{c.who.name, study.name, stored.dump(), {}};
+  for (std::size_t i : study.run_order()) {
+    const auto& m = study.members[i];
+    ns.members.push_back({static_cast<int>(m.index), m.spec.name, m.case_doc.dump(), m.axis_values.dump()});
+  }
+  const StudyRow row = c.svc.store.create_study(ns);
+  c.svc.workers.wake();
+  Reply r = json_reply(study_json(c, row), http::status::created);
+  r.header("Location", "/studies/" + row.id);
+  return r;
+}
+
+Reply study_status(Ctx& c, const std::string& id) {
+  const auto row = visible_study(c, id);
+  if (!row) return no_such_study(id);
+  return json_reply(study_json(c, *row));
+}
+
+Reply study_dismiss(Ctx& c, const std::string& id) {
+  const auto row = visible_study(c, id);
+  if (!row) return no_such_study(id);
+  for (const auto& m : c.svc.store.study_members(id))
+    if (m.job.status != "dismissed") (void)job_dismiss(c, m.job.id);
+  c.svc.store.mark_study_dismissed(id);
+  return json_reply(study_json(c, *c.svc.store.get_study(id)));
+}
+
+}  // namespace liqsphd

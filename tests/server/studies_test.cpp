@@ -1,0 +1,94 @@
+// Studies through the daemon (issue 10 §1, §6): the shipped Poiseuille study submitted with
+// POST /studies runs as four ordinary jobs, survives a kill -9 with every member run to
+// completion once, and GET /studies/{id} gives the table with the observed order; bad
+// studies are refused with the pointer of each violation and store nothing.
+#include <gtest/gtest.h>
+
+#include "daemon.hpp"
+
+using namespace svctest;
+using nlohmann::json;
+
+namespace {
+
+json poiseuille_study() { return json::parse(source_file("studies/poiseuille-refine.json")); }
+
+TEST(Studies, APoiseuilleStudySurvivesKillDashNineAndObservesSecondOrder) {
+  auto root = make_temp_dir("studies");
+  auto d = std::make_unique<Daemon>(root);
+  auto r = d->post("/studies", poiseuille_study().dump());
+  ASSERT_EQ(r.status, 201) << r.body;
+  const json created = r.json();
+  const std::string id = created["studyID"];
+  ASSERT_EQ(created["members"].size(), 4u);
+  // cheapest first: the coarsest member (20 across) is queued first
+  std::vector<std::string> jobs;
+  for (const auto& m : created["members"]) jobs.push_back(m["jobID"]);
+  const auto listed = d->get("/jobs?limit=10").json()["jobs"];  // newest first
+  ASSERT_EQ(listed.size(), 4u);
+  EXPECT_EQ(listed.back()["jobID"], created["members"][0]["jobID"]);
+
+  // kill -9 once the second member runs
+  for (int i = 0; i < 4000; ++i) {
+    if (d->get("/jobs/" + jobs[1]).json()["status"] == "running") break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  d->kill9();
+  d->start();
+  for (const auto& j : jobs) EXPECT_EQ(d->wait_done(j, 300)["status"], "successful") << j;
+  for (const auto& j : jobs) EXPECT_LE(d->get("/jobs/" + j).json()["attempts"].get<int>(), 2);
+  EXPECT_EQ(d->get("/jobs?limit=10").json()["jobs"].size(), 4u);  // nothing run twice as a new job
+
+  const json s = d->get("/studies/" + id).json();
+  EXPECT_EQ(s["status"], "successful");
+  const json& t = s["table"];
+  ASSERT_EQ(t["members"].size(), 4u);
+  bool seen = false;
+  for (const json& a : t["analysis"]) {
+    if (a["quantity"] != "linf_error") continue;
+    seen = true;
+    EXPECT_GE(a["observed_order"].get<double>(), 1.7) << a.dump();
+    EXPECT_LE(a["observed_order"].get<double>(), 2.3) << a.dump();
+  }
+  EXPECT_TRUE(seen) << t.dump();
+
+  // DELETE dismisses every member
+  EXPECT_EQ(d->del("/studies/" + id).status, 200);
+  for (const auto& j : jobs) EXPECT_EQ(d->get("/jobs/" + j).status, 410);
+  EXPECT_EQ(d->get("/studies/" + id).json()["status"], "dismissed");
+  EXPECT_EQ(d->terminate(), 0);
+  fs::remove_all(root);
+}
+
+TEST(Studies, BadStudiesAreRefusedWithTheirPointersAndStoreNothing) {
+  auto root = make_temp_dir("studies-bad");
+  Daemon d(root, {"--max-particles", "500", "--max-study-members", "16"});
+  auto refuse = [&](const json& study, int status, const std::string& pointer, const std::string& says) {
+    auto r = d.post("/studies", study.dump());
+    EXPECT_EQ(r.status, status) << r.body;
+    const json p = r.json();
+    bool found = false;
+    for (const auto& v : p["violations"])
+      found |= v["pointer"] == pointer && v["message"].get<std::string>().find(says) != std::string::npos;
+    EXPECT_TRUE(found) << "no violation at " << pointer << " saying '" << says << "': " << r.body;
+  };
+  json s = poiseuille_study();
+  s["axes"] = json::array({json{{"pointer", "numerics/end_time"}, {"values", {0.1}}}});
+  refuse(s, 422, "/axes/0/pointer", "");
+  s["axes"] = json::array({json{{"name", "dt"}, {"pointer", "/numerics/time_step/dt"}, {"values", {1e-4, -1}}}});
+  refuse(s, 422, "/base/numerics/time_step/dt", "member 1 (dt = -1)");
+  json axis{{"pointer", "/numerics/end_time"}, {"values", json::array()}};
+  for (int i = 1; i <= 10; ++i) axis["values"].push_back(0.1 * i);
+  s["axes"] = json::array({axis, axis, axis, axis, axis, axis});  // a million members
+  refuse(s, 422, "/axes", "more than 16 members");
+  s = poiseuille_study();  // 40 x 20 at the finest level: over this server's 500 particles
+  refuse(s, 422, "/base/bodies", "member 3");
+  s["base"] = "no-such-case";
+  refuse(s, 422, "/base", "no-such-case");
+  EXPECT_EQ(d.get("/jobs").json()["jobs"].size(), 0u);
+  EXPECT_EQ(d.get("/studies/0123").status, 404);
+  EXPECT_EQ(d.terminate(), 0);
+  fs::remove_all(root);
+}
+
+}  // namespace
