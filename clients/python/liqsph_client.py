@@ -169,15 +169,7 @@ class Client:
     def submit(self, case, idempotency_key=None):
         """POST /jobs. `case` is a dict, a JSON text or a path to a case file. Returns the new
         job's statusInfo (with a repeat Idempotency-Key: the first job's)."""
-        if isinstance(case, dict):
-            body = json.dumps(case).encode("utf-8")
-        elif isinstance(case, (bytes, bytearray)):
-            body = bytes(case)
-        elif isinstance(case, str) and case.lstrip().startswith("{"):
-            body = case.encode("utf-8")
-        else:
-            with open(case, "rb") as f:
-                body = f.read()
+        body = _document_body(case)
         headers = {"Content-Type": "application/json"}
         if idempotency_key:
             headers["Idempotency-Key"] = idempotency_key
@@ -231,6 +223,42 @@ class Client:
             if deadline is not None and time.monotonic() + retry > deadline:
                 raise TimeoutError("job %s still %s after %s s" % (job_id, info.get("status"), timeout))
             time.sleep(retry)
+
+    # -- studies (issue 10) ---------------------------------------------------------------
+    def submit_study(self, study):
+        """POST /studies. `study` (a dict, a JSON text or a path to a study file, see
+        schemas/study.schema.json) names a base case and its axes; every member is validated
+        before any is queued. Returns the study: studyID, status, members (each with its
+        jobID) and the table so far."""
+        body = _document_body(study)
+        return self._json("POST", "/studies", body, {"Content-Type": "application/json"})
+
+    def study(self, study_id):
+        """GET /studies/{id}: status, members and the table so far."""
+        return self._json("GET", "/studies/" + urllib.parse.quote(str(study_id), safe=""))
+
+    def dismiss_study(self, study_id):
+        """DELETE /studies/{id}: dismisses every member."""
+        return self._json("DELETE", "/studies/" + urllib.parse.quote(str(study_id), safe=""))
+
+    def wait_study(self, study_id, timeout=None, poll=1.0):
+        """Polls GET /studies/{id} until no member is queued or running. Returns the study;
+        raises TimeoutError."""
+        deadline = None if timeout is None else time.monotonic() + timeout
+        while True:
+            s = self.study(study_id)
+            if s.get("status") not in ("accepted", "running"):
+                return s
+            if deadline is not None and time.monotonic() + poll > deadline:
+                raise TimeoutError("study %s still %s after %s s" % (study_id, s.get("status"), timeout))
+            time.sleep(poll)
+
+    def table(self, study_id):
+        """The study's table as a list of flat dicts, one per finished member: member, the
+        axis values, outcome, particles, steps, wall_seconds, ..., and for each quantity q
+        its value (q) and its error (q + "_error"); the analysis (observed order, Richardson
+        value, GCI, next level) is in study(study_id)["table"]["analysis"]."""
+        return table_rows(self.study(study_id)["table"])
 
     def events(self, job_id, last_event_id=None, max_failures=10, idle_timeout=120.0):
         """GET /jobs/{id}/events as Server-Sent Events: yields Event(id, event, data) until the
@@ -345,6 +373,35 @@ class Client:
             if attempt < retries:
                 time.sleep(min(2 ** attempt, 10) * 0.1)
         raise LiqsphError("download of %s for job %s did not complete after %d attempts" % (name, job_id, retries + 1))
+
+
+def table_rows(table):
+    """A study table (GET /studies/{id} "table", or study.json of `liqsph study`) as flat
+    dicts, one per member."""
+    rows = []
+    for m in table.get("members", []):
+        row = {"member": m["member"]}
+        row.update(m.get("axis_values", {}))
+        for k, v in m.items():
+            if k not in ("member", "axis_values", "quantities", "errors"):
+                row[k] = v
+        for q, v in m.get("quantities", {}).items():
+            row[q] = v
+            row[q + "_error"] = m.get("errors", {}).get(q)
+        rows.append(row)
+    return rows
+
+
+def _document_body(doc):
+    """A dict, bytes, a JSON text or a path to a JSON file, as the bytes to send."""
+    if isinstance(doc, dict):
+        return json.dumps(doc).encode("utf-8")
+    if isinstance(doc, (bytes, bytearray)):
+        return bytes(doc)
+    if isinstance(doc, str) and doc.lstrip().startswith("{"):
+        return doc.encode("utf-8")
+    with open(doc, "rb") as f:
+        return f.read()
 
 
 def _retry_after(value, default):

@@ -21,6 +21,14 @@ FILE_V1 = bytes((i * 7) % 251 for i in range(300000))
 FILE_V2 = b"second version " * 1000
 
 
+STUDY_TABLE = {"members": [{"member": 0, "axis_values": {"spacing": 5e-05}, "outcome": "completed", "particles": 200,
+                              "wall_seconds": 0.3, "quantities": {"linf_error": 0.0035}, "errors": {"linf_error": 0.0035}}],
+               "analysis": [{"quantity": "linf_error", "observed_order": 2.0}], "pareto": {"linf_error": [0]}}
+STUDY_RUNNING = {"studyID": "s1", "status": "running", "members": [{"member": 0, "jobID": "j1"}],
+                 "table": {"members": [], "analysis": [], "pareto": {}}}
+STUDY_DONE = {"studyID": "s1", "status": "successful", "members": [{"member": 0, "jobID": "j1"}], "table": STUDY_TABLE}
+
+
 class Stub(http.server.BaseHTTPRequestHandler):
     # HTTP/1.0: a body without Content-Length runs to the close, as an SSE stream does here.
     protocol_version = "HTTP/1.0"
@@ -48,6 +56,14 @@ class Stub(http.server.BaseHTTPRequestHandler):
         s = self.state
         s["requests"].append(("POST", self.path, {k.lower(): v for k, v in self.headers.items()}))
         body = self.rfile.read(int(self.headers.get("Content-Length", 0)))
+        if self.path == "/studies":
+            study = json.loads(body)
+            s["study"] = study
+            if "axes" not in study:
+                return self._problem(422, "The study or one of its members is invalid", "1 problem found",
+                                     violations=[{"pointer": "", "rule": "required", "message": "missing 'axes'"}])
+            return self._send(201, STUDY_DONE if s.get("study_done") else STUDY_RUNNING,
+                              headers=[("Location", "/studies/s1")])
         if self.path == "/jobs/j1/cancel":
             return self._send(202, {"jobID": "j1", "status": "running", "progress": 40},
                               headers=[("Location", "/jobs/j1")])
@@ -70,6 +86,9 @@ class Stub(http.server.BaseHTTPRequestHandler):
                 return self._problem(410, "Job dismissed", "job 'j1' was dismissed")
             return self._send(200, {"jobID": "j1", "status": status, "progress": 100 if status == "successful" else 40},
                               headers=[("Retry-After", "0")])
+        if self.path == "/studies/s1":
+            s["study_polls"] = s.get("study_polls", 0) + 1
+            return self._send(200, STUDY_DONE if s["study_polls"] >= 2 else STUDY_RUNNING)
         if self.path == "/jobs/j1/events":
             s["streams"] += 1
             self.send_response(200)
@@ -221,6 +240,27 @@ class ClientTest(unittest.TestCase):
         self.client.download("j1", "results.h5", dest)
         with open(dest, "rb") as f:
             self.assertEqual(f.read(), FILE_V2)
+
+
+class StudyClientTest(unittest.TestCase):
+    setUp = ClientTest.setUp
+    tearDown = ClientTest.tearDown
+
+    def test_submit_study_waits_and_flattens_the_table(self):
+        s = self.client.submit_study({"base": "poiseuille", "axes": [{"refine": {"levels": 2}}]})
+        self.assertEqual(s["studyID"], "s1")
+        self.assertEqual(Stub.state["study"]["base"], "poiseuille")
+        done = self.client.wait_study("s1", timeout=10, poll=0.01)
+        self.assertEqual(done["status"], "successful")
+        rows = self.client.table("s1")
+        self.assertEqual(rows, [{"member": 0, "spacing": 5e-05, "outcome": "completed", "particles": 200,
+                                 "wall_seconds": 0.3, "linf_error": 0.0035, "linf_error_error": 0.0035}])
+
+    def test_a_bad_study_raises_with_its_violations(self):
+        with self.assertRaises(LiqsphError) as cm:
+            self.client.submit_study({"base": "poiseuille"})
+        self.assertEqual(cm.exception.status, 422)
+        self.assertEqual(cm.exception.problem["violations"][0]["rule"], "required")
 
 
 class SseParserTest(unittest.TestCase):
