@@ -73,6 +73,11 @@ std::vector<std::string> reference_fields(studies::Reference r) {
 
 }  // namespace
 
+const std::string& study_schema_text() {
+  static const std::string text = detail::embedded_study_schema();
+  return text;
+}
+
 std::string describe_axis_values(const json& axis_values) {
   std::string out;
   for (auto it = axis_values.begin(); it != axis_values.end(); ++it)

@@ -68,6 +68,9 @@ struct StudyLimits {
 Study parse_study(const nlohmann::json& doc, const CaseResolver& resolve, const StudyLimits& limits = {});
 Study parse_study(const std::string& json_text, const CaseResolver& resolve, const StudyLimits& limits = {});
 
+// schemas/study.schema.json as compiled into the library.
+const std::string& study_schema_text();
+
 // "  spacing = 1.77e-05, /numerics/time_step/dt = 5e-05" for tables and messages.
 std::string describe_axis_values(const nlohmann::json& axis_values);
 

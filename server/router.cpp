@@ -93,9 +93,15 @@ Reply dispatch(Ctx& c) {
   if (n == 1 && s[0] == "health") return only(get, "GET", "/health", [&] { return health(c); });
   if (n == 1 && s[0] == "metrics") return only(get, "GET", "/metrics", [&] { return metrics_text(c); });
   if (n == 1 && s[0] == "processes") return only(get, "GET", "/processes", [&] { return process_list(c); });
+  if (n >= 2 && s[0] == "processes" && s[1] == "sph-study") {
+    if (n == 2) return only(get, "GET", "/processes/sph-study", [&] { return study_process_description(c); });
+    if (n == 3 && s[2] == "execution")
+      return only(m == http::verb::post, "POST", "/processes/sph-study/execution",
+                  [&] { return execute_study_process(c); });
+  }
   if (n >= 2 && s[0] == "processes" && s[1] != "sph") {
     Reply r = problem(http::status::not_found, problem_type::kNoSuchProcess, "No such process",
-                      "the only process is 'sph'");
+                      "the processes are 'sph' and 'sph-study'");
     r.route = "/processes/{id}";
     return r;
   }
@@ -105,6 +111,8 @@ Reply dispatch(Ctx& c) {
     return only(m == http::verb::post, "POST", "/processes/sph/execution", [&] { return execute_process(c); });
   if (n == 2 && s[0] == "schemas" && s[1] == "case")
     return only(get, "GET", "/schemas/case", [&] { return case_schema(c); });
+  if (n == 2 && s[0] == "schemas" && s[1] == "study")
+    return only(get, "GET", "/schemas/study", [&] { return study_schema(c); });
   if (n == 1 && s[0] == "studies")
     return only(m == http::verb::post, "POST", "/studies", [&] { return submit_study(c); });
   if (n == 2 && s[0] == "studies") {

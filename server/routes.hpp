@@ -72,6 +72,11 @@ Reply job_events(Ctx& c, const std::string& id);
 
 // routes_studies.cpp (issue 10): POST /studies, GET and DELETE /studies/{id}
 Reply submit_study(Ctx& c);
+Reply submit_study_text(Ctx& c, const std::string& study_text);
+Reply execute_study_process(Ctx& c);  // POST /processes/sph-study/execution
+Reply study_process_description(Ctx& c);
+nlohmann::json study_process_summary(const std::string& base);
+Reply study_schema(Ctx& c);
 Reply study_status(Ctx& c, const std::string& id);
 Reply study_dismiss(Ctx& c, const std::string& id);
 

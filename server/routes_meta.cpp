@@ -44,6 +44,7 @@ Reply landing(Ctx& c) {
                               link(b + "/jobs", "http://www.opengis.net/def/rel/ogc/1.0/job-list", "application/json",
                                    "jobs"),
                               link(b + "/schemas/case", "describedby", "application/schema+json", "case schema"),
+                              link(b + "/schemas/study", "describedby", "application/schema+json", "study schema"),
                               link(b + "/cases", "related", "application/json", "shipped cases"),
                               link(b + "/health", "status", "application/json", "health"),
                               link(b + "/metrics", "related", "text/plain", "Prometheus metrics")})}});
@@ -55,7 +56,7 @@ Reply conformance(Ctx&) {
 }
 
 Reply process_list(Ctx& c) {
-  return json_reply({{"processes", json::array({process_summary(c.base())})},
+  return json_reply({{"processes", json::array({process_summary(c.base()), study_process_summary(c.base())})},
                      {"links", json::array({link(c.base() + "/processes", "self", "application/json", "processes")})}});
 }
 

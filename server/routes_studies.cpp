@@ -105,10 +105,73 @@ json study_json(Ctx& c, const StudyRow& row) {
 
 }  // namespace
 
+json study_process_summary(const std::string& base) {
+  auto link = [](const std::string& href, const char* rel, const char* title) {
+    return json{{"href", href}, {"rel", rel}, {"type", "application/json"}, {"title", title}};
+  };
+  return {{"id", "sph-study"},
+          {"title", "Convergence or sensitivity study of an SPH case"},
+          {"description", "Runs a base case over axes (a spacing ladder, or any case member by JSON pointer) as "
+                          "ordinary jobs, cheapest first, and returns the table of each member's wall time and "
+                          "quantities of interest with the observed order, Richardson value and GCI "
+                          "(schemas/study.schema.json)."},
+          {"version", "0.1.0"},
+          {"jobControlOptions", json::array({"async-execute", "dismiss"})},
+          {"outputTransmission", json::array({"value"})},
+          {"links", json::array({link(base + "/processes/sph-study", "self", "process description"),
+                                 link(base + "/processes/sph-study/execution",
+                                      "http://www.opengis.net/def/rel/ogc/1.0/execute", "execute")})}};
+}
+
+Reply study_process_description(Ctx& c) {
+  static const json schema = json::parse(api::study_schema_text());
+  json inputs = json::object();
+  const auto required = schema.value("required", json::array());
+  for (const auto& [name, prop] : schema["properties"].items()) {
+    const bool req = std::find(required.begin(), required.end(), name) != required.end();
+    inputs[name] = {{"title", name},
+                    {"description", prop.value("description", "")},
+                    {"minOccurs", req ? 1 : 0},
+                    {"maxOccurs", 1},
+                    {"schema", {{"$ref", c.base() + "/schemas/study#/properties/" + name}}}};
+  }
+  json d = study_process_summary(c.base());
+  d["inputs"] = inputs;
+  d["outputs"] = {{"table", {{"title", "the study table and its analysis"}, {"schema", {{"type", "object"}}}}}};
+  return json_reply(d);
+}
+
+Reply study_schema(Ctx&) {
+  Reply r;
+  r.content_type = "application/schema+json";
+  r.body = api::study_schema_text();
+  return r;
+}
+
+// POST /processes/sph-study/execution: {"inputs": {the study's members}} or
+// {"inputs": {"study": {...}}}.
+Reply execute_study_process(Ctx& c) {
+  if (!json_content_type(c.req)) return not_json(c.req, "the execute request");
+  if (!nesting_within(c.req.body(), 34)) return too_deep();
+  auto doc = json::parse(c.req.body(), nullptr, false);
+  if (doc.is_discarded())
+    return problem(http::status::bad_request, "malformed-json", "The body is not valid JSON",
+                   "expected {\"inputs\": {...the study...}}");
+  if (!doc.is_object() || !doc.contains("inputs") || !doc["inputs"].is_object())
+    return problem(http::status::bad_request, "invalid-execute-request", "Not an OGC execute request",
+                   "expected an object with an 'inputs' object (the study's members, or {\"study\": {...}})");
+  auto inputs = doc["inputs"];
+  if (inputs.size() == 1 && inputs.contains("study") && inputs["study"].is_object()) inputs = inputs["study"];
+  return submit_study_text(c, inputs.dump());
+}
+
 Reply submit_study(Ctx& c) {
   if (!json_content_type(c.req)) return not_json(c.req, "the study");
+  return submit_study_text(c, c.req.body());
+}
+
+Reply submit_study_text(Ctx& c, const std::string& text) {
   if (auto refused = new_work_refusal(c.svc)) return *refused;
-  const std::string& text = c.req.body();
   if (!nesting_within(text, 32)) return too_deep();
   api::Study study;
   try {

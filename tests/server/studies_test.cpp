@@ -91,4 +91,32 @@ TEST(Studies, BadStudiesAreRefusedWithTheirPointersAndStoreNothing) {
   fs::remove_all(root);
 }
 
+// The OGC face of the same: the process sph-study, executed with the study as its inputs.
+TEST(Studies, TheSphStudyProcessRunsAStudyOfInlineCases) {
+  auto root = make_temp_dir("studies-ogc");
+  Daemon d(root);
+  const auto procs = d.get("/processes").json()["processes"];
+  ASSERT_EQ(procs.size(), 2u);
+  EXPECT_EQ(procs[1]["id"], "sph-study");
+  EXPECT_EQ(d.get("/processes/sph-study").json()["inputs"]["axes"]["minOccurs"], 1);
+  EXPECT_EQ(d.get("/schemas/study").status, 200);
+  json study{{"base", tiny_case(0.02)},
+             {"axes", json::array({json{{"name", "c0"}, {"pointer", "/materials/water/sound_speed"}, {"values", {15, 20}}}})}};
+  auto r = d.post("/processes/sph-study/execution", json{{"inputs", {{"study", study}}}}.dump());
+  ASSERT_EQ(r.status, 201) << r.body;
+  const json created = r.json();
+  const std::string id = created["studyID"];
+  for (const auto& m : created["members"]) EXPECT_EQ(d.wait_done(m["jobID"])["status"], "successful");
+  const json whole = d.get("/studies/" + id).json();
+  const json t = whole["table"];
+  ASSERT_EQ(whole["status"], "successful") << whole.dump();
+  ASSERT_EQ(t["members"].size(), 2u);
+  for (const auto& m : t["members"]) {
+    EXPECT_EQ(m["outcome"], "completed");
+    EXPECT_GT(m["steps"].get<long>(), 0);
+  }
+  EXPECT_EQ(d.terminate(), 0);
+  fs::remove_all(root);
+}
+
 }  // namespace
