@@ -267,7 +267,7 @@ KernelKind kernel_of(const std::string& name) {
 }
 
 void map_numerics(const json& n, CaseSpec& spec) {
-  spec.kernel = kernel_of(value_or<std::string>(n, "kernel", "quintic"));
+  spec.kernel = n.contains("kernel") ? kernel_of(n["kernel"].get<std::string>()) : default_kernel(spec.dimension);
   spec.smoothing_ratio = value_or(n, "smoothing_ratio", default_smoothing_ratio(spec.kernel, spec.dimension));
   TimeStepSpec ts;
   if (n.contains("time_step")) {

@@ -2,6 +2,7 @@
 
 #include "api/case_mapping.hpp"
 #include "api/schema_validator.hpp"
+#include "api/advisories.hpp"
 #include "api/semantic_checks.hpp"
 
 #ifndef LIQSPH_SCHEMA_DIR
@@ -46,6 +47,7 @@ CaseSpec parse_document(const json& doc, std::string source, const std::vector<s
   if (auto violations = detail::semantic_checks(doc, spec); !violations.empty())
     throw ValidationError(std::move(violations));
   spec.source_json = std::move(source);
+  spec.advisories = detail::advisories(spec);
   return spec;
 }
 

@@ -276,6 +276,9 @@ struct CaseSpec {
   OutputSpec output;
 
   std::string source_json;         // the case exactly as given, stored with the results
+  // What the case's choices deserve to be told, in sentences (api/advisories.hpp): valid,
+  // but known to cost accuracy or rest. Printed by `liqsph validate` and `liqsph run`.
+  std::vector<std::string> advisories;
 };
 
 }  // namespace liqsph

@@ -140,8 +140,10 @@ int main(int argc, char** argv) {
   }
   if (command == "validate") {
     std::printf("%s: valid case '%s'\n", path.c_str(), spec.name.c_str());
+    for (const auto& a : spec.advisories) std::printf("  note: %s\n", a.c_str());
     return kExitOk;
   }
+  for (const auto& a : spec.advisories) std::printf("note: %s\n", a.c_str());
   if (threads >= 0) spec.threads = threads;
   // Neither flag nor case nor OMP_NUM_THREADS chose: one thread per core this process may
   // run on (its affinity), not per core of the machine.

@@ -28,21 +28,31 @@ namespace liqsph {
 // The smoothing ratio a case gets when it names none: where lattice_min_stiffness is
 // largest (bench_lattice_stability, bench/RESULTS.md "Still water at rest"). The quintic's
 // square lattice is stable for h / dx in [1.20, 1.31] in 2D (best 1.21) and only just in
-// [1.31, 1.34] in 3D (best 1.32); at the thesis's 1.05 a row-shear mode grows from
-// round-off within a second in a tank at rest. The cubic spline's best is 1.21 in 2D (stable
-// [1.20, 1.22]) and 1.31 in 3D (nowhere stable above 1); the Wendland C2 is stable at
-// 1.38-1.39 in 2D and in [1.39, 1.46] in 3D (support 2h, 1.0 is stabler but has too few
-// neighbours); the Gaussian is nowhere stable and takes its least unstable 1.5.
+// [1.31, 1.34] in 3D (best 1.32, a margin of 2e-6); at the thesis's 1.05 a row-shear mode
+// grows from round-off within a second in a tank at rest. The cubic spline's best is 1.21 in
+// 2D (stable [1.20, 1.22]) and 1.31 in 3D (nowhere stable above 1); the Wendland C2 is stable
+// at 1.38-1.39 in 2D (1.0 is stabler but has 12 neighbours) and in [0.96, 1.06] and
+// [1.39, 1.46] in 3D: 1.05 (32 neighbours, a margin of 1.4e-3) is the 3D default, because a
+// tank held there stays at 1e-7 sqrt(g H) while at 1.42 (margin 5e-4) and with the quintic
+// at 1.32 a bulk mode grows past 1e-3 sqrt(g H) within seconds (bench/RESULTS.md, "Still
+// water in 3D"). The Gaussian is nowhere stable and takes its least unstable 1.5.
 inline double default_smoothing_ratio(KernelKind kernel, int dimension) {
   const bool three = dimension == 3;
   switch (kernel) {
     case KernelKind::Quintic: return three ? 1.32 : 1.21;
     case KernelKind::CubicSpline: return three ? 1.31 : 1.21;
-    case KernelKind::WendlandC2: return three ? 1.42 : 1.39;
+    case KernelKind::WendlandC2: return three ? 1.05 : 1.39;
     case KernelKind::Gaussian: return 1.5;
   }
   return 1.21;
 }
+
+// The kernel a case gets when it names none: the thesis's quintic (eq. 3.11) in 2D, where
+// its start lattice is stable at 1.21 dx; the Wendland C2 in 3D (the SPH codes' standard
+// there, e.g. DualSPHysics, and free of the pairing instability, Dehnen & Aly 2012), where
+// no quintic ratio holds a tank at rest. The thesis is 2D, and its 3D quintic constant does
+// not even normalise the kernel (README, "Choices").
+inline KernelKind default_kernel(int dimension) { return dimension == 3 ? KernelKind::WendlandC2 : KernelKind::Quintic; }
 
 // min over k (k != 0, a grid over the Brillouin zone [0, pi]^D) of the smallest eigenvalue
 // of D(k) / |k|^2, divided by the bulk scale sum_j (-W'(R_j)) |R_j| / D: dimensionless,

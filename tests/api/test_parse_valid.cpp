@@ -191,6 +191,14 @@ TEST(ParseValid, ThreeDimensionalBox) {
   EXPECT_TRUE(s.periodic[2]);
   EXPECT_DOUBLE_EQ(std::get<BoxShape>(s.bodies[0].shape).max[2], 1.0);
   EXPECT_DOUBLE_EQ(s.time_step.fixed_dt, 0.001);
+  // a 3D case that names no kernel gets the Wendland C2 at 1.05 dx, where a tank holds at
+  // rest (core/kernels/lattice_stability.hpp); one that names the quintic gets its 1.32
+  EXPECT_EQ(s.kernel, KernelKind::WendlandC2);
+  EXPECT_DOUBLE_EQ(s.smoothing_ratio, 1.05);
+  doc["numerics"]["kernel"] = "quintic";
+  const CaseSpec q = api::parse_case(doc);
+  EXPECT_EQ(q.kernel, KernelKind::Quintic);
+  EXPECT_DOUBLE_EQ(q.smoothing_ratio, 1.32);
 }
 
 }  // namespace

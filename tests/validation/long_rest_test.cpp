@@ -51,20 +51,22 @@ std::string tank_json(double W, double H, double dx, double end_time = 4.0, cons
 // rho0 g (H - y), of a W x H tank from the settled start to its end time.
 struct Rest {
   double v_max = 0, p_err = 0;
+  double p_err_of_floor = 0;  // the same errors as a fraction of rho0 g H
 };
+template <int D = 2>
 Rest hold(const CaseSpec& spec, double H) {
-  Simulation<2> sim(spec);
+  Simulation<D> sim(spec);
   const double scale = std::sqrt(kG * H);
   std::printf("settling: %s\n", sim.settling_summary().c_str());
   EXPECT_EQ(sim.settling_summary().rfind("auto: settled", 0), 0u) << sim.settling_summary();
   const MaterialSpec& mat = spec.materials[0];
   const double B = mat.density * mat.sound_speed * mat.sound_speed / mat.gamma;
   const double deep = H - 3 * sim.smoothing_length();
-  double v_max = 0, p_err = 0, next = 0.5;
+  double v_max = 0, p_err = 0, p_err_of_floor = 0, next = 0.5;
   while (sim.time() < spec.end_time - 1e-9) {
     if (const auto stop = sim.step()) {
       ADD_FAILURE() << "stopped at t = " << sim.time() << " s: " << stop->message;
-      return {1e9, 1e9};
+      return {1e9, 1e9, 1e9};
     }
     if (sim.steps() % 20) continue;
     for (auto i : sim.fluid_slots()) {
@@ -73,6 +75,7 @@ Rest hold(const CaseSpec& spec, double H) {
       if (P.x[i][1] < deep) {
         const double ref = tait_hydrostatic_pressure(mat.density, B, mat.gamma, kG, H - P.x[i][1]);
         p_err = std::max(p_err, std::abs(P.p[i] - ref) / (mat.density * kG * (H - P.x[i][1])));
+        p_err_of_floor = std::max(p_err_of_floor, std::abs(P.p[i] - ref) / (mat.density * kG * H));
       }
     }
     if (sim.time() >= next) {
@@ -80,7 +83,7 @@ Rest hold(const CaseSpec& spec, double H) {
       next += 0.5;
     }
   }
-  return {v_max, p_err};
+  return {v_max, p_err, p_err_of_floor};
 }
 
 TEST(LongRest, TheDefaultsHoldATankOfWaterAtRest) {
@@ -103,6 +106,69 @@ TEST(LongRest, LennardJonesOverExtrapolatedPressureStaysAtRest) {
   const Rest r = hold(spec, H);
   EXPECT_LT(r.v_max, 1e-3);
   EXPECT_LT(r.p_err, 1e-2);
+}
+
+// The Morris et al. (1997) no-slip wall velocity, the other wall treatment of the viscous
+// term: at rest it must change nothing (the mirrored velocity of a fluid at rest is zero).
+TEST(LongRest, MorrisNoSlipWallsStayAtRest) {
+  const double H = 0.25;
+  const CaseSpec spec =
+      api::parse_case(tank_json(0.5, H, 0.0125, 2.0, R"(, "walls": {"no_slip": "morris_extrapolation"})"));
+  ASSERT_TRUE(spec.walls.extrapolated_pressure);
+  ASSERT_EQ(spec.walls.no_slip, NoSlip::MorrisExtrapolation);
+  const Rest r = hold(spec, H);
+  EXPECT_LT(r.v_max, 1e-3);
+  EXPECT_LT(r.p_err, 1e-2);
+}
+
+// A 3D tank (gravity -y) described with nothing but its geometry: the defaults give it the
+// Wendland C2 at 1.05 dx, where it stays at rest; with the quintic at its best 3D ratio
+// (1.32) a bulk mode grows past the bound within seconds (bench/RESULTS.md, "Still water in
+// 3D").
+std::string tank_json_3d(double W, double H, double dx, double end_time) {
+  const double t = 4 * dx, top = H + 0.1;
+  char buf[2000];
+  std::snprintf(buf, sizeof buf, R"({
+    "name": "tank-3d", "dimension": 3, "spacing": %g,
+    "domain": {"min": [%g, %g, %g], "max": [%g, %g, %g]},
+    "materials": {"water": {"density": 1000, "sound_speed": %g, "kinematic_viscosity": 1e-6}},
+    "bodies": [
+      {"name": "water", "kind": "fluid", "material": "water", "box": {"min": [0, 0, 0], "max": [%g, %g, %g]}},
+      {"name": "floor", "kind": "wall", "box": {"min": [%g, %g, %g], "max": [%g, 0, %g]}},
+      {"name": "x-", "kind": "wall", "box": {"min": [%g, 0, %g], "max": [0, %g, %g]}},
+      {"name": "x+", "kind": "wall", "box": {"min": [%g, 0, %g], "max": [%g, %g, %g]}},
+      {"name": "z-", "kind": "wall", "box": {"min": [0, 0, %g], "max": [%g, %g, 0]}},
+      {"name": "z+", "kind": "wall", "box": {"min": [0, 0, %g], "max": [%g, %g, %g]}}
+    ],
+    "physics": {"gravity": [0, -9.81, 0]},
+    "numerics": {"end_time": %g}
+  })",
+                dx, -t - dx, -t - dx, -t - dx, W + t + dx, top + dx, W + t + dx, 10 * std::sqrt(kG * H),  //
+                W, H, W,                                                                               //
+                -t, -t, -t, W + t, W + t,                                                              //
+                -t, -t, top, W + t,                                                                    //
+                W, -t, W + t, top, W + t,                                                              //
+                -t, W, top,                                                                            //
+                W, W, top, W + t,                                                                      //
+                end_time);
+  return buf;
+}
+
+// The velocity holds far inside the bound (5e-7 sqrt(g H)). The pressure of the settled 3D
+// packing converges to the hydrostatic profile slowly: its largest error deeper than 3 h
+// is 1.4 % of rho0 g H at this tank's 6 rows, 1.25 % at 8 and 0.76 % at 12
+// (cases/still-water-tank-3d.json); against the local rho0 g (H - y) the particles at the
+// vertical edges where two walls meet stay about 2 % off (bench/RESULTS.md, "Still water
+// in 3D"). So this coarse test bounds it at 2 % and 3 %.
+TEST(LongRest, TheDefaultsHoldATankAtRestIn3D) {
+  const double H = 0.15;
+  const CaseSpec spec = api::parse_case(tank_json_3d(0.2, H, 0.025, 1.0));
+  EXPECT_EQ(spec.kernel, KernelKind::WendlandC2);
+  EXPECT_DOUBLE_EQ(spec.smoothing_ratio, 1.05);
+  const Rest r = hold<3>(spec, H);
+  EXPECT_LT(r.v_max, 1e-3);
+  EXPECT_LT(r.p_err_of_floor, 2e-2);
+  EXPECT_LT(r.p_err, 3e-2);
 }
 
 // Positions by particle id, to compare two builds of a case.

@@ -1,0 +1,81 @@
+#include "api/advisories.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "core/kernels/kernels.hpp"
+#include "core/kernels/lattice_stability.hpp"
+
+namespace liqsph::api::detail {
+namespace {
+
+std::string fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+const char* kernel_name(KernelKind k) {
+  switch (k) {
+    case KernelKind::Quintic: return "quintic";
+    case KernelKind::CubicSpline: return "cubic_spline";
+    case KernelKind::WendlandC2: return "wendland_c2";
+    case KernelKind::Gaussian: return "gaussian";
+  }
+  return "?";
+}
+
+// lattice_min_stiffness for the case's kernel and dimension (a few milliseconds)
+double min_stiffness(KernelKind kernel, int dimension, double ratio) {
+  const int k = dimension == 3 ? 13 : 25;
+  switch (kernel) {
+    case KernelKind::Quintic:
+      return dimension == 3 ? lattice_min_stiffness<kernels::Quintic<3>>(ratio, k)
+                            : lattice_min_stiffness<kernels::Quintic<2>>(ratio, k);
+    case KernelKind::CubicSpline:
+      return dimension == 3 ? lattice_min_stiffness<kernels::CubicSpline<3>>(ratio, k)
+                            : lattice_min_stiffness<kernels::CubicSpline<2>>(ratio, k);
+    case KernelKind::WendlandC2:
+      return dimension == 3 ? lattice_min_stiffness<kernels::WendlandC2<3>>(ratio, k)
+                            : lattice_min_stiffness<kernels::WendlandC2<2>>(ratio, k);
+    case KernelKind::Gaussian:
+      return dimension == 3 ? lattice_min_stiffness<kernels::Gaussian<3>>(ratio, k)
+                            : lattice_min_stiffness<kernels::Gaussian<2>>(ratio, k);
+  }
+  return 0.0;
+}
+
+}  // namespace
+
+std::vector<std::string> advisories(const CaseSpec& spec) {
+  std::vector<std::string> out;
+  double g2 = 0;
+  for (int d = 0; d < spec.dimension; ++d) g2 += spec.gravity[d] * spec.gravity[d];
+  const bool gravity = g2 > 0;
+  const bool walls = std::any_of(spec.bodies.begin(), spec.bodies.end(),
+                                 [](const BodySpec& b) { return b.kind == BodyKind::Wall; });
+  if (gravity && walls && spec.walls.sph_interaction && !spec.walls.extrapolated_pressure)
+    out.push_back(
+        "/physics/walls/pressure 'zero' is the thesis's (Liu & Liu's) wall: with p_w = 0 a wall supplies only the "
+        "p_i/rho_i^2 half of the pressure term, so the fluid rows by the walls must carry more than the hydrostatic "
+        "pressure (+58 % measured on the floor rows of a settled tank) and still water does not come to rest "
+        "(bench/RESULTS.md, 'Still water at rest'); 'extrapolated', the default, holds it");
+  if (gravity && walls && !spec.walls.sph_interaction)
+    out.push_back("/physics/walls/sph_interaction false: the walls enter no SPH sum, so the fluid by them lacks half "
+                  "its kernel support and leans on the Lennard-Jones force alone; still water does not come to rest "
+                  "by such walls (true, the default, with the extrapolated pressure holds it)");
+  if (gravity && (spec.kernel != KernelKind::Gaussian) && min_stiffness(spec.kernel, spec.dimension, spec.smoothing_ratio) < -1e-6)
+    out.push_back("/numerics/smoothing_ratio " + fmt(spec.smoothing_ratio) + " lies outside the " +
+                  kernel_name(spec.kernel) + " kernel's stable lattice window in " + std::to_string(spec.dimension) +
+                  "D (core/kernels/lattice_stability.hpp): under a pressure its start lattice is unstable, so a "
+                  "scene at rest leaves rest within seconds; the default for this kernel is " +
+                  fmt(default_smoothing_ratio(spec.kernel, spec.dimension)));
+  if (gravity && spec.dimension == 3 && spec.kernel == KernelKind::Quintic)
+    out.push_back("/numerics/kernel 'quintic' in 3D: no smoothing ratio holds still water at rest (at its best, 1.32, "
+                  "a bulk mode grows past 1e-3 sqrt(g H) within seconds; bench/RESULTS.md, 'Still water in 3D'); "
+                  "the 3D default 'wendland_c2' at 1.05 does");
+  return out;
+}
+
+}  // namespace liqsph::api::detail

@@ -1,0 +1,14 @@
+#pragma once
+// Advisories: what a valid case's choices are known to cost, told to the user before the run
+// (internal to liqsph_api; parse_case fills CaseSpec::advisories). Each names the member,
+// what it does to the answer and the measurement that shows it.
+#include <string>
+#include <vector>
+
+#include "core/case_spec.hpp"
+
+namespace liqsph::api::detail {
+
+std::vector<std::string> advisories(const CaseSpec& spec);
+
+}  // namespace liqsph::api::detail

@@ -1,0 +1,54 @@
+// Advisories (api/advisories.cpp): a valid case whose choices are known to cost rest or
+// accuracy is told so, naming the member; the defaults get none.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "api/case_parser.hpp"
+
+namespace liqsph::api {
+namespace {
+
+nlohmann::json shipped(const std::string& name) {
+  std::ifstream in(std::string(LIQSPH_SOURCE_DIR) + "/cases/" + name + ".json");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return nlohmann::json::parse(ss.str());
+}
+
+bool says(const CaseSpec& s, const std::string& pointer) {
+  for (const auto& a : s.advisories)
+    if (a.rfind(pointer, 0) == 0) return true;
+  return false;
+}
+
+TEST(Advisories, TheDefaultsGetNone) {
+  EXPECT_TRUE(parse_case(shipped("still-water-tank")).advisories.empty());
+}
+
+TEST(Advisories, TheThesisWallsAndSmoothingRatioAreNamed) {
+  const CaseSpec s = parse_case(shipped("dam-break"));  // zero-pressure walls, h = 1.1 dx
+  EXPECT_TRUE(says(s, "/physics/walls/pressure"));
+  EXPECT_TRUE(says(s, "/numerics/smoothing_ratio 1.1 "));
+  auto doc = shipped("still-water-tank");
+  doc["physics"]["walls"] = {{"sph_interaction", false}, {"lennard_jones", {{"strength", 24.5}}}};
+  EXPECT_TRUE(says(parse_case(doc), "/physics/walls/sph_interaction"));
+}
+
+TEST(Advisories, TheQuinticIn3DIsNamed) {
+  auto doc = nlohmann::json::parse(R"({
+    "name": "cube", "dimension": 3, "spacing": 0.1,
+    "domain": {"min": [0, 0, 0], "max": [1, 1, 1]},
+    "materials": {"water": {"density": 1000, "sound_speed": 20}},
+    "bodies": [{"kind": "fluid", "material": "water", "box": {"min": [0.2, 0.2, 0.2], "max": [0.8, 0.5, 0.8]}}],
+    "physics": {"gravity": [0, -9.81, 0]},
+    "numerics": {"end_time": 0.1}
+  })");
+  EXPECT_TRUE(parse_case(doc).advisories.empty());  // the 3D default, Wendland C2 at 1.05
+  doc["numerics"]["kernel"] = "quintic";
+  EXPECT_TRUE(says(parse_case(doc), "/numerics/kernel 'quintic' in 3D"));
+}
+
+}  // namespace
+}  // namespace liqsph::api
