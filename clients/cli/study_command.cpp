@@ -8,11 +8,14 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "api/study_spec.hpp"
 #include "api/study_table.hpp"
 #include "api/validation_error.hpp"
 #include "clients/cli/exit_codes.hpp"
+#include "clients/cli/http_client.hpp"
+#include "clients/cli/url.hpp"
 #include "core/error.hpp"
 #include "core/io/hdf5_writer.hpp"
 #include "core/sim/openmp_runtime.hpp"
@@ -32,9 +35,12 @@ using nlohmann::json;
 int study_usage(bool asked) {
   std::fprintf(asked ? stdout : stderr,
                "usage: liqsph study STUDY.json [--out DIR] [--threads N] [--dry-run] [--cases-dir DIR]\n"
+               "       liqsph study STUDY.json --server URL [--token T] [--out DIR]\n"
                "  runs every member of a study here, cheapest first, into DIR/member-NNN (default\n"
                "  out/<study name>); DIR/study.json and DIR/table.csv hold the table so far.\n"
                "  --dry-run: validate and list the members with their estimated cost, run nothing.\n"
+               "  --server: submit it to a liqsphd daemon (POST /studies), wait, print the table and\n"
+               "  write it to DIR/study.json (--token, else $LIQSPH_TOKEN).\n"
                "exit codes: 0 every member completed, 1 usage/io error, 2 invalid study,\n"
                "            3 a member stopped unstable\n");
   return asked ? kExitOk : kExitUsage;
@@ -89,12 +95,58 @@ std::optional<json> find_shipped_case(const std::string& name, const std::string
   return std::nullopt;
 }
 
+// POST /studies, then GET /studies/{id} each second until no member waits or runs.
+int run_on_server(const std::string& text, const std::string& server, const std::string& token,
+                  const std::string& out_dir, const api::Study* local) {
+  std::string error;
+  const auto url = parse_url(server, error);
+  if (!url) {
+    std::fprintf(stderr, "error: %s: %s\n", server.c_str(), error.c_str());
+    return kExitUsage;
+  }
+  const HttpClient client(*url, token);
+  const HttpResponse r = client.request("POST", "/studies", text, {{"Content-Type", "application/json"}});
+  json j = json::parse(r.body, nullptr, false);
+  if (r.status != 201) {
+    std::fprintf(stderr, "error: the server answered %d\n", r.status);
+    if (j.is_object() && j.contains("violations"))
+      for (const auto& v : j["violations"])
+        std::fprintf(stderr, "  %s: [%s] %s\n", v.value("pointer", "").c_str(), v.value("rule", "").c_str(),
+                     v.value("message", "").c_str());
+    else if (j.is_object())
+      std::fprintf(stderr, "  %s\n", j.value("detail", r.body).c_str());
+    return r.status == 400 || r.status == 422 ? kExitBadCase : kExitUsage;
+  }
+  const std::string id = j.value("studyID", "");
+  std::printf("study %s: %zu members queued on %s\n", id.c_str(), j["members"].size(), server.c_str());
+  std::string last;
+  for (;;) {
+    const std::string status = j.value("status", "");
+    const std::string line = status + " " + j["counts"].dump();
+    if (line != last) std::printf("  %s\n", line.c_str()), std::fflush(stdout), last = line;
+    if (status != "accepted" && status != "running") break;
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+    const HttpResponse g = client.request("GET", "/studies/" + id);
+    if (g.status != 200) {
+      std::fprintf(stderr, "error: GET /studies/%s answered %d\n", id.c_str(), g.status);
+      return kExitUsage;
+    }
+    j = json::parse(g.body, nullptr, false);
+  }
+  fs::create_directories(out_dir);
+  write_atomically(fs::path(out_dir) / "study.json", j["table"].dump(2) + "\n");
+  if (local) std::printf("\n%s", api::study_table_text(*local, j["table"]).c_str());
+  std::printf("table: %s\n", (fs::path(out_dir) / "study.json").string().c_str());
+  return j.value("status", "") == "successful" ? kExitOk : kExitUnstable;
+}
+
 int run_study_command(int argc, char** argv) {
   for (int i = 2; i < argc; ++i)
     if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) return study_usage(true);
   if (argc < 3) return study_usage(false);
   const std::string path = argv[2];
-  std::string out_dir, cases_dir;
+  std::string out_dir, cases_dir, server, token;
+  if (const char* t = std::getenv("LIQSPH_TOKEN")) token = t;
   int threads = -1;
   bool dry_run = false;
   for (int i = 3; i < argc; ++i) {
@@ -102,7 +154,9 @@ int run_study_command(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) threads = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--cases-dir") && i + 1 < argc) cases_dir = argv[++i];
     else if (!std::strcmp(argv[i], "--dry-run")) dry_run = true;
-    else if (!std::strcmp(argv[i], "--local")) continue;  // the default (and, for now, the only) place
+    else if (!std::strcmp(argv[i], "--local")) server.clear();
+    else if (!std::strcmp(argv[i], "--server") && i + 1 < argc) server = argv[++i];
+    else if (!std::strcmp(argv[i], "--token") && i + 1 < argc) token = argv[++i];
     else return study_usage(false);
   }
   const auto text = slurp(path);
@@ -111,6 +165,21 @@ int run_study_command(int argc, char** argv) {
     return kExitUsage;
   }
   api::Study study;
+  if (!server.empty()) {
+    // the server validates; a local parse only names the table's columns when it can
+    std::optional<api::Study> local;
+    try {
+      local = api::parse_study(*text, [&](const std::string& name) { return find_shipped_case(name, cases_dir); },
+                               {std::size_t{1} << 20});
+    } catch (const std::exception&) {
+    }
+    try {
+      return run_on_server(*text, server, token, out_dir.empty() ? "out/study" : out_dir, local ? &*local : nullptr);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "error: %s\n", e.what());
+      return kExitUsage;
+    }
+  }
   try {
     study = api::parse_study(*text, [&](const std::string& name) { return find_shipped_case(name, cases_dir); });
   } catch (const api::ValidationError& e) {

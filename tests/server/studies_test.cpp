@@ -115,6 +115,15 @@ TEST(Studies, TheSphStudyProcessRunsAStudyOfInlineCases) {
     EXPECT_EQ(m["outcome"], "completed");
     EXPECT_GT(m["steps"].get<long>(), 0);
   }
+  // the CLI submits the same study, waits and writes the daemon's table
+  write_text(root / "study.json", study.dump());
+  const std::string cmd = std::string("'") + LIQSPH_CLI + "' study '" + (root / "study.json").string() +
+                          "' --server http://127.0.0.1:" + std::to_string(d.port()) + " --out '" +
+                          (root / "out").string() + "' > /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const json fetched = json::parse(read_text(root / "out" / "study.json"));
+  ASSERT_EQ(fetched["members"].size(), 2u);
+  EXPECT_EQ(fetched["members"][0]["quantities"], t["members"][0]["quantities"]);
   EXPECT_EQ(d.terminate(), 0);
   fs::remove_all(root);
 }
