@@ -191,6 +191,8 @@ Reply job_list(Ctx& c) {
       return problem(http::status::bad_request, "bad-query", "Bad cursor", "use the cursor from a 'next' link");
     before = v;
   }
+  // OGC's dismiss ends a job: the list leaves dismissed jobs out unless asked for them
+  if (statuses.empty()) statuses = {"accepted", "running", "successful", "failed"};
   const auto rows = c.svc.store.list(c.who.admin ? "" : c.who.name, statuses, before, static_cast<int>(limit));
   json jobs = json::array();
   for (const auto& r : rows) jobs.push_back(status_info(r, c.base()));

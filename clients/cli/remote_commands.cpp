@@ -30,6 +30,8 @@ int remote_usage(bool asked = false) {
   std::fprintf(asked ? stdout : stderr,
                "usage: liqsph submit CASE.json [--idempotency-key K] [--server URL] [--token T]\n"
                "       liqsph status ID [--json] [--server URL] [--token T]\n"
+               "       liqsph cancel ID [--server URL] [--token T]   stop a queued or running job, keep its results\n"
+               "       liqsph dismiss ID [--server URL] [--token T]  end a job and free its results (OGC dismiss)\n"
                "       liqsph watch ID [--quiet] [--last-event-id N] [--server URL] [--token T]\n"
                "       liqsph fetch ID [--out DIR] [--server URL] [--token T]   (results.xdmf names the\n"
                "                                                fetched results.h5 by absolute path)\n"
@@ -69,6 +71,21 @@ int submit(const RemoteOptions& o) {
   std::printf("%s\n", id.c_str());
   if (r.header("idempotent-replayed") == "true")
     std::fprintf(stderr, "(the job submitted earlier with this Idempotency-Key)\n");
+  return kExitOk;
+}
+
+// POST /jobs/{id}/cancel (the run stops within one step; its results stay) or DELETE
+// /jobs/{id} (OGC dismiss: the job ends and its results are freed). Prints the status line.
+int end_job(const RemoteOptions& o, bool cancel) {
+  const HttpResponse r = cancel ? make_client(o).request("POST", job_path(o.id_or_case) + "/cancel", "",
+                                                         {{"Content-Type", "application/json"}})
+                                : make_client(o).request("DELETE", job_path(o.id_or_case));
+  if (r.status != 200 && r.status != 202) {
+    print_problem(r);
+    return kExitUsage;
+  }
+  std::printf("%s%s\n", status_line(json::parse(r.body, nullptr, false)).c_str(),
+              r.status == 202 ? " (stopping; liqsph watch or status shows when it has)" : "");
   return kExitOk;
 }
 
@@ -140,7 +157,8 @@ HttpClient make_client(const RemoteOptions& o) {
 std::string job_path(const std::string& id) { return "/jobs/" + encode_path_segment(id); }
 
 bool is_remote_command(const std::string& name) {
-  return name == "submit" || name == "status" || name == "watch" || name == "fetch";
+  return name == "submit" || name == "status" || name == "watch" || name == "fetch" || name == "cancel" ||
+         name == "dismiss";
 }
 
 int run_remote_command(int argc, char** argv) {
@@ -172,6 +190,7 @@ int run_remote_command(int argc, char** argv) {
     if (command == "status") return status(o);
     if (command == "watch") return watch_job(o);
     if (command == "fetch") return fetch(o);
+    if (command == "cancel" || command == "dismiss") return end_job(o, command == "cancel");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kExitUsage;

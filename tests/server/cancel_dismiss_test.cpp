@@ -54,6 +54,11 @@ TEST(CancelDismiss, DismissingAFinishedJobFreesItAndItIsGone) {
   }
   EXPECT_EQ(d.del("/jobs/" + id).status, 410);
   EXPECT_EQ(d.post("/jobs/" + id + "/cancel", "").status, 410);
+  // The job list leaves it out, unless asked for dismissed jobs by name.
+  EXPECT_EQ(d.get("/jobs").json()["jobs"].size(), 0u);
+  const auto dismissed = d.get("/jobs?status=dismissed").json()["jobs"];
+  ASSERT_EQ(dismissed.size(), 1u);
+  EXPECT_EQ(dismissed[0]["jobID"], id);
   // Its event log still answers, so a client that was following it (watch, reconnecting
   // with Last-Event-ID) gets the job's end rather than an error.
   auto events = d.get("/jobs/" + id + "/events?format=ndjson");
@@ -111,6 +116,15 @@ TEST(CancelDismiss, CancellingAQueuedJobFailsItBeforeItStarts) {
   EXPECT_EQ(d.wait_done(running, 60)["status"], "failed");
   EXPECT_EQ(d.post("/jobs/0123456789abcdef0123456789abcdef/cancel", "").status, 404);
   EXPECT_EQ(d.get("/jobs/" + queued + "/cancel").status, 405);
+  // the CLI does both: liqsph cancel keeps what a job computed, liqsph dismiss frees it
+  const auto third = submit(d, tiny_case(20.0));
+  const std::string cli = std::string("'") + LIQSPH_CLI + "' ";
+  const std::string at = " --server http://127.0.0.1:" + std::to_string(d.port()) + " > /dev/null";
+  EXPECT_EQ(std::system((cli + "cancel " + third + at).c_str()), 0);
+  EXPECT_EQ(d.wait_done(third, 60)["status"], "failed");
+  EXPECT_EQ(std::system((cli + "dismiss " + third + at).c_str()), 0);
+  EXPECT_EQ(d.get("/jobs/" + third).status, 410);
+  EXPECT_NE(std::system((cli + "cancel " + third + at + " 2>&1").c_str()), 0);  // gone: an error
   EXPECT_EQ(d.terminate(), 0);
   fs::remove_all(root);
 }
