@@ -119,6 +119,14 @@ RefinedCase refine_case(const json& base_doc, const CaseSpec& base, double targe
     }
   }
 
+  // a Lennard-Jones cut-off given in metres is tied to the spacing (Monaghan 1994: r0 = dx)
+  if (out.doc.contains("physics") && out.doc["physics"].contains("walls") &&
+      out.doc["physics"]["walls"].contains("lennard_jones") &&
+      out.doc["physics"]["walls"]["lennard_jones"].contains("cutoff")) {
+    json& r0 = out.doc["physics"]["walls"]["lennard_jones"]["cutoff"];
+    if (r0.is_number() && r0.get<double>() > 0) r0 = r0.get<double>() * f;
+  }
+
   // a fixed time step scales with the spacing
   const bool adaptive = base.time_step.adaptive;
   if (adaptive) {

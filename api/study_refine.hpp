@@ -5,7 +5,8 @@
 // and every periodic length of the domain stays a whole number of spacings (when the
 // base's are). Box walls keep their number of rows, with the face that touches a
 // fluid box fixed; polyline and ring walls keep their layer counts. Probe positions stay
-// where the base put them. The domain is grown only where the thicker coarse walls would
+// where the base put them. A Lennard-Jones cut-off given in metres scales with the spacing
+// (it is one spacing by Monaghan's convention). The domain is grown only where the thicker coarse walls would
 // leave it. A fixed time step scales as spacing^q: q = 1 (acoustic CFL, dt ~ h) or 2
 // (viscous bound, dt ~ h^2, Morris et al. 1997); "auto" takes 2 when the base's dt is at
 // least half the viscous bound 0.125 h^2 / nu of its most viscous material. An adaptive

@@ -61,7 +61,40 @@ double estimate_particle_steps(const CaseSpec& spec) {
     for (const MaterialSpec& m : spec.materials) c0 = std::max(c0, m.sound_speed);
     dt = c0 > 0 ? spec.time_step.cfl * spec.spacing * spec.smoothing_ratio / c0 : spec.time_step.dt_max;
   }
-  return particles * spec.end_time / std::max(dt, 1e-300);
+  // a settling before t = 0 runs the same steps (an "auto" one only for a scene at rest,
+  // which is not known before it is built: counted, as the dearer case)
+  const double settle = spec.initial_settling ? spec.initial_settling->duration : 0.0;
+  return particles * (spec.end_time + settle) / std::max(dt, 1e-300);
+}
+
+// The parent of every array index on `pointer`'s way must hold it: nlohmann would pad the
+// array with nulls instead. "" when it does, else what is out of range.
+std::string index_out_of_range(const json& doc, const std::string& pointer) {
+  const json* at = &doc;
+  std::string path;
+  std::size_t i = 1;
+  while (i <= pointer.size()) {
+    const std::size_t next = std::min(pointer.find('/', i), pointer.size());
+    const std::string token = pointer.substr(i, next - i);
+    if (at->is_array()) {
+      const bool number = !token.empty() && token.find_first_not_of("0123456789") == std::string::npos;
+      if (!number || std::stoull(token) >= at->size())
+        return "'" + token + "' is not an index of " + (path.empty() ? "the case" : path) + ", which has " +
+               std::to_string(at->size()) + " items";
+      at = &(*at)[std::stoull(token)];
+    } else if (at->is_object()) {
+      std::string key;  // RFC 6901 unescaping
+      for (std::size_t k = 0; k < token.size(); ++k)
+        key += token[k] == '~' && k + 1 < token.size() ? (token[++k] == '1' ? '/' : '~') : token[k];
+      if (!at->contains(key)) return "";  // created: the case schema then says whether it may be
+      at = &(*at)[key];
+    } else {
+      return "";  // the case schema will say what is wrong
+    }
+    path += "/" + token;
+    i = next + 1;
+  }
+  return "";
 }
 
 // Fields a reference error reads from the last snapshot.
@@ -194,7 +227,9 @@ Study parse_study(const json& doc, const CaseResolver& resolve, const StudyLimit
       if (!qnames.insert(s.name).second) problems.push_back({at + "/name", "duplicate", "two quantities are called '" + s.name + "'"});
       if (j.contains("reference")) {
         const std::string r = j["reference"].get<std::string>();
-        s.reference = r == "poiseuille" ? studies::Reference::Poiseuille : studies::Reference::Hydrostatic;
+        s.reference = r == "poiseuille"     ? studies::Reference::Poiseuille
+                      : r == "martin_moyce" ? studies::Reference::MartinMoyce
+                                            : studies::Reference::Hydrostatic;
         if (j.contains("probe")) problems.push_back({at, "exclusive", "give 'probe' or 'reference', not both"});
       } else if (!j.contains("probe")) {
         problems.push_back({at, "required", "needs 'probe' (a probe of the case) or 'reference'"});
@@ -256,6 +291,10 @@ Study parse_study(const json& doc, const CaseResolver& resolve, const StudyLimit
       if (axis.refine) continue;
       const json& value = axis.values[at[a]];
       member.axis_values[axis.name] = value;
+      if (const auto why = index_out_of_range(doc_m, axis.pointer); !why.empty()) {
+        member_problems.push_back({"/axes/" + std::to_string(a) + "/pointer", "pointer", "cannot set " + axis.pointer + ": " + why});
+        continue;
+      }
       try {
         doc_m[json::json_pointer(axis.pointer)] = value;
       } catch (const json::exception& e) {
@@ -291,9 +330,39 @@ Study parse_study(const json& doc, const CaseResolver& resolve, const StudyLimit
       problems.insert(problems.end(), v.begin(), v.end());
       continue;
     }
+    for (std::size_t q = 0; q < study.quantities.size(); ++q) {
+      const studies::QuantitySpec& qs = study.quantities[q];
+      const std::string at_q = "/quantities/" + std::to_string(q);
+      if (qs.reduction == studies::Reduction::AtTime && qs.reference == studies::Reference::None &&
+          qs.time > member.spec.end_time)
+        problems.push_back({at_q + "/time", "range", who + "'at_time' " + fmt(qs.time) + " s lies beyond the end time " +
+                                                        fmt(member.spec.end_time) + " s"});
+      if (qs.reference == studies::Reference::None && !qs.field.empty())
+        for (const ProbeSpec& p : member.spec.probes)
+          if (p.name == qs.probe && (p.kind == ProbeKind::Particle || p.kind == ProbeKind::Line) &&
+              std::find(p.fields.begin(), p.fields.end(), qs.field) == p.fields.end())
+            problems.push_back({at_q + "/field", "reference", who + "probe '" + qs.probe + "' records no '" + qs.field + "'"});
+      if (qs.reference == studies::Reference::MartinMoyce &&
+          std::none_of(member.spec.probes.begin(), member.spec.probes.end(),
+                       [](const ProbeSpec& p) { return p.kind == ProbeKind::SurgeFront; }))
+        problems.push_back({at_q + "/reference", "reference", who + "'martin_moyce' needs a surge_front probe in the case"});
+      if (qs.reference == studies::Reference::Poiseuille &&
+          !(member.spec.gravity[0] != 0 && !member.spec.materials.empty() && member.spec.materials[0].dynamic_viscosity > 0))
+        problems.push_back({at_q + "/reference", "reference",
+                            who + "'poiseuille' needs a flow driven along x (gravity[0] != 0) of a viscous material"});
+    }
     member.case_doc = std::move(doc_m);
     member.estimated_particle_steps = estimate_particle_steps(member.spec);
     study.members.push_back(std::move(member));
+  }
+  if (const auto r = study.refine_axis(); r && problems.empty()) {
+    std::set<double> spacings;
+    for (const auto& m : study.members) spacings.insert(m.axis_values[study.axes[*r].name].get<double>());
+    const std::size_t others = study.members.size() / static_cast<std::size_t>(study.axes[*r].refine->levels);
+    if (spacings.size() * std::max<std::size_t>(others, 1) < study.members.size())
+      problems.push_back({"/axes/" + std::to_string(*r) + "/refine", "duplicate",
+                          "two levels of the ladder snap to the same spacing (ratio " +
+                              fmt(study.axes[*r].refine->ratio) + "): use a larger ratio"});
   }
   if (!problems.empty()) throw ValidationError(std::move(problems));
   return study;

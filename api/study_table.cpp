@@ -187,8 +187,8 @@ json study_table_json(const Study& study, const std::vector<MemberResult>& rows)
            {"steps", m.steps},
            {"time", m.time},
            {"wall_seconds", m.wall_seconds},
-           {"cpu_seconds", m.cpu_seconds},
-           {"peak_memory_mb", m.peak_memory_mb},
+           {"cpu_seconds", m.cpu_seconds >= 0 ? json(m.cpu_seconds) : json(nullptr)},
+           {"peak_memory_mb", m.peak_memory_mb >= 0 ? json(m.peak_memory_mb) : json(nullptr)},
            {"mean_dt", m.mean_dt},
            {"dt_bound", m.dt_bound},
            {"particle_steps_per_second", m.particle_steps_per_second}};

@@ -22,8 +22,10 @@ struct MemberResult {
   std::size_t particles = 0;  // fluid
   long steps = 0;
   double time = 0.0;          // simulated, s
-  double wall_seconds = 0.0, cpu_seconds = 0.0;
-  double peak_memory_mb = 0.0;  // the process's peak resident set so far (members run one after another)
+  double wall_seconds = 0.0;
+  double cpu_seconds = -1.0;     // < 0: not measured (the service's workers share one process)
+  double peak_memory_mb = -1.0;  // the process's peak resident set so far (members run one after
+                                 // another, so it bounds each member's); < 0: not measured
   double mean_dt = 0.0;
   std::string dt_bound;       // "fixed", "viscous", "CFL/force"
   double particle_steps_per_second = 0.0;

@@ -80,7 +80,7 @@ json study_json(Ctx& c, const StudyRow& row) {
     r.steps = summary.value("steps", 0L);
     r.time = summary.value("time", 0.0);
     r.wall_seconds = summary.value("wall_seconds", 0.0);
-    r.cpu_seconds = 0.0;  // a worker's threads share the process: not measured per job
+    r.cpu_seconds = -1.0;  // a worker's threads share the process: not measured per job (null)
     r.mean_dt = r.steps > 0 ? r.time / static_cast<double>(r.steps) : 0.0;
     const long viscous = summary.contains("viscosity") ? summary["viscosity"].value("viscous_limited_steps", 0L) : 0L;
     r.dt_bound = !spec_member.spec.time_step.adaptive ? "fixed" : 2 * viscous > r.steps ? "viscous" : "CFL/force";
@@ -89,11 +89,12 @@ json study_json(Ctx& c, const StudyRow& row) {
     rows.push_back(std::move(r));
   }
   const auto n = static_cast<int>(members.size());
+  auto of = [&](const char* k) { return count.count(k) ? count.at(k) : 0; };
   std::string status;
   if (row.dismissed) status = "dismissed";
-  else if (count["successful"] == n) status = "successful";
-  else if (count["accepted"] == n) status = "accepted";
-  else if (count["accepted"] + count["running"] > 0) status = "running";
+  else if (of("successful") == n) status = "successful";
+  else if (of("accepted") == n) status = "accepted";
+  else if (of("accepted") + of("running") > 0) status = "running";
   else status = "failed";  // every member finished, not all successfully (or some dismissed)
   out["status"] = status;
   out["counts"] = count;
@@ -224,6 +225,9 @@ Reply study_status(Ctx& c, const std::string& id) {
 Reply study_dismiss(Ctx& c, const std::string& id) {
   const auto row = visible_study(c, id);
   if (!row) return no_such_study(id);
+  if (row->dismissed)
+    return problem(http::status::gone, "study-dismissed", "Study dismissed",
+                   "study '" + id + "' was dismissed, and its members with it");
   for (const auto& m : c.svc.store.study_members(id))
     if (m.job.status != "dismissed") (void)job_dismiss(c, m.job.id);
   c.svc.store.mark_study_dismissed(id);

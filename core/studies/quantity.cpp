@@ -25,6 +25,7 @@ const char* reference_name(Reference r) {
     case Reference::None: return "";
     case Reference::Poiseuille: return "poiseuille";
     case Reference::Hydrostatic: return "hydrostatic";
+    case Reference::MartinMoyce: return "martin_moyce";
   }
   return "";
 }
@@ -37,6 +38,9 @@ std::string reference_description(Reference r) {
              "F L^2 / (8 nu)";
     case Reference::Hydrostatic:
       return "largest pressure error deeper than 3 h against the Tait hydrostatic profile, relative to rho0 g H";
+    case Reference::MartinMoyce:
+      return "RMS of the surge front X = x/H against Martin & Moyce (1952), the thesis's Tables 3.3-3.4, at the "
+             "tabulated T = t sqrt(g/H) the run reaches (H the column height)";
   }
   return "";
 }
@@ -51,6 +55,13 @@ void QuantityRecorder::begin(const RunHeader& header) {
   if (inner_) inner_->begin(header);
   problems_.clear();
   fluid_particles_ = header.fluid_particles;
+  front_probe_ = -1;
+  front_.clear();
+  for (std::size_t p = 0; p < header.probes.size() && front_probe_ < 0; ++p)
+    if (header.probes[p].kind == "surge_front") front_probe_ = static_cast<long>(p);
+  for (const QuantitySpec& s : quantities_)
+    if (s.reference == Reference::MartinMoyce && front_probe_ < 0)
+      problems_.push_back(s.name + ": Martin & Moyce needs a surge_front probe in the case");
   for (std::size_t q = 0; q < quantities_.size(); ++q) {
     const QuantitySpec& s = quantities_[q];
     tracks_[q] = Track{};
@@ -90,6 +101,10 @@ void QuantityRecorder::checkpoint(CheckpointWriter& out) {
 
 void QuantityRecorder::probe_samples(const std::vector<ProbeSample>& samples) {
   if (inner_) inner_->probe_samples(samples);
+  if (front_probe_ >= 0)
+    for (const ProbeSample& sample : samples)
+      if (static_cast<long>(sample.probe) == front_probe_ && !sample.values.empty())
+        front_.emplace_back(sample.time, sample.values[0]);
   for (std::size_t q = 0; q < quantities_.size(); ++q) {
     const QuantitySpec& s = quantities_[q];
     Track& t = tracks_[q];
@@ -123,7 +138,7 @@ void QuantityRecorder::snapshot(const SnapshotView& snap) {
   if (snap.time < last_snapshot_time_) return;
   last_snapshot_time_ = snap.time;
   for (std::size_t q = 0; q < quantities_.size(); ++q)
-    if (quantities_[q].reference != Reference::None) {
+    if (quantities_[q].reference == Reference::Poiseuille || quantities_[q].reference == Reference::Hydrostatic) {
       const double e = reference_error(quantities_[q].reference, snap);
       reference_values_[q] = std::isfinite(e) ? std::optional<double>(e) : std::nullopt;
     }
@@ -212,10 +227,41 @@ double QuantityRecorder::reference_error(Reference r, const SnapshotView& snap) 
   return nan;
 }
 
+double QuantityRecorder::martin_moyce_error() const {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (front_.size() < 2) return nan;
+  const int up = spec_.dimension - 1;  // the column stands along the last axis, gravity -y (2D) or -z (3D)
+  const auto [x0, x1] = fluid_extent(spec_, 0);
+  const auto [y0, y1] = fluid_extent(spec_, up);
+  (void)x1;
+  const double H = y1 - y0, g = std::abs(spec_.gravity[up]);
+  if (!(H > 0) || !(g > 0)) return nan;
+  double sum = 0;
+  int n = 0;
+  for (const auto& row : reference::kMartinMoyce) {
+    const double t = row.T / std::sqrt(g / H);
+    if (t > front_.back().first + 1e-12 || t < front_.front().first) continue;
+    std::size_t k = 1;
+    while (k + 1 < front_.size() && front_[k].first < t) ++k;
+    const auto [ta, xa] = front_[k - 1];
+    const auto [tb, xb] = front_[k];
+    const double x = tb > ta ? xa + (xb - xa) * (t - ta) / (tb - ta) : xb;
+    const double X = (x - x0) / H;
+    sum += (X - row.X_exp) * (X - row.X_exp);
+    ++n;
+  }
+  return n ? std::sqrt(sum / n) : nan;
+}
+
 std::vector<std::optional<double>> QuantityRecorder::values() const {
   std::vector<std::optional<double>> out(quantities_.size());
   for (std::size_t q = 0; q < quantities_.size(); ++q) {
     const QuantitySpec& s = quantities_[q];
+    if (s.reference == Reference::MartinMoyce) {
+      const double e = martin_moyce_error();
+      if (std::isfinite(e)) out[q] = e;
+      continue;
+    }
     if (s.reference != Reference::None) {
       out[q] = reference_values_[q];
       continue;

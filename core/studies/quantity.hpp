@@ -14,7 +14,7 @@
 namespace liqsph::studies {
 
 enum class Reduction { Final, Max, Min, TimeOfMax, AtTime };
-enum class Reference { None, Poiseuille, Hydrostatic };
+enum class Reference { None, Poiseuille, Hydrostatic, MartinMoyce };
 
 struct QuantitySpec {
   std::string name;
@@ -25,8 +25,8 @@ struct QuantitySpec {
   bool norm = false;        // Euclidean norm of a vector quantity instead of one component
   Reduction reduction = Reduction::Final;
   double time = 0.0;        // for AtTime, s
-  // or an error against a reference, from the last snapshot (needs velocity/pressure and
-  // kind among its fields)
+  // or an error against a reference: Poiseuille and Hydrostatic from the last snapshot (needs
+  // velocity/pressure and kind among its fields), MartinMoyce from the first surge_front probe
   Reference reference = Reference::None;
 };
 
@@ -67,6 +67,7 @@ class QuantityRecorder : public ResultSink {
     std::optional<double> at_time;
   };
   double reference_error(Reference r, const SnapshotView& snap) const;
+  double martin_moyce_error() const;
 
   CaseSpec spec_;
   std::vector<QuantitySpec> quantities_;
@@ -76,6 +77,8 @@ class QuantityRecorder : public ResultSink {
   std::vector<std::string> problems_;
   double last_snapshot_time_ = -1.0;
   std::size_t fluid_particles_ = 0;
+  long front_probe_ = -1;                            // the first surge_front probe
+  std::vector<std::pair<double, double>> front_;     // its (t, x) samples
 };
 
 }  // namespace liqsph::studies

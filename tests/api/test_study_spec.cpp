@@ -165,6 +165,41 @@ TEST(StudySpec, RefusesWhatCannotBeRun) {
   EXPECT_EQ(v.back().rule, "limit");
 }
 
+TEST(StudySpec, WhatOnlyARunWouldShowIsRefusedBeforeIt) {
+  // a pointer past the end of an array: one clear problem, not an array padded with nulls
+  json s{{"base", tank()}, {"axes", json::array({json{{"pointer", "/bodies/7/box/min"}, {"values", {json::array({0, 0})}}}})}};
+  auto v = violations_of(s);
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_EQ(v[0].pointer, "/axes/0/pointer");
+  EXPECT_NE(v[0].message.find("which has 2 items"), std::string::npos) << v[0].message;
+  // a value at a time after the end, a field the probe does not record, a reference the case cannot have
+  s = json{{"base", tank()},
+           {"axes", json::array({json{{"pointer", "/numerics/end_time"}, {"values", {0.1}}}})},
+           {"quantities", json::array({json{{"name", "late"}, {"probe", "floor"}, {"reduction", "at_time"}, {"time", 99}},
+                                       json{{"name", "d"}, {"probe", "floor"}, {"field", "density"}},
+                                       json{{"name", "mm"}, {"reference", "martin_moyce"}},
+                                       json{{"name", "pz"}, {"reference", "poiseuille"}}})}};
+  v = violations_of(s);
+  ASSERT_EQ(v.size(), 4u);
+  EXPECT_EQ(v[0].pointer, "/quantities/0/time");
+  EXPECT_EQ(v[1].pointer, "/quantities/1/field");
+  EXPECT_EQ(v[2].pointer, "/quantities/2/reference");
+  EXPECT_EQ(v[3].pointer, "/quantities/3/reference");
+  // a ratio so close to 1 that two levels snap to one spacing
+  s = json{{"base", tank()}, {"axes", json::array({json{{"refine", {{"levels", 3}, {"ratio", 1.0001}}}}})}};
+  v = violations_of(s);
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_EQ(v[0].pointer, "/axes/0/refine");
+}
+
+// A Lennard-Jones cut-off given in metres is one spacing by convention: it scales.
+TEST(StudySpec, TheRefineLadderScalesALennardJonesCutOff) {
+  json s{{"base", "dam-break"}, {"axes", json::array({json{{"refine", {{"levels", 2}, {"ratio", 2}, {"base_level", "finest"}}}}})}};
+  const Study st = parse_study(s, shipped);
+  EXPECT_DOUBLE_EQ(st.members[0].spec.walls.lennard_jones->cutoff, 0.01);
+  EXPECT_DOUBLE_EQ(st.members[1].spec.walls.lennard_jones->cutoff, 0.005);
+}
+
 TEST(StudySpec, AReferenceQuantityGetsASnapshotAtTheEnd) {
   json s{{"base", tank()},
          {"axes", json::array({json{{"pointer", "/numerics/end_time"}, {"values", {0.05, 0.1}}}})},

@@ -56,6 +56,7 @@ TEST(Studies, APoiseuilleStudySurvivesKillDashNineAndObservesSecondOrder) {
   EXPECT_EQ(d->del("/studies/" + id).status, 200);
   for (const auto& j : jobs) EXPECT_EQ(d->get("/jobs/" + j).status, 410);
   EXPECT_EQ(d->get("/studies/" + id).json()["status"], "dismissed");
+  EXPECT_EQ(d->del("/studies/" + id).status, 410);
   EXPECT_EQ(d->terminate(), 0);
   fs::remove_all(root);
 }
