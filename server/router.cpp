@@ -119,6 +119,8 @@ Reply dispatch(Ctx& c) {
     if (m == http::verb::delete_) return only(true, "", "/studies/{id}", [&] { return study_dismiss(c, s[1]); });
     return only(get, "GET, DELETE", "/studies/{id}", [&] { return study_status(c, s[1]); });
   }
+  if (n == 3 && s[0] == "studies" && s[2] == "table.csv")
+    return only(get, "GET", "/studies/{id}/table.csv", [&] { return study_table_csv(c, s[1]); });
   if (n == 1 && s[0] == "cases") return only(get, "GET", "/cases", [&] { return case_list(c); });
   if (n == 2 && s[0] == "cases") return only(get, "GET", "/cases/{name}", [&] { return case_file(c, s[1]); });
   if (s[0] == "jobs") {

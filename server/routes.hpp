@@ -79,6 +79,7 @@ nlohmann::json study_process_summary(const std::string& base);
 Reply study_schema(Ctx& c);
 Reply study_status(Ctx& c, const std::string& id);
 Reply study_dismiss(Ctx& c, const std::string& id);
+Reply study_table_csv(Ctx& c, const std::string& id);  // GET /studies/{id}/table.csv
 
 Reply results_index(Ctx& c, const std::string& id);
 Reply results_file(Ctx& c, const std::string& id, const std::string& file);

@@ -45,15 +45,25 @@ Reply no_such_study(const std::string& id) {
   return problem(http::status::not_found, "no-such-study", "No such study", "no study '" + id + "'");
 }
 
-// The study as the client sees it: overall status, members, the table so far.
-json study_json(Ctx& c, const StudyRow& row) {
-  const json doc = json::parse(row.study_json);
-  const api::Study study = api::parse_study(doc, {}, {static_cast<std::size_t>(1) << 20});  // base stored inline
-  const auto members = c.svc.store.study_members(row.id);
-  json out{{"studyID", row.id}, {"name", row.name}, {"created", rfc3339(row.created)}};
+// A stored study, its members' jobs and the rows of those that finished.
+struct StudyState {
+  api::Study study;
   json list = json::array();
   std::vector<api::MemberResult> rows;
   std::map<std::string, int> count;
+  int members = 0;
+};
+
+StudyState study_state(Ctx& c, const StudyRow& row) {
+  StudyState st;
+  const json doc = json::parse(row.study_json);
+  st.study = api::parse_study(doc, {}, {static_cast<std::size_t>(1) << 20});  // base stored inline
+  const api::Study& study = st.study;
+  const auto members = c.svc.store.study_members(row.id);
+  st.members = static_cast<int>(members.size());
+  json& list = st.list;
+  std::vector<api::MemberResult>& rows = st.rows;
+  std::map<std::string, int>& count = st.count;
   for (const auto& m : members) {
     const JobRow& job = m.job;
     ++count[job.status];
@@ -88,7 +98,15 @@ json study_json(Ctx& c, const StudyRow& row) {
     r.quantities = why.empty() ? recorder.values() : std::vector<std::optional<double>>(study.quantities.size());
     rows.push_back(std::move(r));
   }
-  const auto n = static_cast<int>(members.size());
+  return st;
+}
+
+// The study as the client sees it: overall status, members, the table so far.
+json study_json(Ctx& c, const StudyRow& row) {
+  const StudyState st = study_state(c, row);
+  const auto& count = st.count;
+  const int n = st.members;
+  json out{{"studyID", row.id}, {"name", row.name}, {"created", rfc3339(row.created)}};
   auto of = [&](const char* k) { return count.count(k) ? count.at(k) : 0; };
   std::string status;
   if (row.dismissed) status = "dismissed";
@@ -98,9 +116,11 @@ json study_json(Ctx& c, const StudyRow& row) {
   else status = "failed";  // every member finished, not all successfully (or some dismissed)
   out["status"] = status;
   out["counts"] = count;
-  out["members"] = list;
-  out["table"] = api::study_table_json(study, rows);
-  out["links"] = json::array({{{"href", c.base() + "/studies/" + row.id}, {"rel", "self"}, {"type", "application/json"}}});
+  out["members"] = st.list;
+  out["table"] = api::study_table_json(st.study, st.rows);
+  out["links"] = json::array({{{"href", c.base() + "/studies/" + row.id}, {"rel", "self"}, {"type", "application/json"}},
+                              {{"href", c.base() + "/studies/" + row.id + "/table.csv"}, {"rel", "alternate"},
+                               {"type", "text/csv"}}});
   return out;
 }
 
@@ -220,6 +240,16 @@ Reply study_status(Ctx& c, const std::string& id) {
   const auto row = visible_study(c, id);
   if (!row) return no_such_study(id);
   return json_reply(study_json(c, *row));
+}
+
+Reply study_table_csv(Ctx& c, const std::string& id) {
+  const auto row = visible_study(c, id);
+  if (!row) return no_such_study(id);
+  const StudyState st = study_state(c, *row);
+  Reply r;
+  r.content_type = "text/csv; charset=utf-8";
+  r.body = api::study_table_csv(st.study, st.rows);
+  return r;
 }
 
 Reply study_dismiss(Ctx& c, const std::string& id) {

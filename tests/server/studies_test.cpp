@@ -4,6 +4,8 @@
 // studies are refused with the pointer of each violation and store nothing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "daemon.hpp"
 
 using namespace svctest;
@@ -51,6 +53,10 @@ TEST(Studies, APoiseuilleStudySurvivesKillDashNineAndObservesSecondOrder) {
     EXPECT_LE(a["observed_order"].get<double>(), 2.3) << a.dump();
   }
   EXPECT_TRUE(seen) << t.dump();
+  const auto csv = d->get("/studies/" + id + "/table.csv");
+  EXPECT_EQ(csv.status, 200);
+  EXPECT_EQ(std::count(csv.body.begin(), csv.body.end(), '\n'), 5) << csv.body;  // a header and 4 members
+  EXPECT_EQ(csv.body.rfind("member,spacing,outcome", 0), 0u) << csv.body;
 
   // DELETE dismisses every member
   EXPECT_EQ(d->del("/studies/" + id).status, 200);
