@@ -45,6 +45,9 @@ Reply landing(Ctx& c);
 Reply conformance(Ctx& c);
 Reply process_list(Ctx& c);
 Reply process_description(Ctx& c);
+// An OGC process description's "inputs": one per top-level member of a JSON schema, each
+// referring to its definition at schema_href (routes_meta.cpp).
+nlohmann::json process_inputs(const nlohmann::json& schema, const std::string& schema_href);
 Reply case_schema(Ctx& c);
 Reply case_list(Ctx& c);
 Reply case_file(Ctx& c, const std::string& name);

@@ -60,21 +60,25 @@ Reply process_list(Ctx& c) {
                      {"links", json::array({link(c.base() + "/processes", "self", "application/json", "processes")})}});
 }
 
-Reply process_description(Ctx& c) {
-  static const json schema = json::parse(liqsph::api::case_schema_text());
+json process_inputs(const json& schema, const std::string& schema_href) {
   json inputs = json::object();
   const auto required = schema.value("required", json::array());
   for (const auto& [name, prop] : schema["properties"].items()) {
     const bool req = std::find(required.begin(), required.end(), name) != required.end();
-    // The member's own schema refers to the case schema's definitions: point at it there.
+    // The member's own schema refers to its schema's definitions: point at it there.
     inputs[name] = {{"title", name},
                     {"description", prop.value("description", "")},
                     {"minOccurs", req ? 1 : 0},
                     {"maxOccurs", 1},
-                    {"schema", {{"$ref", c.base() + "/schemas/case#/properties/" + name}}}};
+                    {"schema", {{"$ref", schema_href + "#/properties/" + name}}}};
   }
+  return inputs;
+}
+
+Reply process_description(Ctx& c) {
+  static const json schema = json::parse(liqsph::api::case_schema_text());
   json d = process_summary(c.base());
-  d["inputs"] = inputs;
+  d["inputs"] = process_inputs(schema, c.base() + "/schemas/case");
   d["outputs"] = {{"results", {{"title", "HDF5 result file (with XDMF sidecar)"},
                                {"schema", {{"type", "string"}, {"contentMediaType", "application/x-hdf5"}}}}}};
   return json_reply(d);

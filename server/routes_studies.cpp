@@ -146,18 +146,8 @@ json study_process_summary(const std::string& base) {
 
 Reply study_process_description(Ctx& c) {
   static const json schema = json::parse(api::study_schema_text());
-  json inputs = json::object();
-  const auto required = schema.value("required", json::array());
-  for (const auto& [name, prop] : schema["properties"].items()) {
-    const bool req = std::find(required.begin(), required.end(), name) != required.end();
-    inputs[name] = {{"title", name},
-                    {"description", prop.value("description", "")},
-                    {"minOccurs", req ? 1 : 0},
-                    {"maxOccurs", 1},
-                    {"schema", {{"$ref", c.base() + "/schemas/study#/properties/" + name}}}};
-  }
   json d = study_process_summary(c.base());
-  d["inputs"] = inputs;
+  d["inputs"] = process_inputs(schema, c.base() + "/schemas/study");
   d["outputs"] = {{"table", {{"title", "the study table and its analysis"}, {"schema", {{"type", "object"}}}}}};
   return json_reply(d);
 }
