@@ -7,6 +7,7 @@
 #include <mutex>
 
 #include "core/io/hdf5_handles.hpp"
+#include "core/io/hdf5_primitives.hpp"
 #include "server/json_text.hpp"
 
 namespace liqsphd {
@@ -14,28 +15,6 @@ namespace liqsphd {
 namespace io = liqsph::io;
 
 namespace {
-
-std::string read_string_attr(hid_t obj, const char* name) {
-  if (H5Aexists(obj, name) <= 0) return "";
-  io::AttributeHandle a(H5Aopen(obj, name, H5P_DEFAULT));
-  if (!a.valid()) return "";
-  io::DatatypeHandle t(H5Aget_type(a.get()));
-  if (H5Tget_class(t.get()) != H5T_STRING) return "";
-  if (H5Tis_variable_str(t.get()) > 0) {
-    io::DatatypeHandle mem(H5Tcopy(H5T_C_S1));
-    H5Tset_size(mem.get(), H5T_VARIABLE);
-    H5Tset_cset(mem.get(), H5Tget_cset(t.get()));
-    char* p = nullptr;
-    if (H5Aread(a.get(), mem.get(), &p) < 0 || !p) return "";
-    std::string s(p);
-    H5free_memory(p);
-    return s;
-  }
-  std::string s(H5Tget_size(t.get()), '\0');
-  H5Aread(a.get(), t.get(), s.data());
-  s.erase(std::find(s.begin(), s.end(), '\0'), s.end());
-  return s;
-}
 
 template <typename T>
 bool read_scalar_attr(hid_t obj, const char* name, hid_t mem_type, T& out) {
@@ -75,7 +54,7 @@ bool append_field(hid_t group, const Field& f, std::string& out) {
   out += ":{\"components\":";
   json_text::integer(out, static_cast<long long>(f.comps));
   out += ",\"unit\":";
-  json_text::string(out, read_string_attr(d.get(), "unit"));
+  json_text::string(out, io::h5::read_attr_string(d.get(), "unit"));
   out += ",\"values\":[";
   for (std::size_t i = 0; i < f.rows; ++i) {
     if (i) out += ',';

@@ -197,6 +197,34 @@ void append_rows(const std::string& file, hid_t dset, hid_t mem_type, const void
         "H5Dwrite", what);
 }
 
+std::string read_attr_string(hid_t obj, const char* name) {
+  if (H5Aexists(obj, name) <= 0) return "";
+  AttributeHandle a(H5Aopen(obj, name, H5P_DEFAULT));
+  if (!a.valid()) return "";
+  DatatypeHandle t(H5Aget_type(a.get()));
+  if (H5Tget_class(t.get()) != H5T_STRING) return "";
+  if (H5Tis_variable_str(t.get()) > 0) {
+    DatatypeHandle mem(H5Tcopy(H5T_C_S1));
+    H5Tset_size(mem.get(), H5T_VARIABLE);
+    H5Tset_cset(mem.get(), H5Tget_cset(t.get()));
+    char* p = nullptr;
+    if (H5Aread(a.get(), mem.get(), &p) < 0 || !p) return "";
+    std::string s(p);
+    H5free_memory(p);
+    return s;
+  }
+  std::string s(H5Tget_size(t.get()), '\0');
+  if (H5Aread(a.get(), t.get(), s.data()) < 0) return "";
+  s.erase(std::find(s.begin(), s.end(), '\0'), s.end());
+  return s;
+}
+
+bool read_attr_double(hid_t obj, const char* name, double& out) {
+  if (H5Aexists(obj, name) <= 0) return false;
+  AttributeHandle a(H5Aopen(obj, name, H5P_DEFAULT));
+  return a.valid() && H5Aread(a.get(), H5T_NATIVE_DOUBLE, &out) >= 0;
+}
+
 }  // namespace liqsph::io::h5
 
 namespace liqsph::io {
@@ -211,5 +239,6 @@ void require_link_name(const std::string& file, const char* call, const std::str
     throw IoError(file, call, what + " name '" + shown + "' is not a valid HDF5 link name");
   }
 }
+
 
 }  // namespace liqsph::io

@@ -33,6 +33,11 @@ hsize_t link_count(const std::string& file, hid_t group);
 
 void write_attr_string(const std::string& file, hid_t obj, const std::string& name,
                        const std::string& value);
+// Readers that do not throw, for files that may be partial or older: a string attribute
+// (variable or fixed length), "" when absent or not a string; a scalar double attribute,
+// false when absent.
+std::string read_attr_string(hid_t obj, const char* name);
+bool read_attr_double(hid_t obj, const char* name, double& out);
 void write_attr_double(const std::string& file, hid_t obj, const std::string& name,
                        double value);
 void write_attr_int(const std::string& file, hid_t obj, const std::string& name,

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/io/hdf5_handles.hpp"
+#include "core/io/hdf5_primitives.hpp"
 
 namespace liqsph::io {
 namespace {
@@ -44,29 +45,6 @@ Table read_table(hid_t group, const std::string& name) {
   return t;
 }
 
-// A string attribute (the probes' "kind"), "" when absent.
-std::string read_string_attr(hid_t obj, const char* name) {
-  if (H5Aexists(obj, name) <= 0) return "";
-  AttributeHandle a(H5Aopen(obj, name, H5P_DEFAULT));
-  if (!a.valid()) return "";
-  DatatypeHandle t(H5Aget_type(a.get()));
-  if (H5Tget_class(t.get()) != H5T_STRING || H5Tis_variable_str(t.get()) <= 0) return "";
-  DatatypeHandle mem(H5Tcopy(H5T_C_S1));
-  H5Tset_size(mem.get(), H5T_VARIABLE);
-  H5Tset_cset(mem.get(), H5Tget_cset(t.get()));
-  char* p = nullptr;
-  if (H5Aread(a.get(), mem.get(), &p) < 0 || !p) return "";
-  std::string out(p);
-  H5free_memory(p);
-  return out;
-}
-
-bool read_double_attr(hid_t obj, const char* name, double& out) {
-  if (H5Aexists(obj, name) <= 0) return false;
-  AttributeHandle a(H5Aopen(obj, name, H5P_DEFAULT));
-  return a.valid() && H5Aread(a.get(), H5T_NATIVE_DOUBLE, &out) >= 0;
-}
-
 }  // namespace
 
 std::string replay_results(const std::filesystem::path& h5, ResultSink& sink) {
@@ -90,7 +68,7 @@ std::string replay_results(const std::filesystem::path& h5, ResultSink& sink) {
       if (!g.valid()) continue;
       ProbeLayout layout;
       layout.name = name;
-      layout.kind = read_string_attr(g.get(), "kind");
+      layout.kind = h5::read_attr_string(g.get(), "kind");
       std::vector<Table> columns;
       for (const std::string& q : links(g.get())) {
         if (q == "time" || q == "coordinates") continue;
@@ -129,7 +107,7 @@ std::string replay_results(const std::filesystem::path& h5, ResultSink& sink) {
     if (!names.empty()) {
       GroupHandle g(H5Gopen2(snaps.get(), names.back().c_str(), H5P_DEFAULT));
       SnapshotView view;
-      read_double_attr(g.get(), "time", view.time);
+      h5::read_attr_double(g.get(), "time", view.time);
       std::vector<Table> fields;
       std::vector<std::string> field_names;
       for (const std::string& name : links(g.get())) {
