@@ -99,8 +99,8 @@ std::string index_out_of_range(const json& doc, const std::string& pointer) {
 
 // Fields a reference error reads from the last snapshot.
 std::vector<std::string> reference_fields(studies::Reference r) {
-  if (r == studies::Reference::Poiseuille) return {"velocity", "kind"};
   if (r == studies::Reference::Hydrostatic) return {"pressure", "kind"};
+  if (studies::reference_uses_snapshot(r)) return {"velocity", "kind"};
   return {};
 }
 
@@ -227,10 +227,17 @@ Study parse_study(const json& doc, const CaseResolver& resolve, const StudyLimit
       if (!qnames.insert(s.name).second) problems.push_back({at + "/name", "duplicate", "two quantities are called '" + s.name + "'"});
       if (j.contains("reference")) {
         const std::string r = j["reference"].get<std::string>();
-        s.reference = r == "poiseuille"     ? studies::Reference::Poiseuille
-                      : r == "martin_moyce" ? studies::Reference::MartinMoyce
-                                            : studies::Reference::Hydrostatic;
+        s.reference = studies::reference_from_name(r).value_or(studies::Reference::Hydrostatic);  // the schema allows no other
         if (j.contains("probe")) problems.push_back({at, "exclusive", "give 'probe' or 'reference', not both"});
+        if (j.contains("reduction"))
+          problems.push_back({at + "/reduction", "exclusive",
+                              "a reference is compared at one snapshot: give 'time' (the snapshot nearest it) or nothing (the last)"});
+        if (j.contains("time")) {
+          if (!studies::reference_uses_snapshot(s.reference))
+            problems.push_back({at + "/time", "exclusive", "'" + r + "' is compared over the whole run, not at a time"});
+          s.reduction = studies::Reduction::AtTime;
+          s.time = j["time"].get<double>();
+        }
       } else if (!j.contains("probe")) {
         problems.push_back({at, "required", "needs 'probe' (a probe of the case) or 'reference'"});
       } else {
@@ -333,8 +340,12 @@ Study parse_study(const json& doc, const CaseResolver& resolve, const StudyLimit
     for (std::size_t q = 0; q < study.quantities.size(); ++q) {
       const studies::QuantitySpec& qs = study.quantities[q];
       const std::string at_q = "/quantities/" + std::to_string(q);
-      if (qs.reduction == studies::Reduction::AtTime && qs.reference == studies::Reference::None &&
-          qs.time > member.spec.end_time)
+      if (qs.reduction == studies::Reduction::AtTime && qs.reference != studies::Reference::None) {
+        const auto& st = member.spec.output.snapshot_times;
+        if (std::none_of(st.begin(), st.end(), [&](double t) { return std::abs(t - qs.time) <= 1e-9 * std::max(1.0, t); }))
+          problems.push_back({at_q + "/time", "reference", who + "no snapshot at " + fmt(qs.time) +
+                                                             " s: a reference is compared at a snapshot (output.snapshot_times)"});
+      } else if (qs.reduction == studies::Reduction::AtTime && qs.time > member.spec.end_time)
         problems.push_back({at_q + "/time", "range", who + "'at_time' " + fmt(qs.time) + " s lies beyond the end time " +
                                                         fmt(member.spec.end_time) + " s"});
       if (qs.reference == studies::Reference::None && !qs.field.empty())
@@ -346,10 +357,8 @@ Study parse_study(const json& doc, const CaseResolver& resolve, const StudyLimit
           std::none_of(member.spec.probes.begin(), member.spec.probes.end(),
                        [](const ProbeSpec& p) { return p.kind == ProbeKind::SurgeFront; }))
         problems.push_back({at_q + "/reference", "reference", who + "'martin_moyce' needs a surge_front probe in the case"});
-      if (qs.reference == studies::Reference::Poiseuille &&
-          !(member.spec.gravity[0] != 0 && !member.spec.materials.empty() && member.spec.materials[0].dynamic_viscosity > 0))
-        problems.push_back({at_q + "/reference", "reference",
-                            who + "'poiseuille' needs a flow driven along x (gravity[0] != 0) of a viscous material"});
+      if (const std::string why = studies::reference_unavailable(qs.reference, member.spec); !why.empty())
+        problems.push_back({at_q + "/reference", "reference", who + why});
     }
     member.case_doc = std::move(doc_m);
     member.estimated_particle_steps = estimate_particle_steps(member.spec);

@@ -29,6 +29,7 @@ add_library(liqsph_core STATIC
   sim/openmp_runtime.cpp
   studies/convergence.cpp
   studies/quantity.cpp
+  studies/reference_errors.cpp
 )
 target_include_directories(liqsph_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(liqsph_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE PkgConfig::MUPARSER)

@@ -4,8 +4,6 @@
 #include <cmath>
 #include <limits>
 
-#include "core/scene/hydrostatic.hpp"
-#include "core/studies/analytic_references.hpp"
 
 namespace liqsph::studies {
 
@@ -20,35 +18,11 @@ const char* reduction_name(Reduction r) {
   return "final";
 }
 
-const char* reference_name(Reference r) {
-  switch (r) {
-    case Reference::None: return "";
-    case Reference::Poiseuille: return "poiseuille";
-    case Reference::Hydrostatic: return "hydrostatic";
-    case Reference::MartinMoyce: return "martin_moyce";
-  }
-  return "";
-}
-
-std::string reference_description(Reference r) {
-  switch (r) {
-    case Reference::None: return "";
-    case Reference::Poiseuille:
-      return "L_inf of the x velocity against the Morris et al. (1997) start-up series, relative to the steady peak "
-             "F L^2 / (8 nu)";
-    case Reference::Hydrostatic:
-      return "largest pressure error deeper than 3 h against the Tait hydrostatic profile, relative to rho0 g H";
-    case Reference::MartinMoyce:
-      return "RMS of the surge front X = x/H against Martin & Moyce (1952), the thesis's Tables 3.3-3.4, at the "
-             "tabulated T = t sqrt(g/H) the run reaches (H the column height)";
-  }
-  return "";
-}
-
 QuantityRecorder::QuantityRecorder(const CaseSpec& spec, std::vector<QuantitySpec> quantities, ResultSink* inner)
     : spec_(spec), quantities_(std::move(quantities)), inner_(inner) {
   tracks_.resize(quantities_.size());
   reference_values_.resize(quantities_.size());
+  reference_gaps_.assign(quantities_.size(), std::numeric_limits<double>::infinity());
 }
 
 void QuantityRecorder::begin(const RunHeader& header) {
@@ -135,122 +109,26 @@ void QuantityRecorder::probe_samples(const std::vector<ProbeSample>& samples) {
 
 void QuantityRecorder::snapshot(const SnapshotView& snap) {
   if (inner_) inner_->snapshot(snap);
-  if (snap.time < last_snapshot_time_) return;
-  last_snapshot_time_ = snap.time;
-  for (std::size_t q = 0; q < quantities_.size(); ++q)
-    if (quantities_[q].reference == Reference::Poiseuille || quantities_[q].reference == Reference::Hydrostatic) {
-      const double e = reference_error(quantities_[q].reference, snap);
-      reference_values_[q] = std::isfinite(e) ? std::optional<double>(e) : std::nullopt;
+  const bool latest = snap.time >= last_snapshot_time_;
+  if (latest) last_snapshot_time_ = snap.time;
+  for (std::size_t q = 0; q < quantities_.size(); ++q) {
+    const QuantitySpec& s = quantities_[q];
+    if (!reference_uses_snapshot(s.reference)) continue;
+    if (s.reduction == Reduction::AtTime) {
+      // the snapshot nearest the quantity's time
+      const double gap = std::abs(snap.time - s.time);
+      if (gap >= reference_gaps_[q]) continue;
+      reference_gaps_[q] = gap;
+    } else if (!latest) {
+      continue;
     }
+    const double e = snapshot_reference_error(s.reference, spec_, snap);
+    reference_values_[q] = std::isfinite(e) ? std::optional<double>(e) : std::nullopt;
+  }
 }
 
 void QuantityRecorder::finish(const RunSummary& summary) {
   if (inner_) inner_->finish(summary);
-}
-
-namespace {
-
-const FieldView* field(const SnapshotView& snap, const std::string& name) {
-  for (const FieldView& f : snap.fields)
-    if (f.name == name) return &f;
-  return nullptr;
-}
-
-// The fluid bodies' boxes: [lo, hi] along axis d over all of them.
-std::pair<double, double> fluid_extent(const CaseSpec& spec, int d) {
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (const BodySpec& b : spec.bodies)
-    if (b.kind == BodyKind::Fluid)
-      if (const auto* box = std::get_if<BoxShape>(&b.shape)) lo = std::min(lo, box->min[d]), hi = std::max(hi, box->max[d]);
-  return {lo, hi};
-}
-
-}  // namespace
-
-double QuantityRecorder::reference_error(Reference r, const SnapshotView& snap) const {
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  const FieldView* pos = field(snap, "position");
-  const FieldView* kind = field(snap, "kind");
-  if (!pos || !kind || spec_.materials.empty()) return nan;
-  const MaterialSpec& mat = spec_.materials[0];
-  const int D = spec_.dimension;
-  if (r == Reference::Poiseuille) {
-    const FieldView* vel = field(snap, "velocity");
-    const auto [y0, y1] = fluid_extent(spec_, 1);
-    const double F = spec_.gravity[0], nu = mat.dynamic_viscosity / mat.density, L = y1 - y0;
-    if (!vel || !(nu > 0) || !(L > 0) || F == 0) return nan;
-    double linf = 0;
-    for (std::size_t i = 0; i < pos->count; ++i) {
-      if (kind->data[i] != 0) continue;
-      const double y = pos->data[3 * i + 1] - y0;
-      const double ref = reference::poiseuille_velocity(y, snap.time, F, nu, L);
-      linf = std::max(linf, std::abs(vel->data[vel->components * i] - ref));
-    }
-    return linf / std::abs(F * L * L / (8 * nu));
-  }
-  if (r == Reference::Hydrostatic) {
-    const FieldView* p = field(snap, "pressure");
-    double g2 = 0;
-    for (int d = 0; d < D; ++d) g2 += spec_.gravity[d] * spec_.gravity[d];
-    const double g = std::sqrt(g2);
-    if (!p || !(g > 0)) return nan;
-    // height along -g, and the fluid's initial top along it
-    double top = -std::numeric_limits<double>::infinity();
-    for (const BodySpec& b : spec_.bodies)
-      if (b.kind == BodyKind::Fluid)
-        if (const auto* box = std::get_if<BoxShape>(&b.shape))
-          for (int corner = 0; corner < (1 << D); ++corner) {
-            double s = 0;
-            for (int d = 0; d < D; ++d) s -= spec_.gravity[d] / g * ((corner >> d & 1) ? box->max[d] : box->min[d]);
-            top = std::max(top, s);
-          }
-    double bottom = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < pos->count; ++i) {
-      if (kind->data[i] != 0) continue;
-      double s = 0;
-      for (int d = 0; d < D; ++d) s -= spec_.gravity[d] / g * pos->data[3 * i + d];
-      bottom = std::min(bottom, s);
-    }
-    const double H = top - bottom, B = mat.density * mat.sound_speed * mat.sound_speed / mat.gamma;
-    const double deep = 3 * spec_.spacing * spec_.smoothing_ratio;
-    double worst = 0;
-    for (std::size_t i = 0; i < pos->count; ++i) {
-      if (kind->data[i] != 0) continue;
-      double s = 0;
-      for (int d = 0; d < D; ++d) s -= spec_.gravity[d] / g * pos->data[3 * i + d];
-      const double depth = top - s;
-      if (depth < deep) continue;
-      worst = std::max(worst, std::abs(p->data[i] - tait_hydrostatic_pressure(mat.density, B, mat.gamma, g, depth)));
-    }
-    return H > 0 ? worst / (mat.density * g * H) : nan;
-  }
-  return nan;
-}
-
-double QuantityRecorder::martin_moyce_error() const {
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  if (front_.size() < 2) return nan;
-  const int up = spec_.dimension - 1;  // the column stands along the last axis, gravity -y (2D) or -z (3D)
-  const auto [x0, x1] = fluid_extent(spec_, 0);
-  const auto [y0, y1] = fluid_extent(spec_, up);
-  (void)x1;
-  const double H = y1 - y0, g = std::abs(spec_.gravity[up]);
-  if (!(H > 0) || !(g > 0)) return nan;
-  double sum = 0;
-  int n = 0;
-  for (const auto& row : reference::kMartinMoyce) {
-    const double t = row.T / std::sqrt(g / H);
-    if (t > front_.back().first + 1e-12 || t < front_.front().first) continue;
-    std::size_t k = 1;
-    while (k + 1 < front_.size() && front_[k].first < t) ++k;
-    const auto [ta, xa] = front_[k - 1];
-    const auto [tb, xb] = front_[k];
-    const double x = tb > ta ? xa + (xb - xa) * (t - ta) / (tb - ta) : xb;
-    const double X = (x - x0) / H;
-    sum += (X - row.X_exp) * (X - row.X_exp);
-    ++n;
-  }
-  return n ? std::sqrt(sum / n) : nan;
 }
 
 std::vector<std::optional<double>> QuantityRecorder::values() const {
@@ -258,7 +136,7 @@ std::vector<std::optional<double>> QuantityRecorder::values() const {
   for (std::size_t q = 0; q < quantities_.size(); ++q) {
     const QuantitySpec& s = quantities_[q];
     if (s.reference == Reference::MartinMoyce) {
-      const double e = martin_moyce_error();
+      const double e = martin_moyce_rms(spec_, front_);
       if (std::isfinite(e)) out[q] = e;
       continue;
     }

@@ -10,11 +10,11 @@
 
 #include "core/case_spec.hpp"
 #include "core/results.hpp"
+#include "core/studies/reference_errors.hpp"
 
 namespace liqsph::studies {
 
 enum class Reduction { Final, Max, Min, TimeOfMax, AtTime };
-enum class Reference { None, Poiseuille, Hydrostatic, MartinMoyce };
 
 struct QuantitySpec {
   std::string name;
@@ -24,18 +24,14 @@ struct QuantitySpec {
   int component = 0;        // vector component or line-probe sample
   bool norm = false;        // Euclidean norm of a vector quantity instead of one component
   Reduction reduction = Reduction::Final;
-  double time = 0.0;        // for AtTime, s
-  // or an error against a reference: Poiseuille and Hydrostatic from the last snapshot (needs
-  // velocity/pressure and kind among its fields), MartinMoyce from the first surge_front probe
+  double time = 0.0;        // for AtTime, s (a snapshot reference: the snapshot nearest it)
+  // or an error against a reference (core/studies/reference_errors.hpp): from the last
+  // snapshot (which needs position, kind and velocity or pressure among its fields), or for
+  // MartinMoyce from the first surge_front probe
   Reference reference = Reference::None;
 };
 
 const char* reduction_name(Reduction r);
-const char* reference_name(Reference r);
-
-// What a reference error compares, in words (for tables and result files).
-std::string reference_description(Reference r);
-
 class QuantityRecorder : public ResultSink {
  public:
   // `inner` (may be null) receives every call unchanged, before the recorder looks at it.
@@ -66,14 +62,13 @@ class QuantityRecorder : public ResultSink {
     double prev_t = 0, prev_x = 0;
     std::optional<double> at_time;
   };
-  double reference_error(Reference r, const SnapshotView& snap) const;
-  double martin_moyce_error() const;
 
   CaseSpec spec_;
   std::vector<QuantitySpec> quantities_;
   ResultSink* inner_;
   std::vector<Track> tracks_;
   std::vector<std::optional<double>> reference_values_;
+  std::vector<double> reference_gaps_;  // AtTime references: |snapshot time - time| of the value kept
   std::vector<std::string> problems_;
   double last_snapshot_time_ = -1.0;
   std::size_t fluid_particles_ = 0;

@@ -29,3 +29,6 @@ liqsph_test(validation_long_rest LABEL validation
 # issue 10: the shipped Poiseuille study through `liqsph study` (about 10 s on one core)
 liqsph_test(validation_study_poiseuille LABEL validation
   SOURCES study_poiseuille_test.cpp LIBS liqsph_cli_lib liqsph_api liqsph_io liqsph_core)
+
+liqsph_test(validation_study_references LABEL validation
+  SOURCES study_references_test.cpp LIBS liqsph_cli_lib liqsph_api liqsph_io liqsph_core)

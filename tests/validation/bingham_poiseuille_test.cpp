@@ -132,7 +132,9 @@ TEST(BinghamPoiseuille, ImplicitCapOf1e5AtThreeBinghamNumbers) {
     }
     EXPECT_LT(std::abs(at[1].plug), row.err80) << row.fraction;
     EXPECT_LT(at[1].rigidity, row.rigid) << row.fraction;
-    if (row.converges) EXPECT_LT(std::abs(at[1].plug), 0.6 * std::abs(at[0].plug)) << row.fraction;
+    if (row.converges) {
+      EXPECT_LT(std::abs(at[1].plug), 0.6 * std::abs(at[0].plug)) << row.fraction;
+    }
   }
 }
 
