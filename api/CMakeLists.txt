@@ -40,6 +40,9 @@ add_library(liqsph_api STATIC
   study_spec.cpp
   study_refine.cpp
   study_table.cpp
+  estimate_json.cpp
+  svg_plot.cpp
+  study_plots.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/case_schema_text.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/study_schema_text.cpp)
 target_include_directories(liqsph_api PUBLIC ${PROJECT_SOURCE_DIR})

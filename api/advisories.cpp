@@ -16,16 +16,6 @@ std::string fmt(double v) {
   return buf;
 }
 
-const char* kernel_name(KernelKind k) {
-  switch (k) {
-    case KernelKind::Quintic: return "quintic";
-    case KernelKind::CubicSpline: return "cubic_spline";
-    case KernelKind::WendlandC2: return "wendland_c2";
-    case KernelKind::Gaussian: return "gaussian";
-  }
-  return "?";
-}
-
 // lattice_min_stiffness for the case's kernel and dimension (a few milliseconds)
 double min_stiffness(KernelKind kernel, int dimension, double ratio) {
   const int k = dimension == 3 ? 13 : 25;
@@ -67,7 +57,7 @@ std::vector<std::string> advisories(const CaseSpec& spec) {
                   "by such walls (true, the default, with the extrapolated pressure holds it)");
   if (gravity && (spec.kernel != KernelKind::Gaussian) && min_stiffness(spec.kernel, spec.dimension, spec.smoothing_ratio) < -1e-6)
     out.push_back("/numerics/smoothing_ratio " + fmt(spec.smoothing_ratio) + " lies outside the " +
-                  kernel_name(spec.kernel) + " kernel's stable lattice window in " + std::to_string(spec.dimension) +
+                  kernels::kernel_name(spec.kernel) + " kernel's stable lattice window in " + std::to_string(spec.dimension) +
                   "D (core/kernels/lattice_stability.hpp): under a pressure its start lattice is unstable, so a "
                   "scene at rest leaves rest within seconds; the default for this kernel is " +
                   fmt(default_smoothing_ratio(spec.kernel, spec.dimension)));

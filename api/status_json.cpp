@@ -39,6 +39,13 @@ json progress_json(const Progress& p) {
             {"viscous_dt_ratio", num(m.viscous_dt_ratio)}}}};
 }
 
+// Steps per limit and the one that set most (core/sim/time_step_report.hpp).
+nlohmann::json time_step_json(const TimeStepReport& r) {
+  nlohmann::json steps = nlohmann::json::object();
+  for (std::size_t k = 0; k < kStepLimits; ++k) steps[step_limit_name(static_cast<StepLimit>(k))] = r.steps[k];
+  return {{"limited_by", step_limit_name(r.dominant())}, {"steps", steps}};
+}
+
 json summary_json(const RunSummary& s) {
   json modules = json::array();
   for (const auto& m : s.modules) modules.push_back({{"name", m.name}, {"seconds", num(m.seconds)}, {"calls", m.calls}});
@@ -51,6 +58,9 @@ json summary_json(const RunSummary& s) {
           {"steps", s.steps},
           {"wall_seconds", num(s.wall_seconds)},
           {"particle_steps_per_second", num(s.particle_steps_per_second)},
+          {"threads", s.threads},
+          {"fluid_particles", s.fluid_particles},
+          {"cost_key", s.cost_key},
           {"peak_density_deviation", num(s.peak_density_deviation)},
           {"peak_speed", num(s.peak_speed)},
           {"settling", s.settling},
@@ -72,6 +82,7 @@ json summary_json(const RunSummary& s) {
             {"solver_iterations", s.viscosity.solver_iterations},
             {"solver_max_iterations", s.viscosity.solver_max_iterations},
             {"solver_unconverged", s.viscosity.solver_unconverged}}},
+          {"time_step", time_step_json(s.time_steps)},
           {"modules", modules}};
 }
 

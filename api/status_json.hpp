@@ -24,6 +24,8 @@ nlohmann::json progress_json(const Progress& p);
 // {outcome, reason, monitor, value, limit, time, steps, wall_seconds,
 //  particle_steps_per_second, peak_density_deviation, peak_speed, settling,
 //  modules: [{name, seconds, calls}]}
+// What set the steps' sizes: {"limited_by": "CFL", "steps": {"fixed": 0, "CFL": 812, ...}}.
+nlohmann::json time_step_json(const TimeStepReport& r);
 nlohmann::json summary_json(const RunSummary& s);
 
 // {case_name, dimension, fluid_particles, wall_particles, spacing, smoothing_length,

@@ -10,6 +10,7 @@
 #include "api/schema_validator.hpp"
 #include "api/study_refine.hpp"
 #include "api/validation_error.hpp"
+#include "core/studies/scene_estimate.hpp"
 
 namespace liqsph::api {
 
@@ -38,33 +39,6 @@ studies::Reduction reduction_of(const std::string& s) {
   if (s == "time_of_max") return studies::Reduction::TimeOfMax;
   if (s == "at_time") return studies::Reduction::AtTime;
   return studies::Reduction::Final;
-}
-
-// Fluid particles x steps, roughly: the fluid boxes' and disks' volume over spacing^D, and
-// end_time over the fixed dt (or an acoustic CFL step of 0.25 h / c0).
-double estimate_particle_steps(const CaseSpec& spec) {
-  double volume = 0.0;
-  for (const BodySpec& b : spec.bodies) {
-    if (b.kind != BodyKind::Fluid) continue;
-    if (const auto* box = std::get_if<BoxShape>(&b.shape)) {
-      double v = 1.0;
-      for (int d = 0; d < spec.dimension; ++d) v *= box->max[d] - box->min[d];
-      volume += v;
-    } else if (const auto* c = std::get_if<CircleShape>(&b.shape)) {
-      volume += 3.14159265358979 * c->radius * c->radius;
-    }
-  }
-  const double particles = volume / std::pow(spec.spacing, spec.dimension);
-  double dt = spec.time_step.fixed_dt;
-  if (spec.time_step.adaptive) {
-    double c0 = 0.0;
-    for (const MaterialSpec& m : spec.materials) c0 = std::max(c0, m.sound_speed);
-    dt = c0 > 0 ? spec.time_step.cfl * spec.spacing * spec.smoothing_ratio / c0 : spec.time_step.dt_max;
-  }
-  // a settling before t = 0 runs the same steps (an "auto" one only for a scene at rest,
-  // which is not known before it is built: counted, as the dearer case)
-  const double settle = spec.initial_settling ? spec.initial_settling->duration : 0.0;
-  return particles * (spec.end_time + settle) / std::max(dt, 1e-300);
 }
 
 // The parent of every array index on `pointer`'s way must hold it: nlohmann would pad the
@@ -361,7 +335,7 @@ Study parse_study(const json& doc, const CaseResolver& resolve, const StudyLimit
         problems.push_back({at_q + "/reference", "reference", who + why});
     }
     member.case_doc = std::move(doc_m);
-    member.estimated_particle_steps = estimate_particle_steps(member.spec);
+    member.estimated_particle_steps = studies::rough_particle_steps(member.spec);
     study.members.push_back(std::move(member));
   }
   if (const auto r = study.refine_axis(); r && problems.empty()) {

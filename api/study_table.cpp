@@ -54,8 +54,8 @@ MemberResult member_result(const StudyMember& member, const RunSummary& summary,
   r.cpu_seconds = cpu_seconds;
   r.peak_memory_mb = peak_memory_mb;
   r.mean_dt = summary.steps > 0 ? summary.time / static_cast<double>(summary.steps) : 0.0;
-  if (!adaptive_dt) r.dt_bound = "fixed";
-  else r.dt_bound = 2 * summary.viscosity.viscous_limited_steps > summary.steps ? "viscous" : "CFL/force";
+  (void)adaptive_dt;  // the run counted what set each step (core/sim/time_step_report.hpp)
+  r.dt_bound = step_limit_name(summary.time_steps.dominant());
   r.particle_steps_per_second = summary.particle_steps_per_second;
   r.quantities = quantities;
   return r;

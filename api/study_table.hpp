@@ -27,7 +27,7 @@ struct MemberResult {
   double peak_memory_mb = -1.0;  // the process's peak resident set so far (members run one after
                                  // another, so it bounds each member's); < 0: not measured
   double mean_dt = 0.0;
-  std::string dt_bound;       // "fixed", "viscous", "CFL/force"
+  std::string dt_bound;       // what set most steps: "fixed", "CFL", "force", "viscous", "dt_max" (step_limit_name)
   double particle_steps_per_second = 0.0;
   std::vector<std::optional<double>> quantities;  // in the study's order
 };

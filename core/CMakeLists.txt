@@ -30,6 +30,8 @@ add_library(liqsph_core STATIC
   studies/convergence.cpp
   studies/quantity.cpp
   studies/reference_errors.cpp
+  studies/scene_estimate.cpp
+  studies/cost_model.cpp
 )
 target_include_directories(liqsph_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(liqsph_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE PkgConfig::MUPARSER)

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "core/sim/time_step_report.hpp"
+
 namespace liqsph {
 
 class CheckpointWriter;  // core/sim/checkpoint.hpp
@@ -104,10 +106,14 @@ struct RunSummary {
   long steps = 0;
   double wall_seconds = 0.0;
   double particle_steps_per_second = 0.0;  // fluid particles x steps / the wall time from t = 0 (settling left out)
+  int threads = 0;       // OpenMP threads the run used
+  std::size_t fluid_particles = 0;
+  std::string cost_key;  // what the run's particle-steps cost (core/studies/scene_estimate.hpp: cost_key)
   double peak_density_deviation = 0.0;  // max |rho/rho0 - 1| over the whole run
   double peak_speed = 0.0;              // max |v| over the whole run, m/s
   std::string settling;  // what numerics.initial_settling did (Simulation::settling_summary)
   ViscosityReport viscosity;
+  TimeStepReport time_steps;  // what set each step's size
   std::vector<ModuleTiming> modules;
   // Checkpoints (core/sim/CHECKPOINTS.md). wall_seconds and the module timings count every
   // session of a resumed run; the checkpoint figures count this session only.

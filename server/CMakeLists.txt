@@ -14,6 +14,7 @@ add_library(liqsphd_lib STATIC
   job_store.cpp
   job_store_events.cpp
   job_store_studies.cpp
+  job_store_costs.cpp
   metrics.cpp
   probe_reader.cpp
   problem.cpp
@@ -21,6 +22,7 @@ add_library(liqsphd_lib STATIC
   router.cpp
   routes_jobs.cpp
   routes_studies.cpp
+  routes_estimate.cpp
   routes_meta.cpp
   routes_results.cpp
   snapshot_reader.cpp

@@ -48,6 +48,8 @@ json status_info(const JobRow& row, const std::string& base) {
     if (is_terminal(row.status)) finish_run_block(live, row, summary);
     j["run"] = live;
   }
+  // the estimate made at submission (POST /estimate's document), beside the run's own ETA
+  if (auto estimate = parse_or_null(row.estimate_json); !estimate.is_null()) j["estimate"] = estimate;
   if (auto header = parse_or_null(row.header_json); !header.is_null()) {
     j["setup"] = header;
     j["modules"] = header.value("modules", json::array());

@@ -29,6 +29,7 @@ CREATE TABLE IF NOT EXISTS jobs(
   header_json TEXT NOT NULL DEFAULT '', message TEXT NOT NULL DEFAULT '',
   attempts INTEGER NOT NULL DEFAULT 0,
   interruptions INTEGER NOT NULL DEFAULT 0,
+  estimate_json TEXT NOT NULL DEFAULT '',
   lease_owner TEXT, lease_expires REAL,
   UNIQUE(owner, idempotency_key));
 CREATE INDEX IF NOT EXISTS jobs_by_status ON jobs(status, n);
@@ -60,7 +61,7 @@ namespace store_detail {
 
 const char* const kColumns =
     "id, n, owner, status, case_name, case_json, created, started, finished, updated, progress, "
-    "live_json, summary_json, header_json, message, attempts, interruptions";
+    "live_json, summary_json, header_json, message, attempts, interruptions, estimate_json";
 
 JobRow read_row(const Stmt& s, int first) {
   const int o = first;
@@ -82,6 +83,7 @@ JobRow read_row(const Stmt& s, int first) {
   r.message = s.text(o + 14);
   r.attempts = static_cast<int>(s.i64(o + 15));
   r.interruptions = static_cast<int>(s.i64(o + 16));
+  r.estimate_json = s.text(o + 17);
   return r;
 }
 // 128 random bits: ids are not guessable, so knowing one job's id says nothing of another's.
@@ -153,11 +155,15 @@ void JobStore::release(std::unique_ptr<Db> db) {
 
 void JobStore::migrate(Db& db) {
   db.exec(kSchema);
-  // Databases made before the poison-job count: add its column (a no-op once present).
-  bool has_interruptions = false;
-  Stmt cols(db, "PRAGMA table_info(jobs)");
-  while (cols.step()) has_interruptions |= cols.text(1) == "interruptions";
+  // Databases made before the poison-job count or the cost estimate: add their columns (a
+  // no-op once present).
+  bool has_interruptions = false, has_estimate = false;
+  {
+    Stmt cols(db, "PRAGMA table_info(jobs)");
+    while (cols.step()) has_interruptions |= cols.text(1) == "interruptions", has_estimate |= cols.text(1) == "estimate_json";
+  }
   if (!has_interruptions) db.exec("ALTER TABLE jobs ADD COLUMN interruptions INTEGER NOT NULL DEFAULT 0");
+  if (!has_estimate) db.exec("ALTER TABLE jobs ADD COLUMN estimate_json TEXT NOT NULL DEFAULT ''");
 }
 
 std::string JobStore::quick_check() {
@@ -178,10 +184,10 @@ void JobStore::add_history(Db& db, const std::string& id, const std::string& sta
 std::string JobStore::insert_job_in_tx(Db& db, const NewJob& job) {
   const std::string id = new_job_id();
   const double t = now();
-  Stmt(db, "INSERT INTO jobs(id, owner, status, case_name, case_json, idempotency_key, created, updated) "
-           "VALUES(?,?,'accepted',?,?,?,?,?)")
+  Stmt(db, "INSERT INTO jobs(id, owner, status, case_name, case_json, idempotency_key, created, updated, estimate_json) "
+           "VALUES(?,?,'accepted',?,?,?,?,?,?)")
       .bind(1, id).bind(2, job.owner).bind(3, job.case_name).bind(4, job.case_json)
-      .bind(5, job.idempotency_key).bind(6, t).bind(7, t).run();
+      .bind(5, job.idempotency_key).bind(6, t).bind(7, t).bind(8, job.estimate_json).run();
   add_history(db, id, "accepted", "");
   append_event_in_tx(db, id, 0, "status", R"({"status":"accepted"})");
   return id;

@@ -33,11 +33,13 @@ struct JobRow {
   std::string live_json, summary_json, header_json, message;    // JSON texts ("" = none)
   int attempts = 0;
   int interruptions = 0;  // times the daemon died while running it (poison-job count)
+  std::string estimate_json;  // the cost estimate made at submission ("" = none)
 };
 
 struct NewJob {
   std::string owner, case_name, case_json;
   std::optional<std::string> idempotency_key;
+  std::string estimate_json;
 };
 
 struct Claim {
@@ -56,7 +58,7 @@ struct NewStudy {
   std::string owner, name, study_json;
   struct Member {
     int member = 0;  // index in the study's expansion
-    std::string case_name, case_json, axis_values_json;
+    std::string case_name, case_json, axis_values_json, estimate_json;
   };
   std::vector<Member> members;  // in the order to run them (cheapest first)
 };
@@ -180,6 +182,8 @@ class JobStore {
   void mark_study_dismissed(const std::string& id);
 
   std::map<std::string, std::int64_t> count_by_status();
+  // The summary_json of the newest `limit` completed jobs (job_store_costs.cpp).
+  std::vector<std::string> finished_summaries(int limit);
   std::int64_t job_count();
 
   static double now();  // unix seconds

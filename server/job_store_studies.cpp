@@ -21,7 +21,7 @@ StudyRow JobStore::create_study(const NewStudy& study) {
     Stmt(db, "INSERT INTO studies(id, owner, name, study_json, created) VALUES(?,?,?,?,?)")
         .bind(1, row.id).bind(2, row.owner).bind(3, row.name).bind(4, row.study_json).bind(5, row.created).run();
     for (const auto& m : study.members) {
-      const std::string job = insert_job_in_tx(db, {study.owner, m.case_name, m.case_json, std::nullopt});
+      const std::string job = insert_job_in_tx(db, {study.owner, m.case_name, m.case_json, std::nullopt, m.estimate_json});
       Stmt(db, "INSERT INTO study_members(study_id, member, job_id, axis_values_json) VALUES(?,?,?,?)")
           .bind(1, row.id).bind(2, m.member).bind(3, job).bind(4, m.axis_values_json).run();
     }

@@ -121,6 +121,10 @@ Reply dispatch(Ctx& c) {
   }
   if (n == 3 && s[0] == "studies" && s[2] == "table.csv")
     return only(get, "GET", "/studies/{id}/table.csv", [&] { return study_table_csv(c, s[1]); });
+  if (n == 4 && s[0] == "studies" && s[2] == "plots")
+    return only(get, "GET", "/studies/{id}/plots/{name}.svg", [&] { return study_plot(c, s[1], s[3]); });
+  if (n == 1 && s[0] == "estimate")
+    return only(m == http::verb::post, "POST", "/estimate", [&] { return estimate_case(c); });
   if (n == 1 && s[0] == "cases") return only(get, "GET", "/cases", [&] { return case_list(c); });
   if (n == 2 && s[0] == "cases") return only(get, "GET", "/cases/{name}", [&] { return case_file(c, s[1]); });
   if (s[0] == "jobs") {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "api/validation_error.hpp"
+#include "core/case_spec.hpp"
 #include "server/job_store.hpp"
 #include "server/reply.hpp"
 #include "server/service.hpp"
@@ -83,6 +84,13 @@ Reply study_schema(Ctx& c);
 Reply study_status(Ctx& c, const std::string& id);
 Reply study_dismiss(Ctx& c, const std::string& id);
 Reply study_table_csv(Ctx& c, const std::string& id);  // GET /studies/{id}/table.csv
+Reply study_plot(Ctx& c, const std::string& id, const std::string& file);  // GET /studies/{id}/plots/{name}.svg
+
+// routes_estimate.cpp (issue 10 §4): POST /estimate, and the estimate stored with each job
+Reply estimate_case(Ctx& c);
+nlohmann::json case_estimate(Service& svc, const liqsph::CaseSpec& spec);
+// At submission: the estimate, unless the scene is too big to build on the HTTP thread
+std::optional<nlohmann::json> submission_estimate(Service& svc, const liqsph::CaseSpec& spec);
 
 Reply results_index(Ctx& c, const std::string& id);
 Reply results_file(Ctx& c, const std::string& id, const std::string& file);

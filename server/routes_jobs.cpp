@@ -131,7 +131,8 @@ Reply submit(Ctx& c, const std::string& case_text) {
     return problem(http::status::service_unavailable, "queue-full", "The queue is full",
                    "too many jobs are waiting; try again later")
         .header("Retry-After", "30");
-  auto [row, fresh] = svc.store.create({c.who.name, spec.name, case_text, key});
+  const auto estimate = submission_estimate(svc, spec);
+  auto [row, fresh] = svc.store.create({c.who.name, spec.name, case_text, key, estimate ? estimate->dump() : ""});
   if (!fresh && row.case_json != case_text)
     return problem(http::status::unprocessable_entity, "idempotency-key-reused", "Idempotency-Key reused",
                    "this key was used for a different case (job " + row.id + ")");

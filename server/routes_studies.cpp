@@ -9,6 +9,7 @@
 #include "api/case_parser.hpp"
 #include "api/status_json.hpp"
 #include "api/study_spec.hpp"
+#include "api/study_plots.hpp"
 #include "api/study_table.hpp"
 #include "core/io/results_replay.hpp"
 #include "core/studies/quantity.hpp"
@@ -92,8 +93,7 @@ StudyState study_state(Ctx& c, const StudyRow& row) {
     r.wall_seconds = summary.value("wall_seconds", 0.0);
     r.cpu_seconds = -1.0;  // a worker's threads share the process: not measured per job (null)
     r.mean_dt = r.steps > 0 ? r.time / static_cast<double>(r.steps) : 0.0;
-    const long viscous = summary.contains("viscosity") ? summary["viscosity"].value("viscous_limited_steps", 0L) : 0L;
-    r.dt_bound = !spec_member.spec.time_step.adaptive ? "fixed" : 2 * viscous > r.steps ? "viscous" : "CFL/force";
+    r.dt_bound = summary.contains("time_step") ? summary["time_step"].value("limited_by", std::string()) : std::string();
     r.particle_steps_per_second = summary.value("particle_steps_per_second", 0.0);
     r.quantities = why.empty() ? recorder.values() : std::vector<std::optional<double>>(study.quantities.size());
     rows.push_back(std::move(r));
@@ -121,6 +121,9 @@ json study_json(Ctx& c, const StudyRow& row) {
   out["links"] = json::array({{{"href", c.base() + "/studies/" + row.id}, {"rel", "self"}, {"type", "application/json"}},
                               {{"href", c.base() + "/studies/" + row.id + "/table.csv"}, {"rel", "alternate"},
                                {"type", "text/csv"}}});
+  for (const std::string& name : api::study_plot_names(out["table"]))
+    out["links"].push_back({{"href", c.base() + "/studies/" + row.id + "/plots/" + name + ".svg"},
+                            {"rel", "describedby"}, {"type", "image/svg+xml"}, {"title", name}});
   return out;
 }
 
@@ -217,7 +220,9 @@ Reply submit_study_text(Ctx& c, const std::string& text) {
   NewStudy ns{c.who.name, study.name, stored.dump(), {}};
   for (std::size_t i : study.run_order()) {
     const auto& m = study.members[i];
-    ns.members.push_back({static_cast<int>(m.index), m.spec.name, m.case_doc.dump(), m.axis_values.dump()});
+    const auto estimate = submission_estimate(c.svc, m.spec);
+    ns.members.push_back({static_cast<int>(m.index), m.spec.name, m.case_doc.dump(), m.axis_values.dump(),
+                          estimate ? estimate->dump() : ""});
   }
   const StudyRow row = c.svc.store.create_study(ns);
   c.svc.workers.wake();
@@ -239,6 +244,24 @@ Reply study_table_csv(Ctx& c, const std::string& id) {
   Reply r;
   r.content_type = "text/csv; charset=utf-8";
   r.body = api::study_table_csv(st.study, st.rows);
+  return r;
+}
+
+Reply study_plot(Ctx& c, const std::string& id, const std::string& file) {
+  const auto row = visible_study(c, id);
+  if (!row) return no_such_study(id);
+  const StudyState st = study_state(c, *row);
+  const json table = api::study_table_json(st.study, st.rows);
+  const std::string name = file.ends_with(".svg") ? file.substr(0, file.size() - 4) : std::string();
+  const auto svg = name.empty() ? std::nullopt : api::study_plot_svg(table, name);
+  if (!svg) {
+    std::string names;
+    for (const auto& n : api::study_plot_names(table)) names += (names.empty() ? "" : ", ") + n + ".svg";
+    return problem(http::status::not_found, "not-found", "No such plot", "this study's plots are " + names);
+  }
+  Reply r;
+  r.content_type = "image/svg+xml";
+  r.body = *svg;
   return r;
 }
 

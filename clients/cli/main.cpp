@@ -3,6 +3,7 @@
 //              [--checkpoint FILE [--checkpoint-every SECONDS] [--resume]]
 //   liqsph validate CASE.json
 //   liqsph study STUDY.json [--out DIR] [--threads N] [--dry-run]   (study_command.hpp)
+//   liqsph estimate CASE.json [--threads N] [--json] [--server URL]  (estimate_command.hpp)
 //   liqsph submit | status | watch | fetch ...   a liqsphd daemon (remote_commands.hpp)
 //   liqsph --help | -h | help | --version          (exit 0)
 // With --checkpoint, SIGINT/SIGTERM suspend the run after a checkpoint (exit 5); --resume
@@ -22,6 +23,7 @@
 #include "clients/cli/exit_codes.hpp"
 #include "clients/cli/progress_printer.hpp"
 #include "clients/cli/remote_commands.hpp"
+#include "clients/cli/estimate_command.hpp"
 #include "clients/cli/study_command.hpp"
 #include "core/error.hpp"
 #include "core/io/hdf5_handles.hpp"
@@ -51,6 +53,8 @@ int usage(bool asked = false) {
                "       liqsph validate CASE.json\n"
                "       liqsph study STUDY.json [--out DIR] [--threads N] [--dry-run]   a convergence or\n"
                "                                  sensitivity study, members run here (liqsph study -h)\n"
+               "       liqsph estimate CASE.json [--threads N] [--json] [--server URL]   what it will\n"
+               "                                  cost, without running it (liqsph estimate -h)\n"
                "       liqsph xdmf RESULTS.xdmf   point a moved or downloaded sidecar at the results.h5\n"
                "                                  beside it (by absolute path, as ParaView needs)\n"
                "       liqsph submit|status|watch|fetch ...   (liqsph submit -h for the remote commands)\n"
@@ -95,6 +99,7 @@ int main(int argc, char** argv) {
   if (argc >= 2 && is_help(argv[1])) return usage(true);
   if (argc >= 2 && liqsph::cli::is_remote_command(argv[1])) return liqsph::cli::run_remote_command(argc, argv);
   if (argc >= 2 && !std::strcmp(argv[1], "study")) return liqsph::cli::run_study_command(argc, argv);
+  if (argc >= 2 && !std::strcmp(argv[1], "estimate")) return liqsph::cli::run_estimate_command(argc, argv);
   for (int i = 2; i < argc; ++i)
     if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) return usage(true);
   if (argc < 3) return usage();

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "api/study_spec.hpp"
+#include "api/study_plots.hpp"
 #include "api/study_table.hpp"
 #include "api/validation_error.hpp"
 #include "clients/cli/exit_codes.hpp"
@@ -37,7 +38,9 @@ int study_usage(bool asked) {
                "usage: liqsph study STUDY.json [--out DIR] [--threads N] [--dry-run] [--cases-dir DIR]\n"
                "       liqsph study STUDY.json --server URL [--token T] [--out DIR]\n"
                "  runs every member of a study here, cheapest first, into DIR/member-NNN (default\n"
-               "  out/<study name>); DIR/study.json and DIR/table.csv hold the table so far.\n"
+               "  out/<study name>); DIR/study.json and DIR/table.csv hold the table so far, and\n"
+               "  DIR/plots/*.svg its plots (error against wall time, cost against particles, each\n"
+               "  quantity against the spacing).\n"
                "  --dry-run: validate and list the members with their estimated cost, run nothing.\n"
                "  --server: submit it to a liqsphd daemon (POST /studies), wait, print the table and\n"
                "  write it to DIR/study.json (--token, else $LIQSPH_TOKEN).\n"
@@ -95,6 +98,13 @@ std::optional<json> find_shipped_case(const std::string& name, const std::string
   return std::nullopt;
 }
 
+// DIR/plots/<name>.svg for every plot the table can draw (api/study_plots.hpp)
+void write_plots(const fs::path& out_dir, const json& table) {
+  fs::create_directories(out_dir / "plots");
+  for (const std::string& name : api::study_plot_names(table))
+    if (const auto svg = api::study_plot_svg(table, name)) write_atomically(out_dir / "plots" / (name + ".svg"), *svg);
+}
+
 // POST /studies, then GET /studies/{id} each second until no member waits or runs.
 int run_on_server(const std::string& text, const std::string& server, const std::string& token,
                   const std::string& out_dir, const api::Study* local) {
@@ -135,6 +145,7 @@ int run_on_server(const std::string& text, const std::string& server, const std:
   }
   fs::create_directories(out_dir);
   write_atomically(fs::path(out_dir) / "study.json", j["table"].dump(2) + "\n");
+  write_plots(out_dir, j["table"]);
   if (local) std::printf("\n%s", api::study_table_text(*local, j["table"]).c_str());
   std::printf("table: %s\n", (fs::path(out_dir) / "study.json").string().c_str());
   return j.value("status", "") == "successful" ? kExitOk : kExitUnstable;
@@ -228,6 +239,7 @@ int run_study_command(int argc, char** argv) {
       const json table = api::study_table_json(study, rows);
       write_atomically(fs::path(out_dir) / "study.json", table.dump(2) + "\n");
       write_atomically(fs::path(out_dir) / "table.csv", api::study_table_csv(study, rows));
+      write_plots(out_dir, table);
     }
     const json table = api::study_table_json(study, rows);
     std::printf("\n%s", api::study_table_text(study, table).c_str());

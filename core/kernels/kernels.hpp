@@ -170,4 +170,15 @@ inline double kernel_support(KernelKind kind) {
   return with_kernel<2>(kind, [](auto k) { return decltype(k)::support(); });
 }
 
+// The kernel's name as cases spell it (schemas/case.schema.json, numerics.kernel).
+inline const char* kernel_name(KernelKind k) {
+  switch (k) {
+    case KernelKind::Quintic: return "quintic";
+    case KernelKind::CubicSpline: return "cubic_spline";
+    case KernelKind::WendlandC2: return "wendland_c2";
+    case KernelKind::Gaussian: return "gaussian";
+  }
+  return "quintic";
+}
+
 }  // namespace liqsph::kernels

@@ -11,11 +11,13 @@
 
 #include "core/error.hpp"
 #include "core/fields.hpp"
+#include "core/kernels/kernels.hpp"
 #include "core/sim/cancel.hpp"
 #include "core/sim/checkpoint.hpp"
 #include "core/sim/finite_guard.hpp"
 #include "core/sim/probes.hpp"
 #include "core/sim/simulation.hpp"
+#include "core/studies/scene_estimate.hpp"
 
 namespace liqsph {
 
@@ -116,6 +118,9 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
   double next_probe = 0.0;
   double earlier_wall_s = 0.0;  // wall time of the sessions before this one
   RunSummary summary;
+  summary.threads = omp_get_max_threads();
+  summary.fluid_particles = sim.fluid_count();
+  summary.cost_key = studies::cost_key(D, kernels::kernel_name(spec.kernel), header.modules);
   summary.settling = control.resume_from.empty() || !spec.initial_settling
                          ? sim.settling_summary()
                          : "resumed from a checkpoint: the settling ran before the first session";
@@ -217,6 +222,9 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
     out.put("run.viscosity.viscous_dt_min", vr.viscous_dt_min);
     out.put("run.viscosity.other_dt_min", vr.other_dt_min);
     out.put("run.viscosity.viscous_limited_steps", static_cast<std::int64_t>(vr.viscous_limited_steps));
+    for (std::size_t k = 0; k < kStepLimits; ++k)
+      out.put(std::string("run.time_step.") + step_limit_name(static_cast<StepLimit>(k)),
+              static_cast<std::int64_t>(summary.time_steps.steps[k]));
     out.put_array("run.probe_particle_ids", probes.tracked_ids());
     sink.checkpoint(out);
     out.commit();
@@ -246,6 +254,9 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
     vr.viscous_dt_min = in.get_f64("run.viscosity.viscous_dt_min");
     vr.other_dt_min = in.get_f64("run.viscosity.other_dt_min");
     vr.viscous_limited_steps = static_cast<long>(in.get_i64("run.viscosity.viscous_limited_steps"));
+    for (std::size_t k = 0; k < kStepLimits; ++k)  // absent in checkpoints written before the count existed
+      if (const std::string key = std::string("run.time_step.") + step_limit_name(static_cast<StepLimit>(k)); in.has(key))
+        summary.time_steps.steps[k] = static_cast<long>(in.get_i64(key));
     summary.resumed = true;
     summary.resumed_from_time = sim.time();
     summary.resumed_from_step = sim.steps();
@@ -309,6 +320,7 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
         vr.viscous_dt_min = std::min(vr.viscous_dt_min, dv);
         vr.other_dt_min = std::min(vr.other_dt_min, other);
         if (spec.time_step.adaptive ? dv < other : sim.last_dt() > dv) ++vr.viscous_limited_steps;
+        summary.time_steps.count(sim.last_step_limit());
       }
       if (stop) {
         stop_unstable(*stop);

@@ -100,6 +100,12 @@ class Simulation {
   std::size_t fluid_count() const { return fluid_.size(); }
   std::size_t wall_count() const { return wall_count_; }
   double smoothing_length() const { return h_; }
+  // Bytes of the particle arrays, the cell grid and the reorder scratch: the step's working
+  // set (the implicit solver's vectors, probes and output buffers come on top).
+  std::size_t state_bytes() const;
+  // Why the built state is not a scene at rest in equilibrium, "" when it is (what an
+  // "auto" initial settling asks before it settles; core/sim/settling.cpp).
+  std::string at_rest_reason() const;
   // What numerics.initial_settling did ("" when the case names none): settled for how
   // long, or (auto) why the scene was not settled or why the settling was given up.
   const std::string& settling_summary() const { return settling_summary_; }
@@ -130,6 +136,11 @@ class Simulation {
   bool implicit_viscosity() const { return implicit_.has_value(); }
   ImplicitViscosityStats implicit_viscosity_stats() const { return implicit_ ? implicit_->stats() : ImplicitViscosityStats{}; }
   double last_other_dt_bound() const { return dt_other_; }
+  // The adaptive step's bounds at the current state (Morris et al. 1997 eqs. 9-11), s;
+  // infinite where a bound does not apply.
+  TimeStepBounds time_step_bounds() const;
+  // What set the last step's size (core/sim/time_step_report.hpp).
+  StepLimit last_step_limit() const { return last_limit_; }
 
   // Current slot of the particle with original id `id`.
   std::uint32_t slot_of(std::int32_t id) const { return slot_of_id_[static_cast<std::size_t>(id)]; }
@@ -139,10 +150,9 @@ class Simulation {
   void compile_pipeline();
   void evaluate_forces();  // neighbour search .. walls, at the current x, v_eval, rho_eval
   void settle(const SettlingSpec& s);  // damped settling before t = 0 (core/sim/settling.cpp)
-  std::string at_rest_reason() const;  // "" when the built state is a scene at rest
   void reorder_by_cell();
   double stable_dt() const;
-  void dt_bounds(double& viscous, double& other) const;
+  void dt_bounds(double& viscous, double& other, StepLimit* other_limit = nullptr) const;
   void compile_rheology();
   Vec<D> hydrostatic_gravity() const;
   Vec<D> balanced_gravity() const;  // hydrostatic_gravity() / M, core/scene/hydrostatic.hpp
@@ -171,6 +181,8 @@ class Simulation {
   rheology::ViscosityRange visc_range_;
   double viscosity_cap_ = 0.0;
   double dt_viscous_ = 0.0, dt_other_ = 0.0;
+  StepLimit other_limit_ = StepLimit::MaxDt;  // which of CFL, force, dt_max set dt_other_
+  StepLimit last_limit_ = StepLimit::Fixed;
 
   // pipeline modules (std::optional: absent modules do not exist at all)
   ModuleClock kick_drift_{"integrator.kick_drift"};

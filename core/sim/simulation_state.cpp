@@ -142,6 +142,21 @@ void Simulation<D>::load_state(const CheckpointReader& in) {
   }
 }
 
+template <int D>
+std::size_t Simulation<D>::state_bytes() const {
+  std::size_t bytes = 0;
+  // for_each_array only reads here; it is non-const because reorder and restore write
+  const_cast<ParticleSet<D>&>(P_).for_each_array(
+      [&](const char*, const auto& f) { bytes += f.capacity() * sizeof(f[0]); });
+  // the cell grid: two offsets per cell, and a cell index and a slot per particle
+  bytes += 2 * (grid_.cell_count() + 1) * sizeof(std::uint32_t) + 2 * P_.size() * sizeof(std::uint32_t);
+  // the reorder's scratch: one buffer of the widest element type
+  bytes += P_.size() * sizeof(Mat<D>);
+  return bytes;
+}
+
+template std::size_t Simulation<2>::state_bytes() const;
+template std::size_t Simulation<3>::state_bytes() const;
 template void Simulation<2>::save_state(CheckpointWriter&) const;
 template void Simulation<3>::save_state(CheckpointWriter&) const;
 template void Simulation<2>::load_state(const CheckpointReader&);

@@ -45,18 +45,31 @@ void Simulation<D>::evaluate_forces() {
 }
 
 template <int D>
-void Simulation<D>::dt_bounds(double& viscous, double& other) const {
+TimeStepBounds Simulation<D>::time_step_bounds() const {
   const TimeStepSpec& ts = spec_.time_step;
   // Morris et al. 1997 (eqs. 9-11): CFL on c (+ the flow speed, for safety in fast
   // free-surface flows), the force condition and the viscous diffusion condition. With a
   // rheology nu_max is the largest mu_eff / rho: the regularisation cap sets it.
   const MonitorValues& m = monitors_;
-  other = ts.dt_max;
-  if (m.max_sound_speed + m.max_speed > 0) other = std::min(other, ts.cfl * h_ / (m.max_sound_speed + m.max_speed));
-  if (m.max_acceleration > 0) other = std::min(other, ts.force * std::sqrt(h_ / m.max_acceleration));
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  TimeStepBounds b;
+  b.dt_max = ts.dt_max;
+  b.cfl = m.max_sound_speed + m.max_speed > 0 ? ts.cfl * h_ / (m.max_sound_speed + m.max_speed) : inf;
+  b.force = m.max_acceleration > 0 ? ts.force * std::sqrt(h_ / m.max_acceleration) : inf;
   // the implicit solve is unconditionally stable in the viscous term: no viscous bound
-  viscous = m.max_kinematic_viscosity > 0 && !implicit_ ? ts.viscous * h_ * h_ / m.max_kinematic_viscosity
-                                          : std::numeric_limits<double>::infinity();
+  b.viscous = m.max_kinematic_viscosity > 0 && !implicit_ ? ts.viscous * h_ * h_ / m.max_kinematic_viscosity : inf;
+  return b;
+}
+
+template <int D>
+void Simulation<D>::dt_bounds(double& viscous, double& other, StepLimit* other_limit) const {
+  const TimeStepBounds b = time_step_bounds();
+  viscous = b.viscous;
+  other = b.dt_max;
+  StepLimit limit = StepLimit::MaxDt;
+  if (b.cfl < other) other = b.cfl, limit = StepLimit::Cfl;
+  if (b.force < other) other = b.force, limit = StepLimit::Force;
+  if (other_limit) *other_limit = limit;
 }
 
 template <int D>
@@ -74,9 +87,10 @@ double Simulation<D>::next_dt() const {
 
 template <int D>
 std::optional<StopReason> Simulation<D>::step() {
-  dt_bounds(dt_viscous_, dt_other_);
+  dt_bounds(dt_viscous_, dt_other_, &other_limit_);
   double dt = stable_dt();
-  if (dt_clamp_ > 0 && dt_clamp_ < dt) dt = dt_clamp_;
+  last_limit_ = !spec_.time_step.adaptive ? StepLimit::Fixed : dt_viscous_ < dt_other_ ? StepLimit::Viscous : other_limit_;
+  if (dt_clamp_ > 0 && dt_clamp_ < dt) dt = dt_clamp_, last_limit_ = StepLimit::Output;
   dt_clamp_ = 0.0;
   if (spec_.time_step.adaptive && dt < spec_.time_step.dt_min) {
     StopReason r{"time_step", dt, spec_.time_step.dt_min, time_, steps_, {}};
@@ -207,6 +221,7 @@ std::optional<StopReason> Simulation<D>::step() {
 #define LIQSPH_STEP_MEMBERS(D)                                  \
   template void Simulation<D>::evaluate_forces();               \
   template double Simulation<D>::stable_dt() const;             \
+  template TimeStepBounds Simulation<D>::time_step_bounds() const; \
   template double Simulation<D>::next_dt() const;               \
   template std::optional<StopReason> Simulation<D>::step();
 LIQSPH_STEP_MEMBERS(2)

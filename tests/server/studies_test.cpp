@@ -57,6 +57,13 @@ TEST(Studies, APoiseuilleStudySurvivesKillDashNineAndObservesSecondOrder) {
   EXPECT_EQ(csv.status, 200);
   EXPECT_EQ(std::count(csv.body.begin(), csv.body.end(), '\n'), 5) << csv.body;  // a header and 4 members
   EXPECT_EQ(csv.body.rfind("member,spacing,outcome", 0), 0u) << csv.body;
+  // the plots, linked from the study
+  const auto plot = d->get("/studies/" + id + "/plots/error-vs-wall.svg");
+  EXPECT_EQ(plot.status, 200);
+  EXPECT_EQ(plot.body.rfind("<svg", 0), 0u) << plot.body.substr(0, 200);
+  EXPECT_EQ(d->get("/studies/" + id + "/plots/linf_error-vs-spacing.svg").status, 200);
+  EXPECT_NE(s.dump().find("/plots/cost-vs-particles.svg"), std::string::npos);
+  EXPECT_EQ(d->get("/studies/" + id + "/plots/nothing.svg").status, 404);
 
   // DELETE dismisses every member
   EXPECT_EQ(d->del("/studies/" + id).status, 200);

@@ -187,8 +187,12 @@ TEST(Pipeline, ImplicitViscosityIsAbsentUnlessNamed) {
     EXPECT_TRUE(has(names, "viscosity.implicit[morris,cg.jacobi]"));
     EXPECT_EQ(sim.implicit_viscosity_stats().solves, 6);  // one after each half kick
     for (const auto& m : sim.module_timings()) {
-      if (has({m.name}, "integrator.")) EXPECT_EQ(m.calls, 3) << m.name;
-      if (has({m.name}, "viscosity.implicit")) EXPECT_EQ(m.calls, 6) << m.name;
+      if (has({m.name}, "integrator.")) {
+        EXPECT_EQ(m.calls, 3) << m.name;
+      }
+      if (has({m.name}, "viscosity.implicit")) {
+        EXPECT_EQ(m.calls, 6) << m.name;
+      }
     }
     EXPECT_TRUE(std::isinf(sim.last_viscous_dt_bound()));
   }

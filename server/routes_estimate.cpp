@@ -1,0 +1,74 @@
+// POST /estimate (issue 10 §4): what a case will cost on this server, without running it.
+// The scene is built (particles, the first step's bounds, memory) and the wall time comes
+// from a cost model calibrated on the jobs this server has finished (core/studies/cost_model.hpp),
+// at this server's threads per worker. Every submitted job carries the same estimate, made
+// at submission, in its status beside the run's own ETA.
+#include <nlohmann/json.hpp>
+
+#include "api/case_parser.hpp"
+#include "api/estimate_json.hpp"
+#include "api/status_json.hpp"
+#include "core/studies/scene_estimate.hpp"
+#include "server/admission.hpp"
+#include "server/problem.hpp"
+#include "server/routes.hpp"
+
+namespace liqsphd {
+
+using nlohmann::json;
+
+namespace {
+
+// The newest completed jobs the model calibrates on.
+constexpr int kCalibrationJobs = 500;
+
+// Scenes past this many fluid particles (by the boxes' volume) are estimated at submission
+// without being built: building takes about a second per 10^5 particles on the HTTP thread.
+constexpr double kBuildAtSubmissionParticles = 1e5;
+
+}  // namespace
+
+json case_estimate(Service& svc, const liqsph::CaseSpec& spec) {
+  liqsph::studies::CostModel model;
+  for (const std::string& text : svc.store.finished_summaries(kCalibrationJobs)) {
+    liqsph::studies::CostRecord r;
+    if (liqsph::api::cost_record_from_summary(json::parse(text, nullptr, false), r)) model.add(r);
+  }
+  const liqsph::studies::SceneEstimate e = liqsph::studies::estimate_scene(spec);
+  const int threads = svc.config.threads_per_worker;
+  const auto p = model.predict(e.cost_key, e.dimension, e.kernel, threads, e.particle_steps);
+  return liqsph::api::estimate_json(spec, e, p, threads);
+}
+
+std::optional<json> submission_estimate(Service& svc, const liqsph::CaseSpec& spec) {
+  if (liqsph::studies::rough_fluid_particles(spec) > kBuildAtSubmissionParticles) return std::nullopt;
+  try {
+    return case_estimate(svc, spec);
+  } catch (const std::exception&) {
+    return std::nullopt;  // the worker will report what the scene cannot be
+  }
+}
+
+Reply estimate_case(Ctx& c) {
+  if (!json_content_type(c.req)) return not_json(c.req, "the case");
+  if (!nesting_within(c.req.body(), 32)) return too_deep();
+  liqsph::CaseSpec spec;
+  try {
+    spec = liqsph::api::parse_case(c.req.body());
+  } catch (const liqsph::api::ValidationError& e) {
+    return invalid_case(e);
+  } catch (const nlohmann::json::exception& e) {
+    return problem(http::status::bad_request, "malformed-json", "The body is not valid JSON", e.what());
+  }
+  // a case this server would refuse is not built either
+  if (const auto limits = admission_violations(spec, c.svc.config.limits); !limits.empty())
+    return problem(http::status::unprocessable_entity, "limit-exceeded", "The case exceeds this server's limits",
+                   limits.front().message, {{"violations", liqsph::api::violations_json(limits)}});
+  try {
+    return json_reply(case_estimate(c.svc, spec));
+  } catch (const std::exception& e) {
+    return problem(http::status::unprocessable_entity, "invalid-case", "The scene cannot be built", e.what());
+  }
+}
+
+}  // namespace liqsphd
