@@ -13,6 +13,7 @@
 #include "server/range_file_body.hpp"
 #include "server/router.hpp"
 #include "server/stream_session.hpp"
+#include "server/study_stream_session.hpp"
 
 namespace liqsphd {
 
@@ -72,7 +73,10 @@ class Session : public std::enable_shared_from_this<Session> {
     if (r.stream) {
       svc_.metrics.observe_request(r.route, 200, took);
       stream_.expires_never();
-      std::make_shared<StreamSession>(std::move(stream_), svc_, *r.stream, std::move(buffer_))->start();
+      if (!r.stream->study_id.empty())
+        std::make_shared<StudyStreamSession>(std::move(stream_), svc_, *r.stream)->start();
+      else
+        std::make_shared<StreamSession>(std::move(stream_), svc_, *r.stream, std::move(buffer_))->start();
       return;
     }
     const bool head = req.method() == http::verb::head;

@@ -27,6 +27,9 @@ struct StreamStart {
   // Header lines ("Name: value\r\n" each) the stream's head must carry besides its own:
   // the CORS headers route() gives an allowed origin.
   std::string extra_headers;
+  // A study's stream (GET /studies/{id}/events, study_stream_session.hpp) instead of a job's:
+  // the study's id, and "http://host" for the members' links.
+  std::string study_id, base;
 };
 
 struct Reply {

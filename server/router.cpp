@@ -121,6 +121,8 @@ Reply dispatch(Ctx& c) {
   }
   if (n == 3 && s[0] == "studies" && s[2] == "table.csv")
     return only(get, "GET", "/studies/{id}/table.csv", [&] { return study_table_csv(c, s[1]); });
+  if (n == 3 && s[0] == "studies" && s[2] == "events")
+    return only(get, "GET", "/studies/{id}/events", [&] { return study_events(c, s[1]); });
   if (n == 4 && s[0] == "studies" && s[2] == "plots")
     return only(get, "GET", "/studies/{id}/plots/{name}.svg", [&] { return study_plot(c, s[1], s[3]); });
   if (n == 1 && s[0] == "estimate")

@@ -84,6 +84,7 @@ Reply study_schema(Ctx& c);
 Reply study_status(Ctx& c, const std::string& id);
 Reply study_dismiss(Ctx& c, const std::string& id);
 Reply study_table_csv(Ctx& c, const std::string& id);  // GET /studies/{id}/table.csv
+Reply study_events(Ctx& c, const std::string& id);  // GET /studies/{id}/events (SSE)
 Reply study_plot(Ctx& c, const std::string& id, const std::string& file);  // GET /studies/{id}/plots/{name}.svg
 
 // routes_estimate.cpp (issue 10 §4): POST /estimate, and the estimate stored with each job

@@ -5,6 +5,7 @@
 // resumed member counts its whole run), with the analysis of api/study_table.hpp.
 // DELETE /studies/{id} dismisses every member, as DELETE /jobs/{id} does one job.
 #include <algorithm>
+#include <charconv>
 
 #include "api/case_parser.hpp"
 #include "api/status_json.hpp"
@@ -15,6 +16,7 @@
 #include "core/studies/quantity.hpp"
 #include "server/admission.hpp"
 #include "server/job_json.hpp"
+#include "server/study_state.hpp"
 #include "server/problem.hpp"
 #include "server/routes.hpp"
 
@@ -46,64 +48,9 @@ Reply no_such_study(const std::string& id) {
   return problem(http::status::not_found, "no-such-study", "No such study", "no study '" + id + "'");
 }
 
-// A stored study, its members' jobs and the rows of those that finished.
-struct StudyState {
-  api::Study study;
-  json list = json::array();
-  std::vector<api::MemberResult> rows;
-  std::map<std::string, int> count;
-  int members = 0;
-};
-
-StudyState study_state(Ctx& c, const StudyRow& row) {
-  StudyState st;
-  const json doc = json::parse(row.study_json);
-  st.study = api::parse_study(doc, {}, {static_cast<std::size_t>(1) << 20});  // base stored inline
-  const api::Study& study = st.study;
-  const auto members = c.svc.store.study_members(row.id);
-  st.members = static_cast<int>(members.size());
-  json& list = st.list;
-  std::vector<api::MemberResult>& rows = st.rows;
-  std::map<std::string, int>& count = st.count;
-  for (const auto& m : members) {
-    const JobRow& job = m.job;
-    ++count[job.status];
-    list.push_back({{"member", m.member},
-                    {"jobID", job.id},
-                    {"status", job.status},
-                    {"progress", job.progress},
-                    {"axis_values", json::parse(m.axis_values_json)},
-                    {"links", json::array({{{"href", c.base() + "/jobs/" + job.id}, {"rel", "monitor"},
-                                            {"type", "application/json"}}})}});
-    if (job.status != "successful" && job.status != "failed") continue;
-    if (job.summary_json.empty() || m.member < 0 || static_cast<std::size_t>(m.member) >= study.members.size()) continue;
-    const json summary = json::parse(job.summary_json);
-    const json header = job.header_json.empty() ? json::object() : json::parse(job.header_json);
-    const api::StudyMember& spec_member = study.members[static_cast<std::size_t>(m.member)];
-    liqsph::studies::QuantityRecorder recorder(spec_member.spec, study.quantities);
-    const auto why = liqsph::io::replay_results(c.svc.workers.job_dir(job.id) / "results.h5", recorder);
-    api::MemberResult r;
-    r.index = spec_member.index;
-    r.axis_values = spec_member.axis_values;
-    r.outcome = summary.value("outcome", std::string("failed"));
-    r.reason = why.empty() ? summary.value("reason", std::string()) : why;
-    r.particles = header.value("fluid_particles", std::size_t{0});
-    r.steps = summary.value("steps", 0L);
-    r.time = summary.value("time", 0.0);
-    r.wall_seconds = summary.value("wall_seconds", 0.0);
-    r.cpu_seconds = -1.0;  // a worker's threads share the process: not measured per job (null)
-    r.mean_dt = r.steps > 0 ? r.time / static_cast<double>(r.steps) : 0.0;
-    r.dt_bound = summary.contains("time_step") ? summary["time_step"].value("limited_by", std::string()) : std::string();
-    r.particle_steps_per_second = summary.value("particle_steps_per_second", 0.0);
-    r.quantities = why.empty() ? recorder.values() : std::vector<std::optional<double>>(study.quantities.size());
-    rows.push_back(std::move(r));
-  }
-  return st;
-}
-
 // The study as the client sees it: overall status, members, the table so far.
 json study_json(Ctx& c, const StudyRow& row) {
-  const StudyState st = study_state(c, row);
+  const StudyState st = study_state(c.svc, row, c.base());
   const auto& count = st.count;
   const int n = st.members;
   json out{{"studyID", row.id}, {"name", row.name}, {"created", rfc3339(row.created)}};
@@ -120,7 +67,9 @@ json study_json(Ctx& c, const StudyRow& row) {
   out["table"] = api::study_table_json(st.study, st.rows);
   out["links"] = json::array({{{"href", c.base() + "/studies/" + row.id}, {"rel", "self"}, {"type", "application/json"}},
                               {{"href", c.base() + "/studies/" + row.id + "/table.csv"}, {"rel", "alternate"},
-                               {"type", "text/csv"}}});
+                               {"type", "text/csv"}},
+                              {{"href", c.base() + "/studies/" + row.id + "/events"}, {"rel", "monitor"},
+                               {"type", "text/event-stream"}}});
   for (const std::string& name : api::study_plot_names(out["table"]))
     out["links"].push_back({{"href", c.base() + "/studies/" + row.id + "/plots/" + name + ".svg"},
                             {"rel", "describedby"}, {"type", "image/svg+xml"}, {"title", name}});
@@ -240,7 +189,7 @@ Reply study_status(Ctx& c, const std::string& id) {
 Reply study_table_csv(Ctx& c, const std::string& id) {
   const auto row = visible_study(c, id);
   if (!row) return no_such_study(id);
-  const StudyState st = study_state(c, *row);
+  const StudyState st = study_state(c.svc, *row, c.base());
   Reply r;
   r.content_type = "text/csv; charset=utf-8";
   r.body = api::study_table_csv(st.study, st.rows);
@@ -250,7 +199,7 @@ Reply study_table_csv(Ctx& c, const std::string& id) {
 Reply study_plot(Ctx& c, const std::string& id, const std::string& file) {
   const auto row = visible_study(c, id);
   if (!row) return no_such_study(id);
-  const StudyState st = study_state(c, *row);
+  const StudyState st = study_state(c.svc, *row, c.base());
   const json table = api::study_table_json(st.study, st.rows);
   const std::string name = file.ends_with(".svg") ? file.substr(0, file.size() - 4) : std::string();
   const auto svg = name.empty() ? std::nullopt : api::study_plot_svg(table, name);
@@ -262,6 +211,31 @@ Reply study_plot(Ctx& c, const std::string& id, const std::string& file) {
   Reply r;
   r.content_type = "image/svg+xml";
   r.body = *svg;
+  return r;
+}
+
+Reply study_events(Ctx& c, const std::string& id) {
+  const auto row = visible_study(c, id);
+  if (!row) return no_such_study(id);
+  StreamStart s;
+  s.study_id = id;
+  s.base = c.base();
+  std::string last;
+  if (auto it = c.req.find("Last-Event-ID"); it != c.req.end()) last = std::string(it->value());
+  else if (auto q = c.query.find("last_event_id"); q != c.query.end()) last = q->second;
+  if (!last.empty()) {
+    const auto [end, ec] = std::from_chars(last.data(), last.data() + last.size(), s.after);
+    if (ec != std::errc() || end != last.data() + last.size() || s.after < 0)
+      return problem(http::status::bad_request, "bad-last-event-id", "Bad Last-Event-ID",
+                     "Last-Event-ID is the id of an event this stream sent (a non-negative integer)");
+  }
+  if (c.svc.metrics.open_streams.load() >= c.svc.config.limits.max_streams)
+    return problem(http::status::service_unavailable, "too-many-streams", "Too many open streams",
+                   "this server holds at most " + std::to_string(c.svc.config.limits.max_streams) +
+                       " streams; poll GET /studies/{id} or retry later")
+        .header("Retry-After", "10");
+  Reply r;
+  r.stream = s;
   return r;
 }
 

@@ -103,9 +103,9 @@ std::string replay_results(const std::filesystem::path& h5, ResultSink& sink) {
 
   if (H5Lexists(f.get(), "/snapshots", H5P_DEFAULT) > 0) {
     GroupHandle snaps(H5Gopen2(f.get(), "/snapshots", H5P_DEFAULT));
-    const auto names = links(snaps.get());  // zero-padded: the last in name order is the last written
-    if (!names.empty()) {
-      GroupHandle g(H5Gopen2(snaps.get(), names.back().c_str(), H5P_DEFAULT));
+    // zero-padded names: name order is the order they were written
+    for (const std::string& snap : links(snaps.get())) {
+      GroupHandle g(H5Gopen2(snaps.get(), snap.c_str(), H5P_DEFAULT));
       SnapshotView view;
       h5::read_attr_double(g.get(), "time", view.time);
       std::vector<Table> fields;

@@ -1,6 +1,7 @@
 #pragma once
 // Plays a result file (core/io/LAYOUT.md) back into a ResultSink: begin() with the probes'
-// layouts, probe_samples() with every recorded row, snapshot() with the last snapshot. So an
+// layouts, probe_samples() with every recorded row, snapshot() with every snapshot in the
+// order they were written (a study quantity may compare at any of them). So an
 // observer that watched a live run (a study's QuantityRecorder) gives the same answer from
 // the file afterwards: the service computes a study member's quantities from its results.h5,
 // however many times the run was suspended and resumed.

@@ -143,3 +143,47 @@ TEST(Studies, TheSphStudyProcessRunsAStudyOfInlineCases) {
 }
 
 }  // namespace
+
+// GET /studies/{id}/events: each member's completion with its table row, ids fixed by the
+// order the members finished, then "end" with the analysis; Last-Event-ID replays the rest.
+TEST(Studies, TheEventStreamCarriesEveryMembersRowThenTheAnalysis) {
+  auto root = make_temp_dir("studies-events");
+  Daemon d(root);
+  auto r = d.post("/studies", json::parse(source_file("studies/couette-refine.json")).dump());
+  ASSERT_EQ(r.status, 201) << r.body;
+  const std::string id = r.json()["studyID"];
+  EXPECT_NE(r.body.find("/studies/" + id + "/events"), std::string::npos);  // linked as its monitor
+  const auto stream = d.get("/studies/" + id + "/events");  // ends by itself after "end"
+  ASSERT_EQ(stream.status, 200);
+  EXPECT_EQ(stream.header("content-type"), "text/event-stream; charset=utf-8");
+  std::vector<SseEvent> members, ends;
+  for (const auto& e : parse_sse(stream.body)) {
+    if (e.event == "member") members.push_back(e);
+    if (e.event == "end") ends.push_back(e);
+  }
+  ASSERT_EQ(members.size(), 3u) << stream.body;
+  ASSERT_EQ(ends.size(), 1u) << stream.body;
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    EXPECT_EQ(members[k].id, static_cast<long>(k + 1));
+    const json m = json::parse(members[k].data);
+    EXPECT_EQ(m["status"], "successful");
+    EXPECT_TRUE(m["row"]["quantities"]["linf_error_t0.1"].is_number()) << m.dump();
+  }
+  EXPECT_EQ(ends[0].id, 4);
+  const json end = json::parse(ends[0].data);
+  EXPECT_EQ(end["status"], "successful");
+  bool order = false;
+  for (const json& a : end["analysis"])
+    if (a["quantity"] == "linf_error_t0.1") order = a["observed_order"].get<double>() > 1.7;
+  EXPECT_TRUE(order) << end.dump();
+
+  // a reconnect after the first completion replays the other two and the end
+  const auto replay = parse_sse(d.get("/studies/" + id + "/events", {{"Last-Event-ID", "1"}}).body);
+  std::vector<long> ids;
+  for (const auto& e : replay)
+    if (e.id > 0) ids.push_back(e.id);
+  EXPECT_EQ(ids, (std::vector<long>{2, 3, 4}));
+  EXPECT_EQ(json::parse(replay.back().data)["status"], "successful");
+  EXPECT_EQ(d.get("/studies/" + id + "/events", {{"Last-Event-ID", "x"}}).status, 400);
+  EXPECT_EQ(d.get("/studies/0123/events").status, 404);
+}
