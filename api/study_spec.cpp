@@ -188,14 +188,29 @@ Study parse_study(const json& doc, const CaseResolver& resolve, const StudyLimit
     problems.push_back({"/axes", "limit", "the axes make more than " + std::to_string(limits.max_members) +
                                               " members, the most this server runs in one study"});
 
-  // the quantities of interest
+  // the quantities of interest: the study's, else the base case's defaults (a shipped case
+  // names what an engineer looks at first), checked as the study's own would be
   std::set<std::string> probe_names;
   for (const ProbeSpec& p : base.probes) probe_names.insert(p.name);
+  json quantities;
+  std::string q_prefix = "/quantities/";
   if (doc.contains("quantities")) {
+    quantities = doc["quantities"];
+  } else if (study.base.contains("quantities")) {
+    json with = doc;
+    with["quantities"] = study.base["quantities"];
+    auto v = detail::validate_study_schema(with);
+    for (auto& x : v)
+      if (x.pointer.rfind("/quantities", 0) == 0) x.pointer = "/base" + x.pointer;
+    if (!v.empty()) throw ValidationError(std::move(v));
+    quantities = study.base["quantities"];
+    q_prefix = "/base/quantities/";
+  }
+  if (!quantities.is_null()) {
     std::set<std::string> qnames;
-    for (std::size_t q = 0; q < doc["quantities"].size(); ++q) {
-      const json& j = doc["quantities"][q];
-      const std::string at = "/quantities/" + std::to_string(q);
+    for (std::size_t q = 0; q < quantities.size(); ++q) {
+      const json& j = quantities[q];
+      const std::string at = q_prefix + std::to_string(q);
       studies::QuantitySpec s;
       s.name = j["name"].get<std::string>();
       if (!qnames.insert(s.name).second) problems.push_back({at + "/name", "duplicate", "two quantities are called '" + s.name + "'"});
@@ -313,7 +328,7 @@ Study parse_study(const json& doc, const CaseResolver& resolve, const StudyLimit
     }
     for (std::size_t q = 0; q < study.quantities.size(); ++q) {
       const studies::QuantitySpec& qs = study.quantities[q];
-      const std::string at_q = "/quantities/" + std::to_string(q);
+      const std::string at_q = q_prefix + std::to_string(q);
       if (qs.reduction == studies::Reduction::AtTime && qs.reference != studies::Reference::None) {
         const auto& st = member.spec.output.snapshot_times;
         if (std::none_of(st.begin(), st.end(), [&](double t) { return std::abs(t - qs.time) <= 1e-9 * std::max(1.0, t); }))

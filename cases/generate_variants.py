@@ -88,6 +88,14 @@ def thickness_slope():
                 {"name": "section-x1.5m", "type": "line", "from": [1.5, 0.01], "to": [1.5, H - 0.01],
                  "samples": rows, "fields": ["velocity", "displacement"]},
             ]
+            # section 4.4 asks for the peak surface velocity and when it comes (eq. 4.5)
+            c["quantities"] = [
+                {"name": "peak_surface_velocity", "probe": "surface", "field": "velocity", "component": 0, "reduction": "max"},
+                {"name": "time_of_peak_velocity", "probe": "surface", "field": "velocity", "component": 0,
+                 "reduction": "time_of_max"},
+                {"name": "final_surface_displacement", "probe": "surface", "field": "displacement", "component": 0,
+                 "reduction": "final"},
+            ]
             c["output"] = {"snapshot_times": [0.0, 1.0, 4.0], "probe_interval": 0.01,
                            "snapshot_fields": ["velocity", "displacement", "shear_rate", "effective_viscosity", "kind", "id"]}
             c["description"] = (

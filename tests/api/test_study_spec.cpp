@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -209,6 +210,52 @@ TEST(StudySpec, AReferenceQuantityGetsASnapshotAtTheEnd) {
     ASSERT_FALSE(m.spec.output.snapshot_times.empty());
     EXPECT_DOUBLE_EQ(m.spec.output.snapshot_times.back(), m.spec.end_time);
   }
+}
+
+// A study that names no quantities takes the base case's defaults (schemas/case.schema.json,
+// "quantities"), checked as its own: a bad one is named under /base/quantities.
+TEST(StudySpec, TheBaseCasesDefaultQuantitiesServeAStudyThatNamesNone) {
+  json base = tank();
+  base["quantities"] = json::array({{{"name", "peak_floor_pressure"}, {"probe", "floor"}, {"field", "pressure"},
+                                     {"reduction", "max"}}});
+  const Study st = parse_study(json{{"base", base}, {"axes", json::array({{{"pointer", "/spacing"}, {"values", {0.05}}}})}},
+                               shipped);
+  ASSERT_EQ(st.quantities.size(), 1u);
+  EXPECT_EQ(st.quantities[0].name, "peak_floor_pressure");
+  EXPECT_EQ(st.quantities[0].reduction, studies::Reduction::Max);
+  // the study's own list wins
+  const Study own = parse_study(json{{"base", base},
+                                     {"axes", json::array({{{"pointer", "/spacing"}, {"values", {0.05}}}})},
+                                     {"quantities", json::array({{{"name", "v"}, {"probe", "floor"}, {"field", "velocity"}}})}},
+                                shipped);
+  ASSERT_EQ(own.quantities.size(), 1u);
+  EXPECT_EQ(own.quantities[0].name, "v");
+  base["quantities"][0]["probe"] = "nowhere";
+  auto v = violations_of(json{{"base", base}, {"axes", json::array({{{"pointer", "/spacing"}, {"values", {0.05}}}})}});
+  ASSERT_FALSE(v.empty());
+  EXPECT_EQ(v[0].pointer, "/base/quantities/0/probe");
+  base["quantities"][0] = {{"name", "x"}, {"probe", "floor"}, {"reduction", "sometimes"}};
+  v = violations_of(json{{"base", base}, {"axes", json::array({{{"pointer", "/spacing"}, {"values", {0.05}}}})}});
+  ASSERT_FALSE(v.empty());
+  EXPECT_EQ(v[0].pointer.rfind("/base/quantities/0", 0), 0u) << v[0].pointer;
+}
+
+// Every shipped case's default quantities name probes and fields the case records.
+TEST(StudySpec, EveryShippedCasesDefaultQuantitiesAreValid) {
+  int with = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(std::string(LIQSPH_SOURCE_DIR) + "/cases")) {
+    if (entry.path().extension() != ".json") continue;
+    std::ifstream in(entry.path());
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const json c = json::parse(ss.str());
+    if (!c.contains("quantities")) continue;
+    ++with;
+    const json study{{"base", c}, {"axes", json::array({{{"pointer", "/description"}, {"values", {"x"}}}})}};
+    const auto v = violations_of(study);
+    EXPECT_TRUE(v.empty()) << entry.path().filename() << ": " << (v.empty() ? "" : v[0].pointer + " " + v[0].message);
+  }
+  EXPECT_GE(with, 30);  // the lateral-spreading, thickness-slope, mudflow and dam-break families
 }
 
 }  // namespace
