@@ -260,10 +260,42 @@ class Client:
         value, GCI, next level) is in study(study_id)["table"]["analysis"]."""
         return table_rows(self.study(study_id)["table"])
 
+    def study_events(self, study_id, last_event_id=None, max_failures=10, idle_timeout=120.0):
+        """GET /studies/{id}/events as Server-Sent Events: yields Event(id, event, data), one
+        "member" event per finished member (its status, axis values and table row; the ids
+        count the members in the order they finished), "status" events as members start, and
+        "end" with the analysis. Reconnects with Last-Event-ID like events()."""
+        return self._sse("/studies/" + urllib.parse.quote(str(study_id), safe="") + "/events", "study " + str(study_id),
+                         last_event_id, max_failures, idle_timeout)
+
+    def plot(self, study_id, name, dest=None):
+        """GET /studies/{id}/plots/{name}.svg (name: "error-vs-wall", "cost-vs-particles" or
+        "<quantity>-vs-spacing", as the study's links list them) to `dest` (default
+        name + ".svg"), making its folder. Returns the path."""
+        dest = dest or name + ".svg"
+        with self._request("GET", "/studies/%s/plots/%s.svg" % (urllib.parse.quote(str(study_id), safe=""),
+                                                                 urllib.parse.quote(name, safe=""))) as resp:
+            data = resp.read()
+        folder = os.path.dirname(os.path.abspath(dest))
+        os.makedirs(folder, exist_ok=True)
+        with open(dest, "wb") as f:
+            f.write(data)
+        return dest
+
+    # -- estimates (issue 10 section 4) -----------------------------------------------------
+    def estimate(self, case):
+        """POST /estimate: what `case` (a dict, a JSON text or a path to a case file) will cost on
+        this server, without running it: particles, the time step and its bound, steps,
+        memory and wall_seconds {predicted, low, high, basis, calibrating_runs}."""
+        return self._json("POST", "/estimate", _document_body(case), {"Content-Type": "application/json"})
+
     def events(self, job_id, last_event_id=None, max_failures=10, idle_timeout=120.0):
         """GET /jobs/{id}/events as Server-Sent Events: yields Event(id, event, data) until the
         "end" event. A dropped connection is reopened after the stream's `retry:` delay with
         Last-Event-ID, which the daemon resumes from without loss."""
+        return self._sse(self._job(job_id) + "/events", "job " + str(job_id), last_event_id, max_failures, idle_timeout)
+
+    def _sse(self, path, what, last_event_id, max_failures, idle_timeout):
         last = "" if last_event_id is None else str(last_event_id)
         retry_s, failures = 2.0, 0
         while True:
@@ -273,7 +305,7 @@ class Client:
             if last:
                 headers["Last-Event-ID"] = last
             try:
-                resp = self._request("GET", self._job(job_id) + "/events", headers=headers, timeout=idle_timeout)
+                resp = self._request("GET", path, headers=headers, timeout=idle_timeout)
             except LiqsphError as e:
                 if e.status == 503 and failures < max_failures:  # too many streams: come back later
                     failures += 1
@@ -303,7 +335,7 @@ class Client:
                 retry_s = parser.retry_ms / 1000.0
             failures = 0 if got_any else failures + 1
             if failures > max_failures:
-                raise LiqsphError("the event stream of job %s keeps failing (last event id %r)" % (job_id, last))
+                raise LiqsphError("the event stream of %s keeps failing (last event id %r)" % (what, last))
             time.sleep(retry_s)
 
     def download(self, job_id, name="results.h5", dest=None, retries=5, chunk_size=1 << 20):

@@ -64,6 +64,14 @@ class Stub(http.server.BaseHTTPRequestHandler):
                                      violations=[{"pointer": "", "rule": "required", "message": "missing 'axes'"}])
             return self._send(201, STUDY_DONE if s.get("study_done") else STUDY_RUNNING,
                               headers=[("Location", "/studies/s1")])
+        if self.path == "/estimate":
+            case = json.loads(body)
+            if not isinstance(case.get("name"), str):
+                return self._problem(422, "The case does not satisfy the case schema", "1 problem found",
+                                     violations=[{"pointer": "/name", "rule": "type", "message": "must be a string"}])
+            return self._send(200, {"case": case["name"], "particles": {"fluid": 800, "wall": 160}, "steps": 10000,
+                                    "wall_seconds": {"predicted": 4.0, "low": 3.2, "high": 5.0, "basis": "same pipeline",
+                                                     "calibrating_runs": 3}})
         if self.path == "/jobs/j1/cancel":
             return self._send(202, {"jobID": "j1", "status": "running", "progress": 40},
                               headers=[("Location", "/jobs/j1")])
@@ -102,6 +110,22 @@ class Stub(http.server.BaseHTTPRequestHandler):
             else:
                 self.wfile.write(b"id: 99\nevent: end\ndata: {\"status\": \"wrong Last-Event-ID\"}\n\n")
             return
+        if self.path == "/studies/s1/events":
+            s["study_streams"] = s.get("study_streams", 0) + 1
+            self.send_response(200)
+            self.send_header("Content-Type", "text/event-stream")
+            self.end_headers()
+            if s["study_streams"] == 1:  # the first member, then the line drops
+                self.wfile.write(b"retry: 10\n\nevent: status\ndata: {\"member\": 1, \"status\": \"running\"}\n\n"
+                                 b"id: 1\nevent: member\ndata: {\"member\": 0, \"row\": {\"wall_seconds\": 0.3}}\n\n")
+            elif self.headers.get("Last-Event-ID") == "1":
+                self.wfile.write(b"id: 2\nevent: member\ndata: {\"member\": 1, \"row\": {}}\n\n"
+                                 b"id: 3\nevent: end\ndata: {\"status\": \"successful\", \"analysis\": []}\n\n")
+            else:
+                self.wfile.write(b"id: 99\nevent: end\ndata: {\"status\": \"wrong Last-Event-ID\"}\n\n")
+            return
+        if self.path == "/studies/s1/plots/error-vs-wall.svg":
+            return self._send(200, b"<svg xmlns=\"http://www.w3.org/2000/svg\"></svg>\n", "image/svg+xml")
         if self.path == "/jobs/j1/results/results.h5":
             return self._download()
         return self._problem(404, "No such job", "no job with id '%s'" % self.path.split("/")[2])
@@ -255,6 +279,29 @@ class StudyClientTest(unittest.TestCase):
         rows = self.client.table("s1")
         self.assertEqual(rows, [{"member": 0, "spacing": 5e-05, "outcome": "completed", "particles": 200,
                                  "wall_seconds": 0.3, "linf_error": 0.0035, "linf_error_error": 0.0035}])
+
+    def test_study_events_resume_with_last_event_id(self):
+        events = list(self.client.study_events("s1"))
+        self.assertEqual([(e.id, e.event) for e in events],
+                         [("", "status"), ("1", "member"), ("2", "member"), ("3", "end")])
+        self.assertEqual(events[1].data["row"]["wall_seconds"], 0.3)
+        self.assertEqual(events[-1].data["status"], "successful")
+        second = [r for r in Stub.state["requests"] if r[1] == "/studies/s1/events"][1]
+        self.assertEqual(second[2]["last-event-id"], "1")
+
+    def test_a_plot_is_saved_where_asked_making_its_folder(self):
+        dest = os.path.join(self.dir, "plots", "error-vs-wall.svg")
+        self.assertEqual(self.client.plot("s1", "error-vs-wall", dest), dest)
+        with open(dest, "rb") as f:
+            self.assertTrue(f.read().startswith(b"<svg"))
+
+    def test_estimate_returns_the_price_and_a_bad_case_its_violations(self):
+        e = self.client.estimate({"name": "poiseuille"})
+        self.assertEqual(e["particles"]["fluid"], 800)
+        self.assertEqual(e["wall_seconds"]["basis"], "same pipeline")
+        with self.assertRaises(LiqsphError) as cm:
+            self.client.estimate({"name": 3})
+        self.assertEqual(cm.exception.status, 422)
 
     def test_a_bad_study_raises_with_its_violations(self):
         with self.assertRaises(LiqsphError) as cm:
