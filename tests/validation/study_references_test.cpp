@@ -1,7 +1,7 @@
 // The analytic references of the studies (issue 10 §2) on real runs: the shipped Couette and
 // infinite-slope studies, each three levels, run as a user runs them. Measured on this
 // machine (bench/RESULTS.md, "Analytic references"):
-//   Couette at t = 0.1 s:       L_inf 1.04e-3 / 5.1e-4 / 2.6e-4 of V0, observed order 2.0
+//   Couette at t = 0.1 s:       L_inf 1.15e-3 / 5.7e-4 / 2.6e-4 of V0, observed order 2.0
 //   infinite slope, steady:     L_inf 0.66 % / 0.42 % / 0.31 %; surface velocity 6.952 cm/s,
 //                               Richardson 6.946 against the exact 6.947 cm/s
 #include <gtest/gtest.h>
