@@ -57,6 +57,7 @@ json summary_json(const RunSummary& s) {
           {"time", num(s.time)},
           {"steps", s.steps},
           {"wall_seconds", num(s.wall_seconds)},
+          {"cpu_seconds", num(s.cpu_seconds)},
           {"particle_steps_per_second", num(s.particle_steps_per_second)},
           {"threads", s.threads},
           {"fluid_particles", s.fluid_particles},

@@ -23,7 +23,7 @@ struct MemberResult {
   long steps = 0;
   double time = 0.0;          // simulated, s
   double wall_seconds = 0.0;
-  double cpu_seconds = -1.0;     // < 0: not measured (the service's workers share one process)
+  double cpu_seconds = -1.0;     // the run's OpenMP team (RunSummary::cpu_seconds); < 0: not known
   double peak_memory_mb = -1.0;  // the process's peak resident set so far (members run one after
                                  // another, so it bounds each member's); < 0: not measured
   double mean_dt = 0.0;

@@ -105,6 +105,7 @@ struct RunSummary {
   double time = 0.0;     // simulated time reached, s
   long steps = 0;
   double wall_seconds = 0.0;
+  double cpu_seconds = 0.0;  // the run's OpenMP team, all sessions (core/sim/openmp_runtime.hpp)
   double particle_steps_per_second = 0.0;  // fluid particles x steps / the wall time from t = 0 (settling left out)
   int threads = 0;       // OpenMP threads the run used
   std::size_t fluid_particles = 0;

@@ -260,7 +260,8 @@ Reply job_cancel(Ctx& c, const std::string& id) {
 Reply job_events(Ctx& c, const std::string& id) {
   auto row = visible_job(c, id);
   if (!row) return no_such_job(id);
-  StreamStart s{id, false, 0};
+  StreamStart s;
+  s.job_id = id;
   if (auto it = c.query.find("format"); it != c.query.end()) {
     if (it->second == "ndjson") s.ndjson = true;
     else if (it->second != "sse")

@@ -44,7 +44,8 @@ StudyState study_state(Service& svc, const StudyRow& row, const std::string& bas
     r.steps = summary.value("steps", 0L);
     r.time = summary.value("time", 0.0);
     r.wall_seconds = summary.value("wall_seconds", 0.0);
-    r.cpu_seconds = -1.0;  // a worker's threads share the process: not measured per job (null)
+    r.cpu_seconds = summary.contains("cpu_seconds") && summary["cpu_seconds"].is_number() ? summary["cpu_seconds"].get<double>()
+                                                                                          : -1.0;  // (an older summary: null)
     r.mean_dt = r.steps > 0 ? r.time / static_cast<double>(r.steps) : 0.0;
     r.dt_bound = summary.contains("time_step") ? summary["time_step"].value("limited_by", std::string()) : std::string();
     r.particle_steps_per_second = summary.value("particle_steps_per_second", 0.0);

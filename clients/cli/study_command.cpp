@@ -67,14 +67,12 @@ void write_atomically(const fs::path& p, const std::string& text) {
   fs::rename(tmp, p);
 }
 
-struct Usage {
-  double cpu_seconds, peak_mb;
-};
-Usage process_usage() {
+// The process's peak resident set so far, MB (Linux: ru_maxrss in KiB). Members run one
+// after another, so it bounds each member's.
+double peak_memory_mb() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
-  const double cpu = u.ru_utime.tv_sec + 1e-6 * u.ru_utime.tv_usec + u.ru_stime.tv_sec + 1e-6 * u.ru_stime.tv_usec;
-  return {cpu, u.ru_maxrss / 1024.0};  // Linux: ru_maxrss in KiB
+  return u.ru_maxrss / 1024.0;
 }
 
 }  // namespace
@@ -226,11 +224,9 @@ int run_study_command(int argc, char** argv) {
       write_atomically(fs::path(out_dir) / (std::string(name) + ".case.json"), member.case_doc.dump(2) + "\n");
       io::Hdf5ResultWriter writer(dir.string());
       studies::QuantityRecorder recorder(spec, study.quantities, &writer);
-      const Usage before = process_usage();
       const RunSummary summary = run_case(spec, recorder);
-      const Usage after = process_usage();
-      rows.push_back(api::member_result(member, summary, recorder.fluid_particles(), after.cpu_seconds - before.cpu_seconds,
-                                        after.peak_mb, recorder.values(), spec.time_step.adaptive));
+      rows.push_back(api::member_result(member, summary, recorder.fluid_particles(), summary.cpu_seconds,
+                                        peak_memory_mb(), recorder.values(), spec.time_step.adaptive));
       for (const auto& p : recorder.problems()) std::printf("    member %zu: %s\n", member.index, p.c_str());
       std::printf("  member %zu %s: %zu particles, %ld steps, %.3g s wall\n", member.index, outcome_name(summary.outcome),
                   recorder.fluid_particles(), summary.steps, summary.wall_seconds);

@@ -1,6 +1,8 @@
 #include "core/sim/openmp_runtime.hpp"
 
+#include <omp.h>
 #include <sched.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -32,6 +34,16 @@ int available_cores() {
   }
   const unsigned n = std::thread::hardware_concurrency();
   return n > 0 ? static_cast<int>(n) : 1;
+}
+
+double team_cpu_seconds() {
+  double total = 0.0;
+#pragma omp parallel reduction(+ : total)
+  {
+    timespec ts{};
+    if (::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) == 0) total += static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  }
+  return total;
 }
 
 }  // namespace liqsph

@@ -22,4 +22,10 @@ void adopt_passive_openmp_wait(char** argv);
 // every core of the machine instead.
 int available_cores();
 
+// CPU seconds the calling thread's OpenMP team has used, summed over its threads (each
+// reads its own CLOCK_THREAD_CPUTIME_ID in one parallel region). libgomp keeps one pool of
+// threads per thread that starts parallel regions, so for a daemon worker this counts its
+// own run only, which the process's CPU time cannot. Call with the team size the run uses.
+double team_cpu_seconds();
+
 }  // namespace liqsph

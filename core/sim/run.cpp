@@ -15,6 +15,7 @@
 #include "core/sim/cancel.hpp"
 #include "core/sim/checkpoint.hpp"
 #include "core/sim/finite_guard.hpp"
+#include "core/sim/openmp_runtime.hpp"
 #include "core/sim/probes.hpp"
 #include "core/sim/simulation.hpp"
 #include "core/studies/scene_estimate.hpp"
@@ -80,6 +81,7 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
   using clock = std::chrono::steady_clock;
   const auto t_start = clock::now();
   if (spec.threads > 0) omp_set_num_threads(spec.threads);
+  const double cpu_start = team_cpu_seconds();
   const bool checkpoints = control.suspend_requested || control.checkpoint_every_s > 0 ||
                            control.checkpoint_every_steps > 0;
   if (checkpoints && control.checkpoint_path.empty())
@@ -117,6 +119,7 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
   std::size_t next_snap = 0;
   double next_probe = 0.0;
   double earlier_wall_s = 0.0;  // wall time of the sessions before this one
+  double earlier_cpu_s = 0.0;   // and their CPU time
   RunSummary summary;
   summary.threads = omp_get_max_threads();
   summary.fluid_particles = sim.fluid_count();
@@ -190,6 +193,7 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
     summary.time = sim.time();
     summary.steps = sim.steps();
     summary.wall_seconds = wall_so_far();
+    summary.cpu_seconds = earlier_cpu_s + team_cpu_seconds() - cpu_start;
     const double stepping = stepping_so_far();
     summary.particle_steps_per_second = stepping > 0 ? double(sim.fluid_count()) * summary.steps / stepping : 0.0;
     summary.modules = sim.module_timings();
@@ -215,6 +219,7 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
     out.put("run.peak_density_deviation", summary.peak_density_deviation);
     out.put("run.peak_speed", summary.peak_speed);
     out.put("run.wall_seconds", wall_so_far());
+    out.put("run.cpu_seconds", earlier_cpu_s + team_cpu_seconds() - cpu_start);
     out.put("run.resume_count", static_cast<std::int64_t>(summary.resume_count));
     out.put("run.viscosity.min", vr.min);
     out.put("run.viscosity.max", vr.max);
@@ -247,6 +252,7 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
     summary.peak_density_deviation = in.get_f64("run.peak_density_deviation");
     summary.peak_speed = in.get_f64("run.peak_speed");
     earlier_wall_s = in.get_f64("run.wall_seconds");
+    if (in.has("run.cpu_seconds")) earlier_cpu_s = in.get_f64("run.cpu_seconds");
     summary.resume_count = static_cast<long>(in.get_i64("run.resume_count")) + 1;
     vr.min = in.get_f64("run.viscosity.min");
     vr.max = in.get_f64("run.viscosity.max");

@@ -45,6 +45,8 @@ TEST(Studies, APoiseuilleStudySurvivesKillDashNineAndObservesSecondOrder) {
   EXPECT_EQ(s["status"], "successful");
   const json& t = s["table"];
   ASSERT_EQ(t["members"].size(), 4u);
+  for (const json& m : t["members"])  // the run's own CPU time, also through the daemon
+    EXPECT_GT(m["cpu_seconds"].is_number() ? m["cpu_seconds"].get<double>() : -1.0, 0.0) << m.dump();
   bool seen = false;
   for (const json& a : t["analysis"]) {
     if (a["quantity"] != "linf_error") continue;

@@ -45,6 +45,9 @@ TEST(PoiseuilleStudy, ObservesSecondOrderAndExtrapolatesTheCentreVelocity) {
     EXPECT_EQ(m["outcome"], "completed");
     EXPECT_GT(m["wall_seconds"].get<double>(), 0.0);
     EXPECT_EQ(m["dt_bound"], "fixed");
+    // one thread: its CPU time is the member's own, at most its wall time
+    EXPECT_GT(m["cpu_seconds"].get<double>(), 0.0);
+    EXPECT_LE(m["cpu_seconds"].get<double>(), 1.02 * m["wall_seconds"].get<double>() + 0.02);
   }
   const json* linf = nullptr;
   const json* centre = nullptr;
