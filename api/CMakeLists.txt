@@ -41,6 +41,7 @@ add_library(liqsph_api STATIC
   study_refine.cpp
   study_table.cpp
   estimate_json.cpp
+  case_request.cpp
   svg_plot.cpp
   study_plots.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/case_schema_text.cpp

@@ -40,6 +40,14 @@ double min_stiffness(KernelKind kernel, int dimension, double ratio) {
 
 std::vector<std::string> advisories(const CaseSpec& spec) {
   std::vector<std::string> out;
+  if (const auto& dropped = spec.output.dropped_snapshot_times; !dropped.empty()) {
+    std::string list;
+    for (std::size_t n = 0; n < dropped.size() && n < 5; ++n) list += (n ? ", " : "") + fmt(dropped[n]);
+    if (dropped.size() > 5) list += ", ...";
+    out.push_back("/output/snapshot_times: " + std::to_string(dropped.size()) + " time" + (dropped.size() == 1 ? "" : "s") +
+                  " beyond end_time = " + fmt(spec.end_time) + " s (" + list + " s) " + (dropped.size() == 1 ? "is" : "are") +
+                  " not taken; {\"every\": T} keeps a grid of snapshots whatever the end time");
+  }
   double g2 = 0;
   for (int d = 0; d < spec.dimension; ++d) g2 += spec.gravity[d] * spec.gravity[d];
   const bool gravity = g2 > 0;

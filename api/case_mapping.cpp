@@ -339,6 +339,31 @@ Point to_point(const json& array) {
   return p;
 }
 
+namespace {
+
+// output.snapshot_times: a list (times beyond end_time set aside for a note, so that a
+// shortened end_time needs no edit there) or {"every": T, "from": t0}: t0, t0 + T, ... up to
+// end_time, and end_time itself. A grid too fine to be a case (semantic_checks refuses more
+// than kMaxSnapshots) is not expanded.
+std::vector<double> snapshot_times(const json& j, CaseSpec& spec) {
+  const double end = spec.end_time, tol = 1e-9 * std::max(1.0, end);
+  std::vector<double> out;
+  if (j.is_object()) {
+    const double every = j.at("every").get<double>(), from = j.value("from", 0.0);
+    const double n = std::floor((end - from) / every + 1e-9);
+    if (!(n >= 0) || n >= kMaxSnapshots) return out;
+    for (long k = 0; k <= static_cast<long>(n); ++k) out.push_back(from + static_cast<double>(k) * every);
+    if (out.empty() || out.back() < end - tol) out.push_back(end);
+    return out;
+  }
+  for (double t : j.get<std::vector<double>>()) (t > end + tol ? spec.output.dropped_snapshot_times : out).push_back(t);
+  std::sort(out.begin(), out.end());
+  std::sort(spec.output.dropped_snapshot_times.begin(), spec.output.dropped_snapshot_times.end());
+  return out;
+}
+
+}  // namespace
+
 CaseSpec map_case(const json& doc, const std::vector<std::string>& material_order) {
   CaseSpec spec;
   spec.name = doc.at("name").get<std::string>();
@@ -392,9 +417,7 @@ CaseSpec map_case(const json& doc, const std::vector<std::string>& material_orde
   }
 
   const json& output = section(doc, "output");
-  if (output.contains("snapshot_times"))
-    spec.output.snapshot_times = output["snapshot_times"].get<std::vector<double>>();
-  std::sort(spec.output.snapshot_times.begin(), spec.output.snapshot_times.end());
+  if (output.contains("snapshot_times")) spec.output.snapshot_times = snapshot_times(output["snapshot_times"], spec);
   spec.output.probe_interval = value_or(output, "probe_interval", 0.0);
   spec.output.snapshot_fields = string_list(output, "snapshot_fields", {});
   return spec;

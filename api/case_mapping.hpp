@@ -11,6 +11,10 @@
 
 namespace liqsph::api::detail {
 
+// The most snapshots a case may ask for (the schema's limit on a list; an {"every": T}
+// grid finer than this is refused by semantic_checks and not expanded).
+inline constexpr double kMaxSnapshots = 100000;
+
 // `material_order`: material names in file order (may be empty: object iteration order).
 CaseSpec map_case(const nlohmann::json& doc, const std::vector<std::string>& material_order);
 

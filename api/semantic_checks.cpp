@@ -1,5 +1,7 @@
 #include "api/semantic_checks.hpp"
 
+#include "api/case_mapping.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -322,12 +324,22 @@ class Checker {
   void output() {
     if (has("/output/snapshot_times")) {
       const json& times = doc_["output"]["snapshot_times"];
-      for (std::size_t k = 0; k < times.size(); ++k) {
-        const double t = times[k].get<double>();
-        if (t < 0 || t > spec_.end_time)
-          add(child_pointer("/output/snapshot_times", k), "range",
-              "snapshot time " + num(t) + " s lies outside [0, end_time = " + num(spec_.end_time) +
-                  " s]");
+      if (times.is_object()) {
+        // {"every": T, "from": t0}: a grid, which must start before the end and stay a case
+        const double every = times["every"].get<double>(), from = times.value("from", 0.0);
+        if (from > spec_.end_time)
+          add("/output/snapshot_times/from", "range",
+              "the first snapshot " + num(from) + " s comes after end_time = " + num(spec_.end_time) + " s");
+        else if ((spec_.end_time - from) / every >= kMaxSnapshots)
+          add("/output/snapshot_times/every", "range",
+              "every " + num(every) + " s up to end_time = " + num(spec_.end_time) + " s is more than " +
+                  num(kMaxSnapshots) + " snapshots");
+      } else {
+        // a time beyond end_time is not taken (a note says so): shortening end_time needs no edit
+        for (std::size_t k = 0; k < times.size(); ++k)
+          if (times[k].get<double>() < 0)
+            add(child_pointer("/output/snapshot_times", k), "range",
+                "snapshot time " + num(times[k].get<double>()) + " s is before t = 0");
       }
     }
     if (has("/output/snapshot_fields")) fields("/output/snapshot_fields", doc_["output"]["snapshot_fields"]);

@@ -310,10 +310,12 @@ Study parse_study(const json& doc, const CaseResolver& resolve, const StudyLimit
         // a reference error reads the last snapshot: make sure there is one at the end
         json& out = doc_m["output"];
         json& times = out["snapshot_times"];
-        if (!times.is_array()) times = json::array();
-        bool has_end = false;
-        for (const json& t : times) has_end |= std::abs(t.get<double>() - member.spec.end_time) < 1e-12;
-        if (!has_end) times.push_back(member.spec.end_time);
+        if (!times.is_object()) {  // an {"every": T} grid ends at end_time already
+          if (!times.is_array()) times = json::array();
+          bool has_end = false;
+          for (const json& t : times) has_end |= std::abs(t.get<double>() - member.spec.end_time) < 1e-12;
+          if (!has_end) times.push_back(member.spec.end_time);
+        }
         if (out.contains("snapshot_fields")) {
           for (const auto& f : extra_fields)
             if (std::find(out["snapshot_fields"].begin(), out["snapshot_fields"].end(), json(f)) == out["snapshot_fields"].end())

@@ -221,7 +221,8 @@ struct ProbeSpec {
 };
 
 struct OutputSpec {
-  std::vector<double> snapshot_times;  // s
+  std::vector<double> snapshot_times;  // s, sorted, all within [0, end_time]
+  std::vector<double> dropped_snapshot_times;  // s: listed beyond end_time, not taken (a note says so)
   double probe_interval = 0.0;         // s; 0 = every step
   std::vector<std::string> snapshot_fields;  // empty = all available
 };

@@ -6,11 +6,13 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <variant>
 #include <string>
 #include <vector>
 
 #include "api/validation_error.hpp"
 #include "core/case_spec.hpp"
+#include "core/studies/cost_model.hpp"
 #include "server/job_store.hpp"
 #include "server/reply.hpp"
 #include "server/service.hpp"
@@ -66,7 +68,10 @@ Reply invalid_case(const liqsph::api::ValidationError& e);
 // Draining, the database file gone, the disk below its floor: why no new job is taken now.
 std::optional<Reply> new_work_refusal(Service& svc);
 
-Reply submit_case(Ctx& c);       // POST /jobs: the body is the case
+// The case a submission names: the body itself, or {"case": "<shipped name>", "patch": {...}}
+// resolved (api/case_request.hpp); a Reply when that fails (an unknown name, a bad patch).
+std::variant<std::string, Reply> case_text_of(Ctx& c, const std::string& body);
+Reply submit_case(Ctx& c);       // POST /jobs: the body is the case, or a shipped case by name
 Reply execute_process(Ctx& c);   // POST /processes/sph/execution: OGC execute request
 Reply job_list(Ctx& c);
 Reply job_status(Ctx& c, const std::string& id);
@@ -90,6 +95,10 @@ Reply study_plot(Ctx& c, const std::string& id, const std::string& file);  // GE
 // routes_estimate.cpp (issue 10 §4): POST /estimate, and the estimate stored with each job
 Reply estimate_case(Ctx& c);
 nlohmann::json case_estimate(Service& svc, const liqsph::CaseSpec& spec);
+// The cost model calibrated on this server's finished jobs, and a case's cost from it without
+// building the scene (GET /cases lists one per shipped case).
+liqsph::studies::CostModel calibrated_cost_model(Service& svc);
+nlohmann::json rough_cost(Service& svc, const liqsph::CaseSpec& spec, const liqsph::studies::CostModel& model);
 // At submission: the estimate, unless the scene is too big to build on the HTTP thread
 std::optional<nlohmann::json> submission_estimate(Service& svc, const liqsph::CaseSpec& spec);
 

@@ -3,11 +3,14 @@
 // from a cost model calibrated on the jobs this server has finished (core/studies/cost_model.hpp),
 // at this server's threads per worker. Every submitted job carries the same estimate, made
 // at submission, in its status beside the run's own ETA.
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include "api/case_parser.hpp"
 #include "api/estimate_json.hpp"
 #include "api/status_json.hpp"
+#include "core/kernels/kernels.hpp"
 #include "core/studies/scene_estimate.hpp"
 #include "server/admission.hpp"
 #include "server/problem.hpp"
@@ -28,12 +31,29 @@ constexpr double kBuildAtSubmissionParticles = 1e5;
 
 }  // namespace
 
-json case_estimate(Service& svc, const liqsph::CaseSpec& spec) {
+liqsph::studies::CostModel calibrated_cost_model(Service& svc) {
   liqsph::studies::CostModel model;
   for (const std::string& text : svc.store.finished_summaries(kCalibrationJobs)) {
     liqsph::studies::CostRecord r;
     if (liqsph::api::cost_record_from_summary(json::parse(text, nullptr, false), r)) model.add(r);
   }
+  return model;
+}
+
+json rough_cost(Service& svc, const liqsph::CaseSpec& spec, const liqsph::studies::CostModel& model) {
+  const double particles = liqsph::studies::rough_fluid_particles(spec), steps = liqsph::studies::rough_particle_steps(spec);
+  const int threads = svc.config.threads_per_worker;
+  const auto p = model.predict("", spec.dimension, liqsph::kernels::kernel_name(spec.kernel), threads, steps);
+  return {{"fluid_particles", std::round(particles)},
+          {"particle_steps", steps},
+          {"wall_seconds", {{"predicted", p.wall_seconds}, {"low", p.low}, {"high", p.high}, {"basis", p.basis},
+                            {"threads", threads}}},
+          {"what", "from the case's boxes and its first time-step bound, without building it (POST /estimate builds "
+                   "the scene and counts exactly)"}};
+}
+
+json case_estimate(Service& svc, const liqsph::CaseSpec& spec) {
+  const liqsph::studies::CostModel model = calibrated_cost_model(svc);
   const liqsph::studies::SceneEstimate e = liqsph::studies::estimate_scene(spec);
   const int threads = svc.config.threads_per_worker;
   const auto p = model.predict(e.cost_key, e.dimension, e.kernel, threads, e.particle_steps);
@@ -51,10 +71,11 @@ std::optional<json> submission_estimate(Service& svc, const liqsph::CaseSpec& sp
 
 Reply estimate_case(Ctx& c) {
   if (!json_content_type(c.req)) return not_json(c.req, "the case");
-  if (!nesting_within(c.req.body(), 32)) return too_deep();
+  auto text = case_text_of(c, c.req.body());  // the case, or a shipped one by name with a patch
+  if (auto* refused = std::get_if<Reply>(&text)) return std::move(*refused);
   liqsph::CaseSpec spec;
   try {
-    spec = liqsph::api::parse_case(c.req.body());
+    spec = liqsph::api::parse_case(std::get<std::string>(text));
   } catch (const liqsph::api::ValidationError& e) {
     return invalid_case(e);
   } catch (const nlohmann::json::exception& e) {

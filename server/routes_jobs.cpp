@@ -1,8 +1,10 @@
 // Routes: submit (POST /jobs, POST /processes/sph/execution), list, status, cancel,
 // dismiss, events.
 #include <charconv>
+#include <variant>
 
 #include "api/case_parser.hpp"
+#include "api/case_request.hpp"
 #include "api/status_json.hpp"
 #include "server/admission.hpp"
 #include "server/job_json.hpp"
@@ -145,9 +147,23 @@ Reply submit(Ctx& c, const std::string& case_text) {
 
 }  // namespace
 
+std::variant<std::string, Reply> case_text_of(Ctx& c, const std::string& body) {
+  if (!nesting_within(body, 32)) return too_deep();
+  const json doc = json::parse(body, nullptr, false);
+  if (doc.is_discarded() || !doc.is_object() || !doc.contains("case") || !doc["case"].is_string()) return body;
+  try {
+    const auto shipped = [&](const std::string& name) { return shipped_case(c.svc.config.cases_dir, name); };
+    return liqsph::api::resolve_case_request(doc, shipped).dump(2);
+  } catch (const liqsph::api::ValidationError& e) {
+    return invalid_case(e);
+  }
+}
+
 Reply submit_case(Ctx& c) {
   if (!json_content_type(c.req)) return not_json(c.req, "the case");
-  return submit(c, c.req.body());
+  auto text = case_text_of(c, c.req.body());
+  if (auto* refused = std::get_if<Reply>(&text)) return std::move(*refused);
+  return submit(c, std::get<std::string>(text));
 }
 
 Reply execute_process(Ctx& c) {
@@ -164,7 +180,10 @@ Reply execute_process(Ctx& c) {
                    "expected an object with an 'inputs' object (the case's members, or {\"case\": {...}})");
   auto inputs = doc["inputs"];
   if (inputs.size() == 1 && inputs.contains("case") && inputs["case"].is_object()) inputs = inputs["case"];
-  return submit(c, inputs.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
+  // {"inputs": {"case": "<shipped name>", "patch": {...}}}: a shipped case by name
+  auto text = case_text_of(c, inputs.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
+  if (auto* refused = std::get_if<Reply>(&text)) return std::move(*refused);
+  return submit(c, std::get<std::string>(text));
 }
 
 Reply job_list(Ctx& c) {

@@ -118,8 +118,23 @@ std::optional<nlohmann::json> shipped_case(const std::filesystem::path& dir, con
 
 Reply case_list(Ctx& c) {
   json list = json::array();
-  for (const auto& n : case_names(c.svc.config.cases_dir))
-    list.push_back({{"name", n}, {"href", c.base() + "/cases/" + n}});
+  const auto model = calibrated_cost_model(c.svc);
+  for (const auto& n : case_names(c.svc.config.cases_dir)) {
+    json entry{{"name", n}, {"href", c.base() + "/cases/" + n}};
+    if (const auto doc = shipped_case(c.svc.config.cases_dir, n)) {
+      entry["description"] = doc->value("description", std::string());
+      try {
+        entry["cost"] = rough_cost(c.svc, liqsph::api::parse_case(*doc), model);
+      } catch (const std::exception& e) {
+        entry["problem"] = e.what();  // a broken file in the cases folder: listed, with why
+      }
+      const json end = doc->contains("numerics") ? (*doc)["numerics"].value("end_time", json(nullptr)) : json(nullptr);
+      entry["run"] = {{"href", c.base() + "/jobs"}, {"method", "POST"},
+                      {"body", {{"case", n}, {"patch", {{"numerics", {{"end_time", end}}}}}}},
+                      {"title", "submit by name; the patch (a JSON Merge Patch, RFC 7396) changes any member, e.g. the end time"}};
+    }
+    list.push_back(entry);
+  }
   return json_reply({{"cases", list}});
 }
 

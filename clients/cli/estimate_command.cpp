@@ -6,12 +6,14 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "api/case_parser.hpp"
 #include "api/estimate_json.hpp"
 #include "api/validation_error.hpp"
+#include "clients/cli/case_input.hpp"
 #include "clients/cli/exit_codes.hpp"
 #include "clients/cli/http_client.hpp"
 #include "core/error.hpp"
@@ -25,7 +27,7 @@ namespace {
 
 int usage(bool asked) {
   std::fprintf(asked ? stdout : stderr,
-               "usage: liqsph estimate CASE.json [--threads N] [--json] [--server URL [--token T]]\n"
+               "usage: liqsph estimate CASE [--set NAME=VALUE ...] [--threads N] [--json] [--server URL [--token T]]\n"
                "  what the case will cost, without running it: particles, the time step and what\n"
                "  bounds it, steps, memory and the predicted wall time on N threads (default: one per\n"
                "  core this process may use). Locally the rate is the built-in one; --server asks a\n"
@@ -46,7 +48,8 @@ int print_violations(const std::string& path, const json& problem) {
 }  // namespace
 
 int run_estimate_command(int argc, char** argv) {
-  std::string path, server, token;
+  std::string path, server, token, cases_dir;
+  std::vector<std::string> settings;
   if (const char* t = std::getenv("LIQSPH_TOKEN")) token = t;
   int threads = 0;
   bool as_json = false;
@@ -56,17 +59,20 @@ int run_estimate_command(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--json")) as_json = true;
     else if (!std::strcmp(argv[i], "--server") && i + 1 < argc) server = argv[++i];
     else if (!std::strcmp(argv[i], "--token") && i + 1 < argc) token = argv[++i];
+    else if (!std::strcmp(argv[i], "--set") && i + 1 < argc) settings.push_back(argv[++i]);
+    else if (!std::strcmp(argv[i], "--cases-dir") && i + 1 < argc) cases_dir = argv[++i];
     else if (argv[i][0] != '-' && path.empty()) path = argv[i];
     else return usage(false);
   }
   if (path.empty() || threads < 0) return usage(false);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    std::fprintf(stderr, "%s: cannot read the case file\n", path.c_str());
+  std::string error;
+  const auto input = load_case_input(path, settings, cases_dir, error);
+  if (!input) {
+    std::fprintf(stderr, "%s\n", error.c_str());
     return kExitUsage;
   }
   std::stringstream ss;
-  ss << in.rdbuf();
+  ss << input->text;
   json estimate;
   if (!server.empty()) {
     std::string error;

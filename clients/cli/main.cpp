@@ -23,6 +23,7 @@
 #include "clients/cli/exit_codes.hpp"
 #include "clients/cli/progress_printer.hpp"
 #include "clients/cli/remote_commands.hpp"
+#include "clients/cli/case_input.hpp"
 #include "clients/cli/estimate_command.hpp"
 #include "clients/cli/study_command.hpp"
 #include "core/error.hpp"
@@ -48,9 +49,10 @@ extern "C" void request_suspend(int) { g_suspend = 1; }
 // stderr and exit 1.
 int usage(bool asked = false) {
   std::fprintf(asked ? stdout : stderr,
-               "usage: liqsph run CASE.json [--out DIR] [--threads N] [--quiet]\n"
+               "usage: liqsph run CASE [--out DIR] [--threads N] [--quiet] [--set NAME=VALUE ...]\n"
                "                  [--checkpoint FILE [--checkpoint-every SECONDS] [--resume]]\n"
-               "       liqsph validate CASE.json\n"
+               "       liqsph validate CASE [--set NAME=VALUE ...]\n"
+               "       liqsph cases                    the shipped cases by name\n"
                "       liqsph study STUDY.json [--out DIR] [--threads N] [--dry-run]   a convergence or\n"
                "                                  sensitivity study, members run here (liqsph study -h)\n"
                "       liqsph estimate CASE.json [--threads N] [--json] [--server URL]   what it will\n"
@@ -59,6 +61,9 @@ int usage(bool asked = false) {
                "                                  beside it (by absolute path, as ParaView needs)\n"
                "       liqsph submit|status|watch|fetch ...   (liqsph submit -h for the remote commands)\n"
                "       liqsph --help | --version\n"
+               "CASE: a case file, or a shipped case by name (liqsph cases; looked up in --cases-dir,\n"
+               "     else $LIQSPH_CASES_DIR, else ./cases); --set numerics.end_time=0.3 changes one member\n"
+               "     (a JSON value, else text; repeatable: a JSON Merge Patch of the case)\n"
                "run: --out DIR (default out/<case name>), --threads N (default: the case's, else\n"
                "     $OMP_NUM_THREADS, else one per core this process may use); idle OpenMP threads\n"
                "     sleep (OMP_WAIT_POLICY=passive) unless OMP_WAIT_POLICY or GOMP_SPINCOUNT is set\n"
@@ -68,15 +73,6 @@ int usage(bool asked = false) {
 }
 
 bool is_help(const char* a) { return !std::strcmp(a, "--help") || !std::strcmp(a, "-h") || !std::strcmp(a, "help"); }
-
-bool read_file(const std::string& path, std::string& text) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  text = ss.str();
-  return true;
-}
 
 int report_invalid(const std::string& path, const liqsph::api::ValidationError& e) {
   std::fprintf(stderr, "%s: invalid case (%zu problem%s)\n", path.c_str(), e.violations().size(),
@@ -100,6 +96,7 @@ int main(int argc, char** argv) {
   if (argc >= 2 && liqsph::cli::is_remote_command(argv[1])) return liqsph::cli::run_remote_command(argc, argv);
   if (argc >= 2 && !std::strcmp(argv[1], "study")) return liqsph::cli::run_study_command(argc, argv);
   if (argc >= 2 && !std::strcmp(argv[1], "estimate")) return liqsph::cli::run_estimate_command(argc, argv);
+  if (argc >= 2 && !std::strcmp(argv[1], "cases")) return liqsph::cli::run_cases_command(argc, argv);
   for (int i = 2; i < argc; ++i)
     if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) return usage(true);
   if (argc < 3) return usage();
@@ -118,7 +115,8 @@ int main(int argc, char** argv) {
                     .c_str());
     return kExitOk;
   }
-  std::string out_dir, text;
+  std::string out_dir, text, cases_dir;
+  std::vector<std::string> settings;  // --set NAME=VALUE: a merge patch of the case
   int threads = -1;
   bool quiet = false, resume = false;
   liqsph::RunControl control;
@@ -129,13 +127,20 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--checkpoint") && i + 1 < argc) control.checkpoint_path = argv[++i];
     else if (!std::strcmp(argv[i], "--checkpoint-every") && i + 1 < argc) control.checkpoint_every_s = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--resume")) resume = true;
+    else if (!std::strcmp(argv[i], "--set") && i + 1 < argc) settings.push_back(argv[++i]);
+    else if (!std::strcmp(argv[i], "--cases-dir") && i + 1 < argc) cases_dir = argv[++i];
     else return usage();
   }
   if ((resume || control.checkpoint_every_s > 0) && control.checkpoint_path.empty()) return usage();
   if (command != "run" && command != "validate") return usage();
-  if (!read_file(path, text)) {
-    std::fprintf(stderr, "%s: cannot read the case file\n", path.c_str());
-    return kExitUsage;
+  {
+    std::string error;
+    const auto input = liqsph::cli::load_case_input(path, settings, cases_dir, error);
+    if (!input) {
+      std::fprintf(stderr, "%s\n", error.c_str());
+      return kExitUsage;
+    }
+    text = input->text;
   }
   liqsph::CaseSpec spec;
   try {

@@ -77,7 +77,7 @@ double peak_memory_mb() {
 
 }  // namespace
 
-std::optional<json> find_shipped_case(const std::string& name, const std::string& dir) {
+std::vector<fs::path> shipped_case_dirs(const std::string& dir) {
   std::vector<fs::path> dirs;
   if (!dir.empty()) dirs.push_back(dir);
   else {
@@ -85,15 +85,22 @@ std::optional<json> find_shipped_case(const std::string& name, const std::string
     dirs.push_back("cases");
     dirs.push_back(LIQSPH_SOURCE_CASES_DIR);
   }
-  for (const fs::path& d : dirs)
-    if (auto text = slurp(d / (name + ".json"))) {
-      try {
-        return json::parse(*text);
-      } catch (const json::parse_error&) {
-        return std::nullopt;
-      }
-    }
+  return dirs;
+}
+
+std::optional<std::string> find_shipped_case_text(const std::string& name, const std::string& dir) {
+  if (name.empty() || name.find('/') != std::string::npos) return std::nullopt;
+  for (const fs::path& d : shipped_case_dirs(dir))
+    if (auto text = slurp(d / (name + ".json"))) return text;
   return std::nullopt;
+}
+
+std::optional<json> find_shipped_case(const std::string& name, const std::string& dir) {
+  const auto text = find_shipped_case_text(name, dir);
+  if (!text) return std::nullopt;
+  auto j = json::parse(*text, nullptr, false);
+  if (j.is_discarded()) return std::nullopt;
+  return j;
 }
 
 // DIR/plots/<name>.svg for every plot the table can draw (api/study_plots.hpp)

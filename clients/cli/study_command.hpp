@@ -8,7 +8,9 @@
 // --dry-run lists the members and their estimated cost (particle-steps) and runs nothing.
 // A base given by name is read from --cases-dir, else $LIQSPH_CASES_DIR, else ./cases, else
 // the source tree's cases/.
+#include <filesystem>
 #include <optional>
+#include <vector>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -19,5 +21,9 @@ int run_study_command(int argc, char** argv);
 
 // A shipped case by name from `dir` (or the default folders above when empty).
 std::optional<nlohmann::json> find_shipped_case(const std::string& name, const std::string& dir);
+// The same case's file text, as written (member order kept).
+std::optional<std::string> find_shipped_case_text(const std::string& name, const std::string& dir);
+// Where shipped cases are looked for, in order.
+std::vector<std::filesystem::path> shipped_case_dirs(const std::string& dir);
 
 }  // namespace liqsph::cli

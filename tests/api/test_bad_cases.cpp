@@ -126,8 +126,10 @@ const std::vector<BadCase>& corpus() {
        "/output/snapshot_fields/0", "unknown_field"},
       {"duplicate_probe_name", R"([{"op": "add", "path": "/probes/-", "value": {"name": "p1", "type": "surge_front"}}])",
        "/probes/1/name", "duplicate"},
-      {"snapshot_after_end", R"([{"op": "replace", "path": "/output/snapshot_times", "value": [0.5, 2.0]}])",
-       "/output/snapshot_times/1", "range"},
+      {"snapshot_grid_after_end", R"([{"op": "replace", "path": "/output/snapshot_times", "value": {"every": 0.1, "from": 2}}])",
+       "/output/snapshot_times/from", "range"},
+      {"snapshot_grid_too_fine", R"([{"op": "replace", "path": "/output/snapshot_times", "value": {"every": 1e-9}}])",
+       "/output/snapshot_times/every", "range"},
       {"snapshot_negative", R"([{"op": "replace", "path": "/output/snapshot_times", "value": [-0.1]}])",
        "/output/snapshot_times/0", "range"},
       {"periodic_z_in_2d", R"([{"op": "add", "path": "/domain/periodic", "value": ["z"]}])", "/domain/periodic/0", "dimension"},
@@ -220,9 +222,8 @@ TEST(BadCases, AllSemanticViolationsReported) {
     const std::vector<std::pair<std::string, std::string>> expected = {
         {"/bodies/0/material", "reference"},   {"/probes/0/position", "inside_domain"},
         {"/probes/1/name", "duplicate"},       {"/probes/1/to", "dimension"},
-        {"/probes/1/fields/1", "unknown_field"}, {"/output/snapshot_times/1", "range"},
-        {"/output/snapshot_times/2", "range"},
-    };
+        {"/probes/1/fields/1", "unknown_field"}, {"/output/snapshot_times/2", "range"},
+    };  // (9.0 s, beyond end_time, is not taken: a note, not a violation)
     const auto& vs = e.violations();
     EXPECT_EQ(vs.size(), expected.size()) << show(vs);
     for (const auto& [pointer, rule] : expected) {
@@ -231,7 +232,7 @@ TEST(BadCases, AllSemanticViolationsReported) {
       EXPECT_TRUE(found) << pointer << " [" << rule << "] missing from" << show(vs);
     }
     const std::string what = e.what();
-    EXPECT_NE(what.find("7 problems"), std::string::npos) << what;
+    EXPECT_NE(what.find("6 problems"), std::string::npos) << what;
     EXPECT_NE(what.find("/probes/1/fields/1 [unknown_field]"), std::string::npos) << what;
   }
 }

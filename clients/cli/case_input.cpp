@@ -1,0 +1,91 @@
+#include "clients/cli/case_input.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "api/case_request.hpp"
+#include "api/validation_error.hpp"
+#include "clients/cli/study_command.hpp"
+
+namespace liqsph::cli {
+
+namespace fs = std::filesystem;
+
+std::optional<CaseInput> load_case_input(const std::string& path_or_name, const std::vector<std::string>& settings,
+                                         const std::string& cases_dir, std::string& error) {
+  CaseInput in;
+  std::error_code ec;
+  if (fs::is_regular_file(path_or_name, ec)) {
+    std::ifstream f(path_or_name, std::ios::binary);
+    std::ostringstream ss;
+    ss << f.rdbuf();
+    in.text = ss.str();
+    in.source = path_or_name;
+  } else {
+    const bool a_name = path_or_name.find('/') == std::string::npos && !path_or_name.ends_with(".json");
+    const auto shipped = a_name ? find_shipped_case_text(path_or_name, cases_dir) : std::nullopt;
+    if (!shipped) {
+      error = path_or_name + ": no such case file" + (a_name ? " and no shipped case of that name (liqsph cases lists them)" : "");
+      return std::nullopt;
+    }
+    in.text = *shipped;
+    in.source = path_or_name + " (shipped)";
+  }
+  if (settings.empty()) return in;
+  nlohmann::json patch = nlohmann::json::object();
+  try {
+    for (const std::string& s : settings) api::add_setting(patch, s);
+  } catch (const api::ValidationError& e) {
+    error = e.what();
+    return std::nullopt;
+  }
+  // ordered: the patched case keeps the file's member order (and so its materials' order)
+  auto doc = nlohmann::ordered_json::parse(in.text, nullptr, false);
+  if (doc.is_discarded()) return in;  // parse_case reports the syntax error
+  doc.merge_patch(nlohmann::ordered_json::parse(patch.dump()));
+  in.text = doc.dump(2);
+  return in;
+}
+
+int run_cases_command(int argc, char** argv) {
+  std::string dir;
+  for (int i = 2; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--cases-dir") && i + 1 < argc) dir = argv[++i];
+    else {
+      std::fprintf(!std::strcmp(argv[i], "-h") || !std::strcmp(argv[i], "--help") ? stdout : stderr,
+                   "usage: liqsph cases [--cases-dir DIR]\n  the shipped cases, by name, with the first sentence of "
+                   "each description; run one with\n  liqsph run NAME [--set numerics.end_time=0.3 ...]\n");
+      return !std::strcmp(argv[i], "-h") || !std::strcmp(argv[i], "--help") ? 0 : 1;
+    }
+  }
+  for (const fs::path& d : shipped_case_dirs(dir)) {
+    std::error_code ec;
+    if (!fs::is_directory(d, ec)) continue;
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(d, ec))
+      if (e.path().extension() == ".json") files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    std::printf("shipped cases in %s:\n", d.string().c_str());
+    for (const fs::path& f : files) {
+      std::ifstream in(f, std::ios::binary);
+      std::ostringstream ss;
+      ss << in.rdbuf();
+      const auto j = nlohmann::json::parse(ss.str(), nullptr, false);
+      std::string what = j.is_object() ? j.value("description", std::string()) : std::string("(not JSON)");
+      if (const auto stop = what.find(": "); stop != std::string::npos && stop < 160) what = what.substr(0, stop);
+      else if (what.size() > 160) what = what.substr(0, 157) + "...";
+      std::printf("  %-36s %s\n", f.stem().string().c_str(), what.c_str());
+    }
+    return 0;  // the first folder that exists is the one run and study read
+  }
+  std::fprintf(stderr, "no cases folder found (--cases-dir, $LIQSPH_CASES_DIR, ./cases)\n");
+  return 1;
+}
+
+}  // namespace liqsph::cli

@@ -1,0 +1,26 @@
+#pragma once
+// What `liqsph run|validate|estimate CASE` reads: a case file, or a shipped case by name
+// (cases/<name>.json, looked up as `liqsph study` looks up a base: --cases-dir, else
+// $LIQSPH_CASES_DIR, else ./cases, else the source tree's), changed by --set NAME=VALUE
+// settings (a JSON Merge Patch, api/case_request.hpp), e.g.
+//   liqsph run lateral-spreading-case1 --set numerics.end_time=0.3
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace liqsph::cli {
+
+struct CaseInput {
+  std::string text;    // the case document
+  std::string source;  // the file read, for messages
+};
+
+// nullopt with `error` set when neither a file nor a shipped case has that name, or a
+// setting is malformed.
+std::optional<CaseInput> load_case_input(const std::string& path_or_name, const std::vector<std::string>& settings,
+                                         const std::string& cases_dir, std::string& error);
+
+// liqsph cases [--cases-dir DIR]: the shipped cases by name, each with what it is.
+int run_cases_command(int argc, char** argv);
+
+}  // namespace liqsph::cli

@@ -1,0 +1,78 @@
+// A shipped case by name with a merge patch (issue 11 §2): POST /jobs and POST /estimate
+// take {"case": NAME, "patch": {...}}, the stored case is the patched one, a bad name or
+// patch is a 422 naming /case or /patch that stores nothing; the CLI does the same with
+// `liqsph run|validate NAME --set NAME=VALUE`.
+#include <gtest/gtest.h>
+
+#include "daemon.hpp"
+#include "shell.hpp"
+
+using namespace svctest;
+using nlohmann::json;
+
+namespace {
+
+TEST(CasesByName, AShippedCaseRunsWithAShorterEndTime) {
+  auto root = make_temp_dir("by-name");
+  Daemon d(root);
+  auto r = d.post("/jobs", R"({"case": "poiseuille", "patch": {"numerics": {"end_time": 0.05},
+                               "output": {"snapshot_times": {"every": 0.025}}}})");
+  ASSERT_EQ(r.status, 201) << r.body;
+  const std::string id = r.json()["jobID"];
+  EXPECT_EQ(r.json()["case_name"], "poiseuille");
+  const json done = d.wait_done(id, 120);
+  EXPECT_EQ(done["status"], "successful") << done.dump();
+  EXPECT_NEAR(done["summary"]["time"].get<double>(), 0.05, 1e-9);
+  EXPECT_EQ(d.get("/jobs/" + id + "/results/snapshots").json()["snapshots"].size(), 3u);  // 0, 0.025, 0.05
+
+  r = d.post("/estimate", R"({"case": "poiseuille", "patch": {"numerics": {"end_time": 0.5}}})");
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_NEAR(r.json()["steps"].get<double>(), 5000, 1);
+
+  for (const auto& [body, pointer] : {std::pair{R"({"case": "no-such-case"})", "/case"},
+                                      std::pair{R"({"case": "poiseuille", "patch": 3})", "/patch"},
+                                      std::pair{R"({"case": "poiseuille", "patch": {"spacing": -1}})", "/spacing"}}) {
+    r = d.post("/jobs", body);
+    EXPECT_EQ(r.status, 422) << body << " " << r.body;
+    EXPECT_NE(r.body.find("\"" + std::string(pointer) + "\""), std::string::npos) << r.body;
+  }
+  EXPECT_EQ(d.get("/jobs").json()["jobs"].size(), 1u);  // nothing stored by the refusals
+  // GET /cases: each case with what it is and what it costs here
+  const json cases = d.get("/cases").json()["cases"];
+  bool seen = false;
+  for (const json& c : cases) {
+    EXPECT_FALSE(c.contains("problem")) << c.dump();
+    if (c["name"] != "poiseuille") continue;
+    seen = true;
+    EXPECT_NE(c["description"].get<std::string>().find("Table 3.1"), std::string::npos);
+    EXPECT_EQ(c["cost"]["fluid_particles"], 800);
+    EXPECT_NEAR(c["cost"]["particle_steps"].get<double>(), 8e6, 1);
+    EXPECT_GT(c["cost"]["wall_seconds"]["predicted"].get<double>(), 0);
+    EXPECT_EQ(c["run"]["body"]["case"], "poiseuille");
+  }
+  EXPECT_TRUE(seen);
+  // the OGC execute request takes the same inputs
+  r = d.post("/processes/sph/execution", R"({"inputs": {"case": "poiseuille", "patch": {"numerics": {"end_time": 0.01}}}})");
+  EXPECT_EQ(r.status, 201) << r.body;
+}
+
+TEST(CasesByName, TheCliRunsAShippedCaseWithSettings) {
+  auto root = make_temp_dir("by-name-cli");
+  const std::string cases = std::string(LIQSPH_SOURCE_DIR) + "/cases";
+  auto r = run_shell(std::string(LIQSPH_CLI) + " validate poiseuille --cases-dir " + cases +
+                     " --set numerics.end_time=0.3 2>&1");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("3 times beyond end_time = 0.3 s"), std::string::npos) << r.out;
+  r = run_shell(std::string(LIQSPH_CLI) + " run poiseuille --cases-dir " + cases + " --quiet --out " + (root / "out").string() +
+                " --set numerics.end_time=0.02 --set output.snapshot_times='{\"every\": 0.01}' 2>&1");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(fs::exists(root / "out" / "results.h5")) << r.out;
+  r = run_shell(std::string(LIQSPH_CLI) + " validate no-such-case --cases-dir " + cases + " 2>&1");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.out.find("no shipped case"), std::string::npos) << r.out;
+  r = run_shell(std::string(LIQSPH_CLI) + " cases --cases-dir " + cases + " 2>&1");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("lateral-spreading-case1"), std::string::npos) << r.out;
+}
+
+}  // namespace
