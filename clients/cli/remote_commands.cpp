@@ -7,7 +7,9 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
+#include "clients/cli/case_input.hpp"
 #include "clients/cli/download.hpp"
 #include "clients/cli/exit_codes.hpp"
 #include "clients/cli/remote_options.hpp"
@@ -28,7 +30,8 @@ std::string text(const json& j, const char* key) {
 // Asked for (-h, --help): stdout and exit 0; after a usage error: stderr and exit 1.
 int remote_usage(bool asked = false) {
   std::fprintf(asked ? stdout : stderr,
-               "usage: liqsph submit CASE.json [--idempotency-key K] [--server URL] [--token T]\n"
+               "usage: liqsph submit CASE [--set NAME=VALUE ...] [--idempotency-key K] [--server URL] [--token T]\n"
+               "       liqsph list [--status running,accepted] [--limit N] [--json] [--server URL] [--token T]\n"
                "       liqsph status ID [--json] [--server URL] [--token T]\n"
                "       liqsph cancel ID [--server URL] [--token T]   stop a queued or running job, keep its results\n"
                "       liqsph dismiss ID [--server URL] [--token T]  end a job and free its results (OGC dismiss)\n"
@@ -43,14 +46,15 @@ int remote_usage(bool asked = false) {
 
 void print_problem(const HttpResponse& r) { std::fprintf(stderr, "error: %s\n", describe_problem(r.status, r.body).c_str()); }
 
-int submit(const RemoteOptions& o) {
-  std::ifstream in(o.id_or_case, std::ios::binary);
-  if (!in) {
-    std::fprintf(stderr, "%s: cannot read the case file\n", o.id_or_case.c_str());
+int submit(const RemoteOptions& o, const std::vector<std::string>& settings, const std::string& cases_dir) {
+  std::string error;
+  const auto input = load_case_input(o.id_or_case, settings, cases_dir, error);
+  if (!input) {
+    std::fprintf(stderr, "%s\n", error.c_str());
     return kExitUsage;
   }
   std::stringstream case_text;
-  case_text << in.rdbuf();
+  case_text << input->text;
   Headers headers{{"Content-Type", "application/json"}};
   if (!o.idempotency_key.empty()) headers.emplace_back("Idempotency-Key", o.idempotency_key);
   const HttpResponse r = make_client(o).request("POST", "/jobs", case_text.str(), headers);
@@ -108,6 +112,29 @@ int status(const RemoteOptions& o) {
   return kExitOk;
 }
 
+// GET /jobs (newest first): one status line per job, with its case
+int list_jobs(const RemoteOptions& o, const std::string& statuses, const std::string& limit) {
+  std::string target = "/jobs?limit=" + limit;
+  if (!statuses.empty()) target += "&status=" + statuses;
+  const HttpResponse r = make_client(o).request("GET", target);
+  if (r.status != 200) {
+    print_problem(r);
+    return kExitUsage;
+  }
+  if (o.json) {
+    std::printf("%s\n", r.body.c_str());
+    return kExitOk;
+  }
+  const json j = json::parse(r.body, nullptr, false);
+  if (!j.is_object() || !j.contains("jobs")) {
+    std::fprintf(stderr, "error: the server's answer is not a job list\n");
+    return kExitUsage;
+  }
+  if (j["jobs"].empty()) std::printf("no jobs\n");
+  for (const json& job : j["jobs"]) std::printf("%-24s %s\n", text(job, "case_name").c_str(), status_line(job).c_str());
+  return kExitOk;
+}
+
 int fetch(const RemoteOptions& o) {
   const HttpClient client = make_client(o);
   std::error_code ec;
@@ -158,18 +185,22 @@ std::string job_path(const std::string& id) { return "/jobs/" + encode_path_segm
 
 bool is_remote_command(const std::string& name) {
   return name == "submit" || name == "status" || name == "watch" || name == "fetch" || name == "cancel" ||
-         name == "dismiss";
+         name == "dismiss" || name == "list";
 }
 
 int run_remote_command(int argc, char** argv) {
   for (int i = 2; i < argc; ++i)
     if (!std::strcmp(argv[i], "-h") || !std::strcmp(argv[i], "--help")) return remote_usage(true);
-  if (argc < 3) return remote_usage();
   const std::string command = argv[1];
+  const bool list = command == "list";  // the only one without an id or case
+  if (argc < 3 && !list) return remote_usage();
   RemoteOptions o;
-  o.id_or_case = argv[2];
+  if (!list) o.id_or_case = argv[2];
   const char* server = nullptr;
-  for (int i = 3; i < argc; ++i) {
+  std::string list_status, list_limit = "20";
+  std::vector<std::string> settings;
+  std::string cases_dir;
+  for (int i = list ? 2 : 3; i < argc; ++i) {
     auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
     const char* a = argv[i];
     const char* v = nullptr;
@@ -180,13 +211,19 @@ int run_remote_command(int argc, char** argv) {
     else if (command == "watch" && !std::strcmp(a, "--quiet")) o.quiet = true;
     else if (command == "watch" && !std::strcmp(a, "--last-event-id") && (v = value())) o.last_event_id = v;
     else if (command == "fetch" && !std::strcmp(a, "--out") && (v = value())) o.out_dir = v;
+    else if (list && !std::strcmp(a, "--status") && (v = value())) list_status = v;
+    else if (list && !std::strcmp(a, "--limit") && (v = value())) list_limit = v;
+    else if (list && !std::strcmp(a, "--json")) o.json = true;
+    else if (command == "submit" && !std::strcmp(a, "--set") && (v = value())) settings.push_back(v);
+    else if (command == "submit" && !std::strcmp(a, "--cases-dir") && (v = value())) cases_dir = v;
     else return remote_usage();
   }
   o.server = default_server(server);
   if (o.token.empty())
     if (const char* t = std::getenv("LIQSPH_TOKEN")) o.token = t;
   try {
-    if (command == "submit") return submit(o);
+    if (command == "submit") return submit(o, settings, cases_dir);
+    if (list) return list_jobs(o, list_status, list_limit);
     if (command == "status") return status(o);
     if (command == "watch") return watch_job(o);
     if (command == "fetch") return fetch(o);
@@ -197,6 +234,15 @@ int run_remote_command(int argc, char** argv) {
   }
   return remote_usage();
 }
+
+namespace {
+// The wall time the job's estimate predicted at submission (POST /estimate's document), or 0.
+double estimated_wall(const json& j) {
+  if (!j.contains("estimate") || !j["estimate"].is_object() || !j["estimate"].contains("wall_seconds")) return 0.0;
+  const json& w = j["estimate"]["wall_seconds"];
+  return w.contains("predicted") && w["predicted"].is_number() ? w["predicted"].get<double>() : 0.0;
+}
+}  // namespace
 
 std::string status_line(const json& j) {
   const double progress = j.contains("progress") && j["progress"].is_number() ? j["progress"].get<double>() : 0.0;
@@ -213,11 +259,20 @@ std::string status_line(const json& j) {
     if (status == "running") {
       std::snprintf(buf, sizeof buf, "  ETA %.0f s", p.eta_s);
       line += buf;
+      if (const double est = estimated_wall(j); est > 0) {
+        std::snprintf(buf, sizeof buf, " (estimated %.3g s in all)", est);
+        line += buf;
+      }
     } else if (p.elapsed_s > 0) {
       std::snprintf(buf, sizeof buf, "  wall %.3g s", p.elapsed_s);
       line += buf;
     }
   }
+  if (text(j, "status") == "accepted")
+    if (const double est = estimated_wall(j); est > 0) {
+      std::snprintf(buf, sizeof buf, "  queued, estimated %.3g s", est);
+      line += buf;
+    }
   if (const std::string m = text(j, "message"); !m.empty()) line += "  " + m;
   return line;
 }

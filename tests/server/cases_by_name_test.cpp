@@ -76,3 +76,22 @@ TEST(CasesByName, TheCliRunsAShippedCaseWithSettings) {
 }
 
 }  // namespace
+
+TEST(CasesByName, TheCliSubmitsAShippedCaseAndListsTheJobs) {
+  auto root = make_temp_dir("by-name-list");
+  Daemon d(root);
+  const std::string cli = std::string(LIQSPH_CLI) + " ", server = " --server http://127.0.0.1:" + std::to_string(d.port());
+  const std::string cases = " --cases-dir " + std::string(LIQSPH_SOURCE_DIR) + "/cases";
+  auto r = run_shell(cli + "submit poiseuille --set numerics.end_time=0.02" + cases + server + " 2>&1");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto jobs = d.get("/jobs").json()["jobs"];
+  ASSERT_EQ(jobs.size(), 1u);
+  EXPECT_EQ(d.wait_done(jobs[0]["jobID"], 60)["status"], "successful");
+  r = run_shell(cli + "list" + server + " 2>&1");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("poiseuille"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(jobs[0]["jobID"].get<std::string>()), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("successful"), std::string::npos) << r.out;
+  r = run_shell(cli + "list --status running" + server + " 2>&1");
+  EXPECT_NE(r.out.find("no jobs"), std::string::npos) << r.out;
+}
