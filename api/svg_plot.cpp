@@ -142,7 +142,7 @@ std::string render_svg(const Plot& p) {
         path += (path.empty() ? "M" : " L") + num(X.map(q.x)) + "," + num(Y.map(q.y));
     if (s.line && !path.empty()) o += "<path d=\"" + path + "\" fill=\"none\" stroke=\"" + colour + "\" stroke-width=\"1.5\"/>\n";
     for (const PlotPoint& q : s.points) {
-      if (!usable(q.x, p.log_x) || !usable(q.y, p.log_y)) continue;
+      if (!s.markers || !usable(q.x, p.log_x) || !usable(q.y, p.log_y)) continue;
       o += "<circle cx=\"" + num(X.map(q.x)) + "\" cy=\"" + num(Y.map(q.y)) + "\" r=\"4.5\" stroke=\"" + colour +
            "\" stroke-width=\"1.5\" fill=\"" + (q.filled ? colour : std::string("white")) + "\"/>\n";
       if (!q.label.empty())

@@ -18,6 +18,7 @@ struct PlotSeries {
   std::string name;
   std::vector<PlotPoint> points;
   bool line = true;     // join the points (in the given order)
+  bool markers = true;  // a circle at each point (off for dense curves)
 };
 
 struct PlotLine {       // a horizontal reference line, dashed

@@ -23,6 +23,7 @@ add_library(liqsphd_lib STATIC
   routes_jobs.cpp
   routes_studies.cpp
   routes_estimate.cpp
+  routes_plots.cpp
   study_state.cpp
   study_stream_session.cpp
   routes_meta.cpp

@@ -148,6 +148,10 @@ Reply dispatch(Ctx& c) {
         return only(get, "GET", "/jobs/{id}/results/probes", [&] { return probe_list(c, id); });
       if (n == 5 && s[3] == "probes")
         return only(get, "GET", "/jobs/{id}/results/probes/{name}", [&] { return probe_history(c, id, s[4]); });
+      if (n == 4 && s[3] == "plots")
+        return only(get, "GET", "/jobs/{id}/results/plots", [&] { return result_plot_list(c, id); });
+      if (n == 5 && s[3] == "plots")
+        return only(get, "GET", "/jobs/{id}/results/plots/{name}.svg", [&] { return result_plot(c, id, s[4]); });
       if (n == 4 && s[3] == "snapshots")
         return only(get, "GET", "/jobs/{id}/results/snapshots", [&] { return snapshot_list(c, id); });
       if (n == 5 && s[3] == "snapshots")

@@ -102,6 +102,10 @@ nlohmann::json rough_cost(Service& svc, const liqsph::CaseSpec& spec, const liqs
 // At submission: the estimate, unless the scene is too big to build on the HTTP thread
 std::optional<nlohmann::json> submission_estimate(Service& svc, const liqsph::CaseSpec& spec);
 
+// routes_plots.cpp: GET /jobs/{id}/results/plots[/{name}.svg], a finished run's views
+Reply result_plot_list(Ctx& c, const std::string& id);
+Reply result_plot(Ctx& c, const std::string& id, const std::string& file);
+
 Reply results_index(Ctx& c, const std::string& id);
 Reply results_file(Ctx& c, const std::string& id, const std::string& file);
 Reply probe_list(Ctx& c, const std::string& id);

@@ -14,7 +14,8 @@ add_library(liqsph_cli_lib STATIC
   watch_command.cpp
   study_command.cpp
   estimate_command.cpp
-  case_input.cpp)
+  case_input.cpp
+  plot_command.cpp)
 target_include_directories(liqsph_cli_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(liqsph_cli_lib PUBLIC liqsph_api liqsph_core liqsph_io nlohmann_json::nlohmann_json Boost::boost
   Threads::Threads)

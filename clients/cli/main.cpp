@@ -25,6 +25,7 @@
 #include "clients/cli/remote_commands.hpp"
 #include "clients/cli/case_input.hpp"
 #include "clients/cli/estimate_command.hpp"
+#include "clients/cli/plot_command.hpp"
 #include "clients/cli/study_command.hpp"
 #include "core/error.hpp"
 #include "core/io/hdf5_handles.hpp"
@@ -57,6 +58,7 @@ int usage(bool asked = false) {
                "                                  sensitivity study, members run here (liqsph study -h)\n"
                "       liqsph estimate CASE.json [--threads N] [--json] [--server URL]   what it will\n"
                "                                  cost, without running it (liqsph estimate -h)\n"
+               "       liqsph plot RESULTS.h5 [--out DIR]   SVG views from the probes (liqsph plot -h)\n"
                "       liqsph xdmf RESULTS.xdmf   point a moved or downloaded sidecar at the results.h5\n"
                "                                  beside it (by absolute path, as ParaView needs)\n"
                "       liqsph submit|status|watch|fetch ...   (liqsph submit -h for the remote commands)\n"
@@ -97,6 +99,7 @@ int main(int argc, char** argv) {
   if (argc >= 2 && !std::strcmp(argv[1], "study")) return liqsph::cli::run_study_command(argc, argv);
   if (argc >= 2 && !std::strcmp(argv[1], "estimate")) return liqsph::cli::run_estimate_command(argc, argv);
   if (argc >= 2 && !std::strcmp(argv[1], "cases")) return liqsph::cli::run_cases_command(argc, argv);
+  if (argc >= 2 && !std::strcmp(argv[1], "plot")) return liqsph::cli::run_plot_command(argc, argv);
   for (int i = 2; i < argc; ++i)
     if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) return usage(true);
   if (argc < 3) return usage();

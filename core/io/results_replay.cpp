@@ -71,7 +71,12 @@ std::string replay_results(const std::filesystem::path& h5, ResultSink& sink) {
       layout.kind = h5::read_attr_string(g.get(), "kind");
       std::vector<Table> columns;
       for (const std::string& q : links(g.get())) {
-        if (q == "time" || q == "coordinates") continue;
+        if (q == "coordinates") {  // where a line probe samples, or a particle probe's start
+          const Table c = read_table(g.get(), q);
+          layout.coordinates = c.values;
+          continue;
+        }
+        if (q == "time") continue;
         Table t = read_table(g.get(), q);
         layout.quantities.push_back({q, "", static_cast<int>(t.width)});
         columns.push_back(std::move(t));

@@ -4,6 +4,8 @@
 // `liqsph run|validate NAME --set NAME=VALUE`.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "daemon.hpp"
 #include "shell.hpp"
 
@@ -24,6 +26,16 @@ TEST(CasesByName, AShippedCaseRunsWithAShorterEndTime) {
   EXPECT_EQ(done["status"], "successful") << done.dump();
   EXPECT_NEAR(done["summary"]["time"].get<double>(), 0.05, 1e-9);
   EXPECT_EQ(d.get("/jobs/" + id + "/results/snapshots").json()["snapshots"].size(), 3u);  // 0, 0.025, 0.05
+  // its views: the profile probe (a vertical line) against height, the centre's history
+  const json plots = d.get("/jobs/" + id + "/results/plots").json()["plots"];
+  std::vector<std::string> names;
+  for (const json& p : plots) names.push_back(p["name"]);
+  EXPECT_NE(std::find(names.begin(), names.end(), "profile-velocity_x"), names.end()) << plots.dump();
+  EXPECT_NE(std::find(names.begin(), names.end(), "centre-velocity-history"), names.end()) << plots.dump();
+  const auto svg = d.get("/jobs/" + id + "/results/plots/profile-velocity_x.svg");
+  EXPECT_EQ(svg.status, 200);
+  EXPECT_EQ(svg.body.rfind("<svg", 0), 0u);
+  EXPECT_EQ(d.get("/jobs/" + id + "/results/plots/nothing.svg").status, 404);
 
   r = d.post("/estimate", R"({"case": "poiseuille", "patch": {"numerics": {"end_time": 0.5}}})");
   ASSERT_EQ(r.status, 200) << r.body;
@@ -67,6 +79,9 @@ TEST(CasesByName, TheCliRunsAShippedCaseWithSettings) {
                 " --set numerics.end_time=0.02 --set output.snapshot_times='{\"every\": 0.01}' 2>&1");
   EXPECT_EQ(r.exit_code, 0) << r.out;
   EXPECT_TRUE(fs::exists(root / "out" / "results.h5")) << r.out;
+  r = run_shell(std::string(LIQSPH_CLI) + " plot " + (root / "out" / "results.h5").string() + " 2>&1");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(fs::exists(root / "out" / "plots" / "profile-velocity_x.svg")) << r.out;
   r = run_shell(std::string(LIQSPH_CLI) + " validate no-such-case --cases-dir " + cases + " 2>&1");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.out.find("no shipped case"), std::string::npos) << r.out;
