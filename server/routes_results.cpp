@@ -19,6 +19,7 @@
 #include <set>
 #include <sstream>
 
+#include "api/snapshot_formats.hpp"
 #include "api/status_json.hpp"
 #include "server/json_text.hpp"
 #include "server/problem.hpp"
@@ -415,6 +416,16 @@ Reply snapshot_data(Ctx& c, const std::string& id, const std::string& index) {
                      "ask for fewer fields with ?fields=NAME,... (position is always included), or download "
                      "results.h5 (byte ranges are served) once the job finished");
   Reply r;
+  if (auto f = c.query.find("format"); f != c.query.end() && f->second != "json") {
+    // CSV and VTU from the same document (api/snapshot_formats.hpp)
+    if (f->second != "csv" && f->second != "vtu")
+      return problem(http::status::bad_request, "bad-query", "Unknown format", "format is json (default), csv or vtu");
+    const json doc = json::parse(snap.json);
+    r.body = f->second == "csv" ? liqsph::api::snapshot_csv(doc) : liqsph::api::snapshot_vtu(doc);
+    r.content_type = f->second == "csv" ? "text/csv; charset=utf-8" : "application/xml";
+    r.header("Content-Disposition", "attachment; filename=\"snapshot-" + index + "." + f->second + "\"");
+    return marked(std::move(r), *row);
+  }
   r.body = std::move(snap.json);
   return marked(std::move(r), *row);
 }

@@ -36,6 +36,20 @@ TEST(CasesByName, AShippedCaseRunsWithAShorterEndTime) {
   EXPECT_EQ(svg.status, 200);
   EXPECT_EQ(svg.body.rfind("<svg", 0), 0u);
   EXPECT_EQ(d.get("/jobs/" + id + "/results/plots/nothing.svg").status, 404);
+  // the last snapshot as CSV and VTU: one row (point) per particle, every field
+  const json snap = d.get("/jobs/" + id + "/results/snapshots/2").json();
+  const std::size_t n = snap["count"].get<std::size_t>();
+  const auto csv = d.get("/jobs/" + id + "/results/snapshots/2?format=csv");
+  ASSERT_EQ(csv.status, 200) << csv.body.substr(0, 300);
+  EXPECT_EQ(static_cast<std::size_t>(std::count(csv.body.begin(), csv.body.end(), '\n')), n + 1);
+  EXPECT_EQ(csv.body.rfind("x,y,z,", 0), 0u) << csv.body.substr(0, 200);
+  EXPECT_NE(csv.body.substr(0, csv.body.find('\n')).find("velocity_x,velocity_y"), std::string::npos);
+  const auto vtu = d.get("/jobs/" + id + "/results/snapshots/2?format=vtu");
+  ASSERT_EQ(vtu.status, 200);
+  EXPECT_NE(vtu.body.find("NumberOfPoints=\"" + std::to_string(n) + "\""), std::string::npos);
+  EXPECT_NE(vtu.body.find("Name=\"velocity\" NumberOfComponents=\""), std::string::npos);
+  EXPECT_NE(vtu.body.find("</VTKFile>"), std::string::npos);
+  EXPECT_EQ(d.get("/jobs/" + id + "/results/snapshots/2?format=xls").status, 400);
 
   r = d.post("/estimate", R"({"case": "poiseuille", "patch": {"numerics": {"end_time": 0.5}}})");
   ASSERT_EQ(r.status, 200) << r.body;
