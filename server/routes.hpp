@@ -78,6 +78,9 @@ Reply job_status(Ctx& c, const std::string& id);
 Reply job_dismiss(Ctx& c, const std::string& id);  // DELETE /jobs/{id}: end it, free its results
 Reply job_cancel(Ctx& c, const std::string& id);   // POST /jobs/{id}/cancel: stop it, keep its results
 Reply job_events(Ctx& c, const std::string& id);
+// Shared by the job and study streams: Last-Event-ID (header or ?last_event_id) into
+// `s.after`, and the server's stream limit. A Reply when the stream cannot start.
+std::optional<Reply> stream_start_refusal(Ctx& c, StreamStart& s, const std::string& poll_instead);
 
 // routes_studies.cpp (issue 10): POST /studies, GET and DELETE /studies/{id}
 Reply submit_study(Ctx& c);

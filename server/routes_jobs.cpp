@@ -289,6 +289,13 @@ Reply job_events(Ctx& c, const std::string& id) {
                                                          std::string(a->value()).find("application/x-ndjson") != std::string::npos) {
     s.ndjson = true;
   }
+  if (auto refused = stream_start_refusal(c, s, "GET /jobs/{id}")) return std::move(*refused);
+  Reply r;
+  r.stream = s;
+  return r;
+}
+
+std::optional<Reply> stream_start_refusal(Ctx& c, StreamStart& s, const std::string& poll_instead) {
   std::string last;
   if (auto it = c.req.find("Last-Event-ID"); it != c.req.end()) last = std::string(it->value());
   else if (auto q = c.query.find("last_event_id"); q != c.query.end()) last = q->second;
@@ -297,12 +304,10 @@ Reply job_events(Ctx& c, const std::string& id) {
                    "Last-Event-ID is the id of an event this stream sent (a non-negative integer)");
   if (c.svc.metrics.open_streams.load() >= c.svc.config.limits.max_streams)
     return problem(http::status::service_unavailable, "too-many-streams", "Too many open streams",
-                   "this server holds at most " + std::to_string(c.svc.config.limits.max_streams) +
-                       " streams; poll GET /jobs/{id} or retry later")
+                   "this server holds at most " + std::to_string(c.svc.config.limits.max_streams) + " streams; poll " +
+                       poll_instead + " or retry later")
         .header("Retry-After", "10");
-  Reply r;
-  r.stream = s;
-  return r;
+  return std::nullopt;
 }
 
 }  // namespace liqsphd

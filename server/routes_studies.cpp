@@ -5,7 +5,6 @@
 // resumed member counts its whole run), with the analysis of api/study_table.hpp.
 // DELETE /studies/{id} dismisses every member, as DELETE /jobs/{id} does one job.
 #include <algorithm>
-#include <charconv>
 
 #include "api/case_parser.hpp"
 #include "api/status_json.hpp"
@@ -220,20 +219,7 @@ Reply study_events(Ctx& c, const std::string& id) {
   StreamStart s;
   s.study_id = id;
   s.base = c.base();
-  std::string last;
-  if (auto it = c.req.find("Last-Event-ID"); it != c.req.end()) last = std::string(it->value());
-  else if (auto q = c.query.find("last_event_id"); q != c.query.end()) last = q->second;
-  if (!last.empty()) {
-    const auto [end, ec] = std::from_chars(last.data(), last.data() + last.size(), s.after);
-    if (ec != std::errc() || end != last.data() + last.size() || s.after < 0)
-      return problem(http::status::bad_request, "bad-last-event-id", "Bad Last-Event-ID",
-                     "Last-Event-ID is the id of an event this stream sent (a non-negative integer)");
-  }
-  if (c.svc.metrics.open_streams.load() >= c.svc.config.limits.max_streams)
-    return problem(http::status::service_unavailable, "too-many-streams", "Too many open streams",
-                   "this server holds at most " + std::to_string(c.svc.config.limits.max_streams) +
-                       " streams; poll GET /studies/{id} or retry later")
-        .header("Retry-After", "10");
+  if (auto refused = stream_start_refusal(c, s, "GET /studies/{id}")) return std::move(*refused);
   Reply r;
   r.stream = s;
   return r;

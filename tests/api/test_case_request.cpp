@@ -2,6 +2,8 @@
 // settings, and output.snapshot_times as {"every": T} or a list cut at end_time.
 #include <gtest/gtest.h>
 
+#include "tests/api/shipped_case.hpp"
+
 #include <fstream>
 #include <sstream>
 
@@ -16,13 +18,7 @@ namespace {
 
 using nlohmann::json;
 
-std::optional<json> shipped(const std::string& name) {
-  std::ifstream in(std::string(LIQSPH_SOURCE_DIR) + "/cases/" + name + ".json");
-  if (!in) return std::nullopt;
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return json::parse(ss.str());
-}
+using testing::shipped;
 
 std::vector<Violation> violations(const json& doc) {
   try {

@@ -3,6 +3,8 @@
 // the pointer of each violation and, for a bad member, its axis values.
 #include <gtest/gtest.h>
 
+#include "tests/api/shipped_case.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -16,13 +18,7 @@ namespace {
 
 using nlohmann::json;
 
-std::optional<json> shipped(const std::string& name) {
-  std::ifstream in(std::string(LIQSPH_SOURCE_DIR) + "/cases/" + name + ".json");
-  if (!in) return std::nullopt;
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return json::parse(ss.str());
-}
+using testing::shipped;
 
 json tank() {
   return json::parse(R"({
