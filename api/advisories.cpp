@@ -48,6 +48,25 @@ std::vector<std::string> advisories(const CaseSpec& spec) {
                   " beyond end_time = " + fmt(spec.end_time) + " s (" + list + " s) " + (dropped.size() == 1 ? "is" : "are") +
                   " not taken; {\"every\": T} keeps a grid of snapshots whatever the end time");
   }
+  // a fixed dt past the explicit viscous limit (the run's monitor, viscous_time_step, stops it
+  // at its first step): nu_max from the materials at rest, a Bingham cap included
+  const bool implicit = spec.viscosity_solver && spec.viscosity_solver->method == ViscositySolver::Implicit;
+  if (!spec.time_step.adaptive && !implicit && spec.limits.max_viscous_dt_ratio > 0) {
+    const double h = spec.spacing * spec.smoothing_ratio;
+    for (const MaterialSpec& m : spec.materials) {
+      double mu = m.dynamic_viscosity;
+      if (m.rheology && m.rheology->model == "bingham")
+        mu = m.rheology->max_viscosity > 0 ? m.rheology->max_viscosity : 1000 * m.rheology->plastic_viscosity;
+      else if (m.rheology && m.rheology->model == "pseudo_plastic")
+        mu = m.rheology->initial_viscosity;
+      const double limit = spec.limits.max_viscous_dt_ratio * h * h * m.density / mu;
+      if (mu > 0 && spec.time_step.fixed_dt > limit)
+        out.push_back("/numerics/time_step/dt " + fmt(spec.time_step.fixed_dt) + " s is above the explicit viscous limit " +
+                      fmt(spec.limits.max_viscous_dt_ratio) + " h^2 rho / mu = " + fmt(limit) + " s of material '" + m.name +
+                      "' (mu = " + fmt(mu) + " Pa s at rest): the run stops at its first step (monitor "
+                      "viscous_time_step); take dt below it, an adaptive step, or numerics.viscosity_solver 'implicit'");
+    }
+  }
   double g2 = 0;
   for (int d = 0; d < spec.dimension; ++d) g2 += spec.gravity[d] * spec.gravity[d];
   const bool gravity = g2 > 0;

@@ -81,6 +81,7 @@ json estimate_json(const CaseSpec& spec, const studies::SceneEstimate& e, const 
       {"cost_key", e.cost_key},
       {"build_seconds", e.build_seconds},
       {"caveats", caveats},
+      {"notes", spec.advisories},  // what `liqsph validate` says of the case
   };
 }
 
@@ -106,7 +107,9 @@ std::string estimate_text(const json& j) {
            fmt("%.3g s", w["high"].get<double>()) + ") on " + std::to_string(w["threads"].get<int>()) + " thread(s), at " +
            fmt("%.3g", w["particle_steps_per_second"].get<double>()) + " particle-steps/s (" + w["basis"].get<std::string>() +
            ", " + std::to_string(w["calibrating_runs"].get<long>()) + " run(s))\n";
-  for (const json& c : j["caveats"]) out += "  note: " + c.get<std::string>() + "\n";
+  for (const json& c : j["caveats"]) out += "  caveat: " + c.get<std::string>() + "\n";
+  if (j.contains("notes"))
+    for (const json& c : j["notes"]) out += "  note: " + c.get<std::string>() + "\n";
   return out;
 }
 

@@ -27,9 +27,10 @@ std::vector<ResultPlot> result_plots(const std::string& case_name, const std::ve
 // sample, for result_plots().
 class ProbeCollector : public ResultSink {
  public:
+  std::string case_name;
   std::vector<ProbeLayout> probes;
   std::vector<ProbeSample> samples;
-  void begin(const RunHeader& h) override { probes = h.probes; }
+  void begin(const RunHeader& h) override { probes = h.probes, case_name = h.case_name; }
   void snapshot(const SnapshotView&) override {}
   void probe_samples(const std::vector<ProbeSample>& s) override { samples.insert(samples.end(), s.begin(), s.end()); }
   void finish(const RunSummary&) override {}

@@ -154,8 +154,20 @@ std::string render_svg(const Plot& p) {
          "</text>\n";
     legend_y += 18;
   }
-  if (!p.note.empty())
-    o += "<text x=\"" + num(kLeft) + "\" y=\"" + num(kH - 10) + "\" font-size=\"10\" fill=\"#444\">" + esc(p.note) + "</text>\n";
+  if (!p.note.empty()) {
+    // two lines of at most ~100 characters under the x label, broken at a space
+    std::string first = p.note, second;
+    if (first.size() > 100) {
+      const auto cut = first.rfind(' ', 100);
+      second = first.substr(cut == std::string::npos ? 100 : cut + 1);
+      first.resize(cut == std::string::npos ? 100 : cut);
+      if (second.size() > 100) second = second.substr(0, 97) + "...";
+    }
+    o += "<text x=\"" + num(kLeft - 60) + "\" y=\"" + num(kH - 18) + "\" font-size=\"10\" fill=\"#444\">" + esc(first) + "</text>\n";
+    if (!second.empty())
+      o += "<text x=\"" + num(kLeft - 60) + "\" y=\"" + num(kH - 6) + "\" font-size=\"10\" fill=\"#444\">" + esc(second) +
+           "</text>\n";
+  }
   o += "</svg>\n";
   return o;
 }

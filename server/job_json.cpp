@@ -44,7 +44,10 @@ json status_info(const JobRow& row, const std::string& base) {
   if (row.started > 0) j["started"] = rfc3339(row.started);
   if (row.finished > 0) j["finished"] = rfc3339(row.finished);
   const auto summary = parse_or_null(row.summary_json);
-  if (auto live = parse_or_null(row.live_json); !live.is_null()) {
+  auto live = parse_or_null(row.live_json);
+  // a run shorter than one progress period has no live block: its summary makes one
+  if (live.is_null() && is_terminal(row.status) && summary.is_object()) live = json::object();
+  if (!live.is_null()) {
     if (is_terminal(row.status)) finish_run_block(live, row, summary);
     j["run"] = live;
   }

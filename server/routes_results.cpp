@@ -280,6 +280,7 @@ Reply results_index(Ctx& c, const std::string& id) {
     links.push_back(link(self + "/results.xdmf", "alternate", "application/xml", "XDMF sidecar for ParaView"));
   links.push_back(link(self + "/probes", "related", "application/json", "probe histories"));
   links.push_back(link(self + "/snapshots", "related", "application/json", "snapshots"));
+  if (finished(*row)) links.push_back(link(self + "/plots", "related", "application/json", "the probes' views as SVG"));
   return marked(json{{"jobID", id}, {"status", row->status}, {"links", links}}, *row);
 }
 

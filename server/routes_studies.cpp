@@ -200,8 +200,8 @@ Reply study_plot(Ctx& c, const std::string& id, const std::string& file) {
   if (!row) return no_such_study(id);
   const StudyState st = study_state(c.svc, *row, c.base());
   const json table = api::study_table_json(st.study, st.rows);
-  const std::string name = file.ends_with(".svg") ? file.substr(0, file.size() - 4) : std::string();
-  const auto svg = name.empty() ? std::nullopt : api::study_plot_svg(table, name);
+  const std::string name = file.ends_with(".svg") ? file.substr(0, file.size() - 4) : file;
+  const auto svg = api::study_plot_svg(table, name);
   if (!svg) {
     std::string names;
     for (const auto& n : api::study_plot_names(table)) names += (names.empty() ? "" : ", ") + n + ".svg";
@@ -216,6 +216,8 @@ Reply study_plot(Ctx& c, const std::string& id, const std::string& file) {
 Reply study_events(Ctx& c, const std::string& id) {
   const auto row = visible_study(c, id);
   if (!row) return no_such_study(id);
+  if (auto f = c.query.find("format"); f != c.query.end() && f->second != "sse")
+    return problem(http::status::bad_request, "bad-query", "Unknown format", "a study's stream is sse only");
   StreamStart s;
   s.study_id = id;
   s.base = c.base();

@@ -48,7 +48,7 @@ int run_plot_command(int argc, char** argv) {
     return kExitUsage;
   }
   int written = 0;
-  const std::string title = fs::absolute(h5).parent_path().filename().string();
+  const std::string title = probes.case_name.empty() ? fs::absolute(h5).parent_path().filename().string() : probes.case_name;
   for (const api::ResultPlot& p : api::result_plots(title, probes.probes, probes.samples)) {
     if (!only.empty() && p.name != only) continue;
     const fs::path file = dir / (p.name + ".svg");

@@ -59,6 +59,7 @@ std::string replay_results(const std::filesystem::path& h5, ResultSink& sink) {
   }
 
   RunHeader header;
+  header.case_name = h5::read_attr_string(f.get(), "case_name");
   std::vector<Table> times;
   std::vector<std::vector<Table>> quantities;
   if (H5Lexists(f.get(), "/probes", H5P_DEFAULT) > 0) {

@@ -18,15 +18,16 @@ CostPrediction CostModel::predict(const std::string& key, int dimension, const s
                                   double particle_steps) const {
   struct Level {
     const char* basis;
+    double widen;  // another pipeline, kernel or dimension does other work per particle-step
     bool (*match)(const CostRecord&, const std::string&, int, const std::string&);
   };
   static const Level levels[] = {
-      {"same pipeline", [](const CostRecord& r, const std::string& k, int, const std::string&) { return r.key == k; }},
-      {"same kernel", [](const CostRecord& r, const std::string&, int d, const std::string& kern) {
+      {"same pipeline", 1.0, [](const CostRecord& r, const std::string& k, int, const std::string&) { return r.key == k; }},
+      {"same kernel", 1.5, [](const CostRecord& r, const std::string&, int d, const std::string& kern) {
          return r.dimension == d && r.kernel == kern;
        }},
-      {"same dimension", [](const CostRecord& r, const std::string&, int d, const std::string&) { return r.dimension == d; }},
-      {"any", [](const CostRecord&, const std::string&, int, const std::string&) { return true; }},
+      {"same dimension", 2.0, [](const CostRecord& r, const std::string&, int d, const std::string&) { return r.dimension == d; }},
+      {"any", 3.0, [](const CostRecord&, const std::string&, int, const std::string&) { return true; }},
   };
   CostPrediction p;
   for (const Level& level : levels) {
@@ -41,7 +42,7 @@ CostPrediction CostModel::predict(const std::string& key, int dimension, const s
     for (double l : logs) var += (l - mean) * (l - mean);
     const double sigma = std::sqrt(var / static_cast<double>(logs.size() - 1));
     p.rate = std::exp(mean);
-    p.factor = std::max(kMinFactor, std::exp(2 * sigma));
+    p.factor = std::max(kMinFactor, std::exp(2 * sigma)) * level.widen;
     p.samples = logs.size();
     p.basis = level.basis;
     break;

@@ -24,7 +24,8 @@ struct CostRecord {
 struct CostPrediction {
   double wall_seconds = 0.0;  // the median prediction
   double low = 0.0, high = 0.0;  // wall_seconds / factor .. wall_seconds * factor
-  double factor = 0.0;        // exp(2 sigma) of the calibrating rates, at least kMinFactor
+  double factor = 0.0;        // exp(2 sigma) of the calibrating rates, at least kMinFactor, times
+                              // 1.5 / 2 / 3 when they ran another pipeline / kernel / dimension
   double rate = 0.0;          // particle-steps per second used
   std::size_t samples = 0;    // calibrating runs; 0: the built-in rate
   std::string basis;          // "same pipeline", "same kernel", "same dimension", "any", "built-in"
@@ -33,7 +34,7 @@ struct CostPrediction {
 class CostModel {
  public:
   // Runs shorter than this are left out: their wall time is set-up and output, not steps.
-  static constexpr double kMinWallSeconds = 0.5;
+  static constexpr double kMinWallSeconds = 0.1;
   // The least spread claimed: two runs of one case on a quiet machine differ by ~10 %.
   static constexpr double kMinFactor = 1.25;
   // With fewer calibrating runs than this at a level, the model widens to the next one.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "core/kernels/kernels.hpp"
@@ -79,6 +80,19 @@ SceneEstimate estimate_dim(const CaseSpec& spec) {
   if (!ts.adaptive) {
     e.dt = ts.fixed_dt;
     e.dt_limit = StepLimit::Fixed;
+    // the explicit viscous term's limit, as the run's monitor (viscous_time_step) applies it
+    const double nu = sim.monitors().max_kinematic_viscosity, h = sim.smoothing_length();
+    const bool implicit = spec.viscosity_solver && spec.viscosity_solver->method == ViscositySolver::Implicit;
+    if (!implicit && nu > 0 && spec.limits.max_viscous_dt_ratio > 0 &&
+        ts.fixed_dt > spec.limits.max_viscous_dt_ratio * h * h / nu) {
+      char b[320];
+      std::snprintf(b, sizeof b,
+                    "the fixed dt %.3g s is above the explicit viscous limit %.3g h^2 / nu_max = %.3g s (nu_max = %.3g "
+                    "m^2/s at rest): the run stops at its first step (monitor viscous_time_step); take dt below it, an "
+                    "adaptive step, or the implicit viscous solve",
+                    ts.fixed_dt, spec.limits.max_viscous_dt_ratio, spec.limits.max_viscous_dt_ratio * h * h / nu, nu);
+      e.caveats.push_back(b);
+    }
   } else {
     e.dt = e.bounds.dt_max, e.dt_limit = StepLimit::MaxDt;
     if (e.bounds.cfl < e.dt) e.dt = e.bounds.cfl, e.dt_limit = StepLimit::Cfl;

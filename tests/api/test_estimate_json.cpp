@@ -62,7 +62,7 @@ TEST(CostModel, LeavesOutRunsTooShortOrIncompleteToSayWhatAStepCosts) {
   old.erase("cost_key");  // a summary from before the cost key
   EXPECT_FALSE(cost_record_from_summary(old, r));
   CostModel model;
-  ASSERT_TRUE(cost_record_from_summary(summary(1e6, 100, 1), r));  // 1e5 particle-steps: 0.1 s
+  ASSERT_TRUE(cost_record_from_summary(summary(1e6, 50, 1), r));  // 5e4 particle-steps: 0.05 s
   model.add(r);
   EXPECT_EQ(model.size(), 0u);
 }

@@ -8,6 +8,7 @@
 
 #include "api/case_parser.hpp"
 #include "api/json_pointer.hpp"
+#include "api/study_spec.hpp"
 
 namespace {
 
@@ -95,3 +96,11 @@ TEST(SchemaText, FieldNamesAreNotAnEnum) {
 }
 
 }  // namespace
+
+// A case's default study quantities are checked by the case schema with the study schema's
+// own definition: the two copies are one definition.
+TEST(SchemaText, TheCaseAndStudySchemasShareTheQuantityDefinition) {
+  const json c = json::parse(liqsph::api::case_schema_text());
+  const json s = json::parse(liqsph::api::study_schema_text());
+  EXPECT_EQ(c.at("definitions").at("quantity"), s.at("definitions").at("quantity"));
+}

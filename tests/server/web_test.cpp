@@ -404,7 +404,7 @@ TEST(Web, EveryResultRouteFollowsOneRule) {
     }
   }
   EXPECT_EQ(link_targets(d.get("/jobs/" + done + "/results").json()),
-            (std::set<std::string>{"results.h5", "results.xdmf", "probes", "snapshots"}));
+            (std::set<std::string>{"results.h5", "results.xdmf", "probes", "snapshots", "plots"}));  // plots once finished
   EXPECT_EQ(d.get("/jobs/" + done + "/results/results.h5").status, 200);
   EXPECT_EQ(d.terminate(), 0);
   fs::remove_all(root);
