@@ -92,7 +92,15 @@ json header_json(const RunHeader& h) {
   for (const auto& p : h.probes) {
     json q = json::array();
     for (const auto& x : p.quantities) q.push_back({{"name", x.name}, {"unit", x.unit}, {"width", x.width}});
-    probes.push_back({{"name", p.name}, {"kind", p.kind}, {"quantities", q}});
+    json entry{{"name", p.name}, {"kind", p.kind}, {"quantities", q}};
+    // where a line probe samples (its depth profile's heights), or a particle probe's start
+    if (!p.coordinates.empty()) {
+      json pts = json::array();
+      for (std::size_t i = 0; i + 2 < p.coordinates.size(); i += 3)
+        pts.push_back({num(p.coordinates[i]), num(p.coordinates[i + 1]), num(p.coordinates[i + 2])});
+      entry["coordinates"] = pts;
+    }
+    probes.push_back(entry);
   }
   return {{"case_name", h.case_name},
           {"dimension", h.dimension},

@@ -173,6 +173,7 @@ Reply download(Ctx& c, const std::filesystem::path& path, const char* type) {
 // Every probe sample of the job's current attempt, from its event log, by probe name.
 struct ProbeHistory {
   json quantities = json::array();
+  json coordinates;  // samples x [x, y, z] (a line probe), [[x, y, z]] (a particle's start), or null
   std::string kind;
   std::vector<double> time;
   std::vector<json> values;  // one object {quantity: value} a sample
@@ -211,6 +212,7 @@ std::map<std::string, ProbeHistory> probe_histories(Ctx& c, const JobRow& row) {
       auto& h = out[p.value("name", "")];
       h.kind = p.value("kind", "");
       h.quantities = p.value("quantities", json::array());
+      if (p.contains("coordinates")) h.coordinates = p["coordinates"];
     }
   std::vector<Keyed> all;
   for (const auto& e : c.svc.store.events_of(row.id, -1, "probe")) {
@@ -335,6 +337,7 @@ Reply probe_history(Ctx& c, const std::string& id, const std::string& raw) {
     o += finished(*row) ? ",\"partial\":false" : ",\"partial\":true";
     o += ",\"probe\":";
     json_text::string(o, name);
+    if (!h.coordinates.is_null()) o += ",\"coordinates\":" + liqsph::api::dump(h.coordinates);
     o += ",\"quantities\":" + liqsph::api::dump(h.quantities) + ",\"time\":[";
     for (std::size_t i = 0; i < h.time.size(); ++i) {
       if (i) o += ',';
@@ -364,7 +367,16 @@ Reply probe_history(Ctx& c, const std::string& id, const std::string& raw) {
   for (const auto& q : h.quantities) {
     const int w = q.value("width", 1);
     const std::string qn = q.value("name", "");
-    for (int k = 0; k < w; ++k) o << ',' << qn << (w > 1 ? "[" + std::to_string(k) + "]" : "");
+    // a line probe's sample k is named by where it sits: NAME[k]@x=..;y=..
+    const bool along_line = h.kind == "line" && h.coordinates.is_array() && static_cast<int>(h.coordinates.size()) == w;
+    for (int k = 0; k < w; ++k) {
+      o << ',' << qn << (w > 1 ? "[" + std::to_string(k) + "]" : "");
+      if (along_line) {
+        const json& c = h.coordinates[static_cast<std::size_t>(k)];
+        o << "@x=" << c[0].dump() << ";y=" << c[1].dump();
+        if (c.size() > 2 && c[2].is_number() && c[2].get<double>() != 0) o << ";z=" << c[2].dump();
+      }
+    }
   }
   o << "\n";
   for (std::size_t i = 0; i < h.time.size(); ++i) {

@@ -36,6 +36,13 @@ TEST(CasesByName, AShippedCaseRunsWithAShorterEndTime) {
   EXPECT_EQ(svg.status, 200);
   EXPECT_EQ(svg.body.rfind("<svg", 0), 0u);
   EXPECT_EQ(d.get("/jobs/" + id + "/results/plots/nothing.svg").status, 404);
+  // a line probe's samples carry where they sit, in JSON and in the CSV's header
+  const json profile = d.get("/jobs/" + id + "/results/probes/profile").json();
+  ASSERT_EQ(profile["coordinates"].size(), 40u) << profile.dump().substr(0, 300);
+  EXPECT_NEAR(profile["coordinates"][0][1].get<double>(), 1.25e-5, 1e-12);
+  EXPECT_NEAR(profile["coordinates"][39][1].get<double>(), 9.875e-4, 1e-12);
+  const auto pcsv = d.get("/jobs/" + id + "/results/probes/profile.csv");
+  EXPECT_NE(pcsv.body.find("velocity_x[0]@x=0.00025;y=1.25e-05"), std::string::npos) << pcsv.body.substr(0, 300);
   // the last snapshot as CSV and VTU: one row (point) per particle, every field
   const json snap = d.get("/jobs/" + id + "/results/snapshots/2").json();
   const std::size_t n = snap["count"].get<std::size_t>();
