@@ -36,8 +36,9 @@ int remote_usage(bool asked = false) {
                "       liqsph cancel ID [--server URL] [--token T]   stop a queued or running job, keep its results\n"
                "       liqsph dismiss ID [--server URL] [--token T]  end a job and free its results (OGC dismiss)\n"
                "       liqsph watch ID [--quiet] [--last-event-id N] [--server URL] [--token T]\n"
-               "       liqsph fetch ID [--out DIR] [--server URL] [--token T]   (results.xdmf names the\n"
-               "                                                fetched results.h5 by absolute path)\n"
+               "       liqsph fetch ID [--out DIR] [--server URL] [--token T]   results.h5, results.xdmf (naming\n"
+               "                                                the fetched results.h5 by absolute path) and\n"
+               "                                                probes/NAME.csv for every probe\n"
                "server: --server, else $LIQSPH_SERVER, else http://127.0.0.1:8080; token: --token, else $LIQSPH_TOKEN\n"
                "exit codes: 0 ok, 1 usage/connection/server error, 2 invalid case (submit),\n"
                "            3 job unstable, 4 job dismissed or cancelled (watch)\n");
@@ -168,6 +169,25 @@ int fetch(const RemoteOptions& o) {
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kExitUsage;
+  }
+  // every probe's history as CSV, for a spreadsheet or pandas without HDF5
+  const HttpResponse list = client.request("GET", job_path(o.id_or_case) + "/results/probes");
+  const json probes = json::parse(list.body, nullptr, false);
+  if (list.status == 200 && probes.is_object() && probes.contains("probes")) {
+    const std::filesystem::path dir = std::filesystem::path(o.out_dir) / "probes";
+    std::filesystem::create_directories(dir, ec);
+    for (const json& p : probes["probes"]) {
+      const std::string name = text(p, "name");
+      if (name.empty() || name.find('/') != std::string::npos || name[0] == '.') continue;
+      const HttpResponse csv = client.request("GET", job_path(o.id_or_case) + "/results/probes/" + encode_path_segment(name) + ".csv");
+      if (csv.status != 200) {
+        print_problem(csv);
+        continue;
+      }
+      std::ofstream f(dir / (name + ".csv"), std::ios::binary);
+      f << csv.body;
+      std::printf("%s  %zu bytes\n", (dir / (name + ".csv")).string().c_str(), csv.body.size());
+    }
   }
   return kExitOk;
 }

@@ -128,6 +128,12 @@ TEST(CasesByName, TheCliSubmitsAShippedCaseAndListsTheJobs) {
   EXPECT_NE(r.out.find("poiseuille"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(jobs[0]["jobID"].get<std::string>()), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("successful"), std::string::npos) << r.out;
+  // fetch: the result file, its sidecar and every probe's history as CSV
+  r = run_shell(cli + "fetch " + jobs[0]["jobID"].get<std::string>() + " --out " + (root / "got").string() + server + " 2>&1");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  for (const char* f : {"results.h5", "results.xdmf", "probes/centre.csv", "probes/profile.csv"})
+    EXPECT_TRUE(fs::exists(root / "got" / f)) << f << "\n" << r.out;
+  EXPECT_EQ(read_text(root / "got" / "probes" / "centre.csv").rfind("time,", 0), 0u);
   r = run_shell(cli + "list --status running" + server + " 2>&1");
   EXPECT_NE(r.out.find("no jobs"), std::string::npos) << r.out;
 }
