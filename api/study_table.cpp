@@ -189,6 +189,7 @@ json study_table_json(const Study& study, const std::vector<MemberResult>& rows)
            {"wall_seconds", m.wall_seconds},
            {"cpu_seconds", m.cpu_seconds >= 0 ? json(m.cpu_seconds) : json(nullptr)},
            {"peak_memory_mb", m.peak_memory_mb >= 0 ? json(m.peak_memory_mb) : json(nullptr)},
+           {"state_memory_mb", m.state_memory_mb >= 0 ? json(m.state_memory_mb) : json(nullptr)},
            {"mean_dt", m.mean_dt},
            {"dt_bound", m.dt_bound},
            {"particle_steps_per_second", m.particle_steps_per_second}};
@@ -209,7 +210,8 @@ std::string study_table_csv(const Study& study, const std::vector<MemberResult>&
   const json t = study_table_json(study, rows);
   std::string out = "member";
   for (const auto& a : study.axes) out += "," + csv_field(a.name);
-  out += ",outcome,particles,steps,wall_seconds,cpu_seconds,peak_memory_mb,mean_dt,dt_bound,particle_steps_per_second";
+  out += ",outcome,particles,steps,wall_seconds,cpu_seconds,peak_memory_mb,state_memory_mb,mean_dt,dt_bound,"
+         "particle_steps_per_second";
   for (const auto& q : study.quantities) out += "," + csv_field(q.name) + "," + csv_field(q.name + "_error");
   out += "\n";
   // appends ",value" (in two appends: GCC 12's false -Wrestrict, bug 105329, on "," + string)
@@ -220,8 +222,8 @@ std::string study_table_csv(const Study& study, const std::vector<MemberResult>&
   for (const json& m : t["members"]) {
     out += m["member"].dump();
     for (const auto& a : study.axes) cell(m["axis_values"][a.name]);
-    for (const char* k : {"outcome", "particles", "steps", "wall_seconds", "cpu_seconds", "peak_memory_mb", "mean_dt",
-                          "dt_bound", "particle_steps_per_second"})
+    for (const char* k : {"outcome", "particles", "steps", "wall_seconds", "cpu_seconds", "peak_memory_mb", "state_memory_mb",
+                          "mean_dt", "dt_bound", "particle_steps_per_second"})
       cell(m[k]);
     for (const auto& q : study.quantities) cell(m["quantities"][q.name]), cell(m["errors"][q.name]);
     out += "\n";

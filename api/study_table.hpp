@@ -24,6 +24,8 @@ struct MemberResult {
   double time = 0.0;          // simulated, s
   double wall_seconds = 0.0;
   double cpu_seconds = -1.0;     // the run's OpenMP team (RunSummary::cpu_seconds); < 0: not known
+  double state_memory_mb = -1.0;  // the member's particle state (core/studies/scene_estimate.hpp:
+                                  // particle arrays, cell grid), its own also through the daemon; < 0: not known
   double peak_memory_mb = -1.0;  // the process's peak resident set so far (members run one after
                                  // another, so it bounds each member's); < 0: not measured
   double mean_dt = 0.0;

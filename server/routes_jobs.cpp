@@ -228,7 +228,16 @@ Reply job_list(Ctx& c) {
 
 Reply job_status(Ctx& c, const std::string& id) {
   auto row = visible_job(c, id);
-  if (!row) return no_such_job(id);
+  if (!row) {
+    // an OGC client of process sph-study polls /jobs/{jobID}: the study answers there
+    if (auto study = c.svc.store.get_study(id); study && (c.who.admin || study->owner == c.who.name)) {
+      Reply r = json_reply({{"jobID", id}, {"processID", "sph-study"}, {"href", c.base() + "/studies/" + id}},
+                           http::status::see_other);
+      r.header("Location", "/studies/" + id);
+      return r;
+    }
+    return no_such_job(id);
+  }
   if (row->status == "dismissed") return dismissed_job(id);
   Reply r = json_reply(status_info(*row, c.base()));
   if (!is_terminal(row->status)) r.header("Retry-After", "1");  // for polling loops

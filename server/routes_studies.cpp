@@ -61,6 +61,14 @@ json study_json(Ctx& c, const StudyRow& row) {
   else if (of("accepted") + of("running") > 0) status = "running";
   else status = "failed";  // every member finished, not all successfully (or some dismissed)
   out["status"] = status;
+  // as an OGC statusInfo too: a study is the job of process sph-study (GET /jobs/{id} sends
+  // a client there), its progress the share of members finished
+  const int done = of("successful") + of("failed") + of("dismissed");
+  out["jobID"] = row.id;
+  out["processID"] = "sph-study";
+  out["type"] = "process";
+  out["progress"] = n > 0 ? 100 * done / n : 0;
+  out["message"] = std::to_string(done) + " of " + std::to_string(n) + " members finished";
   out["counts"] = count;
   out["members"] = st.list;
   out["table"] = api::study_table_json(st.study, st.rows);

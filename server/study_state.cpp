@@ -46,6 +46,11 @@ StudyState study_state(Service& svc, const StudyRow& row, const std::string& bas
     r.wall_seconds = summary.value("wall_seconds", 0.0);
     r.cpu_seconds = summary.contains("cpu_seconds") && summary["cpu_seconds"].is_number() ? summary["cpu_seconds"].get<double>()
                                                                                           : -1.0;  // (an older summary: null)
+    // the particle state the estimate measured at submission (the workers share one process,
+    // so a peak resident set per job is not to be had)
+    if (const json est = job.estimate_json.empty() ? json() : json::parse(job.estimate_json, nullptr, false);
+        est.is_object() && est.contains("memory") && est["memory"].value("state_bytes", 0.0) > 0)
+      r.state_memory_mb = est["memory"]["state_bytes"].get<double>() / 1e6;
     r.mean_dt = r.steps > 0 ? r.time / static_cast<double>(r.steps) : 0.0;
     r.dt_bound = summary.contains("time_step") ? summary["time_step"].value("limited_by", std::string()) : std::string();
     r.particle_steps_per_second = summary.value("particle_steps_per_second", 0.0);

@@ -20,6 +20,7 @@
 #include "core/error.hpp"
 #include "core/io/hdf5_writer.hpp"
 #include "core/sim/openmp_runtime.hpp"
+#include "core/studies/scene_estimate.hpp"
 #include "core/sim/run.hpp"
 #include "core/studies/quantity.hpp"
 
@@ -231,9 +232,11 @@ int run_study_command(int argc, char** argv) {
       write_atomically(fs::path(out_dir) / (std::string(name) + ".case.json"), member.case_doc.dump(2) + "\n");
       io::Hdf5ResultWriter writer(dir.string());
       studies::QuantityRecorder recorder(spec, study.quantities, &writer);
+      const double state_mb = static_cast<double>(studies::estimate_scene(spec).state_bytes) / 1e6;
       const RunSummary summary = run_case(spec, recorder);
       rows.push_back(api::member_result(member, summary, recorder.fluid_particles(), summary.cpu_seconds,
                                         peak_memory_mb(), recorder.values(), spec.time_step.adaptive));
+      rows.back().state_memory_mb = state_mb;
       for (const auto& p : recorder.problems()) std::printf("    member %zu: %s\n", member.index, p.c_str());
       std::printf("  member %zu %s: %zu particles, %ld steps, %.3g s wall\n", member.index, outcome_name(summary.outcome),
                   recorder.fluid_particles(), summary.steps, summary.wall_seconds);

@@ -45,8 +45,10 @@ TEST(Studies, APoiseuilleStudySurvivesKillDashNineAndObservesSecondOrder) {
   EXPECT_EQ(s["status"], "successful");
   const json& t = s["table"];
   ASSERT_EQ(t["members"].size(), 4u);
-  for (const json& m : t["members"])  // the run's own CPU time, also through the daemon
+  for (const json& m : t["members"]) {  // the run's own CPU time and particle state, also through the daemon
     EXPECT_GT(m["cpu_seconds"].is_number() ? m["cpu_seconds"].get<double>() : -1.0, 0.0) << m.dump();
+    EXPECT_GT(m["state_memory_mb"].is_number() ? m["state_memory_mb"].get<double>() : -1.0, 0.0) << m.dump();
+  }
   bool seen = false;
   for (const json& a : t["analysis"]) {
     if (a["quantity"] != "linf_error") continue;
@@ -126,6 +128,13 @@ TEST(Studies, TheSphStudyProcessRunsAStudyOfInlineCases) {
   const json whole = d.get("/studies/" + id).json();
   const json t = whole["table"];
   ASSERT_EQ(whole["status"], "successful") << whole.dump();
+  // an OGC statusInfo too: jobID, processID, progress; and /jobs/{jobID} sends the client to it
+  EXPECT_EQ(created["jobID"], id);
+  EXPECT_EQ(whole["processID"], "sph-study");
+  EXPECT_EQ(whole["progress"], 100);
+  const auto redirect = d.get("/jobs/" + id);
+  EXPECT_EQ(redirect.status, 303);
+  EXPECT_EQ(redirect.header("location"), "/studies/" + id);
   ASSERT_EQ(t["members"].size(), 2u);
   for (const auto& m : t["members"]) {
     EXPECT_EQ(m["outcome"], "completed");
