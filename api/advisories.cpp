@@ -54,11 +54,7 @@ std::vector<std::string> advisories(const CaseSpec& spec) {
   if (!spec.time_step.adaptive && !implicit && spec.limits.max_viscous_dt_ratio > 0) {
     const double h = spec.spacing * spec.smoothing_ratio;
     for (const MaterialSpec& m : spec.materials) {
-      double mu = m.dynamic_viscosity;
-      if (m.rheology && m.rheology->model == "bingham")
-        mu = m.rheology->max_viscosity > 0 ? m.rheology->max_viscosity : 1000 * m.rheology->plastic_viscosity;
-      else if (m.rheology && m.rheology->model == "pseudo_plastic")
-        mu = m.rheology->initial_viscosity;
+      const double mu = m.viscosity_at_rest();
       const double limit = spec.limits.max_viscous_dt_ratio * h * h * m.density / mu;
       if (mu > 0 && spec.time_step.fixed_dt > limit)
         out.push_back("/numerics/time_step/dt " + fmt(spec.time_step.fixed_dt) + " s is above the explicit viscous limit " +

@@ -71,6 +71,9 @@ struct RheologySpec {
   double initial_viscosity = 0.0;       // eta0, Pa s
   double reference_shear_rate = 0.0;    // gd_r, 1/s
   std::string json_pointer;             // where the rheology sits in the case
+
+  // mu_max of the bilinear law: max_viscosity, or 1000 mu_B when it is not given
+  double bilinear_cap() const { return max_viscosity > 0 ? max_viscosity : 1000.0 * plastic_viscosity; }
 };
 
 struct MaterialSpec {
@@ -81,6 +84,13 @@ struct MaterialSpec {
   double dynamic_viscosity = 0.0; // mu, Pa s; 0 means inviscid (Newtonian materials)
   std::optional<RheologySpec> rheology;  // absent: Newtonian with dynamic_viscosity
   bool viscous() const { return dynamic_viscosity > 0 || (rheology && rheology->model != "newtonian"); }
+  // The largest viscosity the material has, at rest (Pa s): what bounds an explicit viscous
+  // step before a run (a Bingham fluid at rest sits on its cap; a pseudo-plastic one at eta0).
+  double viscosity_at_rest() const {
+    if (rheology && rheology->model == "bingham") return rheology->bilinear_cap();
+    if (rheology && rheology->model == "pseudo_plastic") return rheology->initial_viscosity;
+    return dynamic_viscosity;
+  }
 };
 
 struct BoxShape {

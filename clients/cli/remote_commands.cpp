@@ -5,6 +5,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -94,22 +95,30 @@ int end_job(const RemoteOptions& o, bool cancel) {
   return kExitOk;
 }
 
-int status(const RemoteOptions& o) {
-  const HttpResponse r = make_client(o).request("GET", job_path(o.id_or_case));
+// GET `target` for status and list: the answer printed as it is with --json, else parsed.
+// nullopt after an error was printed; a null json after --json printed the body.
+std::optional<json> get_document(const RemoteOptions& o, const std::string& target) {
+  const HttpResponse r = make_client(o).request("GET", target);
   if (r.status != 200) {
     print_problem(r);
-    return kExitUsage;
+    return std::nullopt;
   }
   if (o.json) {
     std::printf("%s\n", r.body.c_str());
-    return kExitOk;
+    return json();
   }
-  const json j = json::parse(r.body, nullptr, false);
+  json j = json::parse(r.body, nullptr, false);
   if (!j.is_object()) {
-    std::fprintf(stderr, "error: the server's answer is not JSON\n");
-    return kExitUsage;
+    std::fprintf(stderr, "error: the server's answer is not a JSON object\n");
+    return std::nullopt;
   }
-  std::printf("%s\n", status_line(j).c_str());
+  return j;
+}
+
+int status(const RemoteOptions& o) {
+  const auto j = get_document(o, job_path(o.id_or_case));
+  if (!j) return kExitUsage;
+  if (!j->is_null()) std::printf("%s\n", status_line(*j).c_str());
   return kExitOk;
 }
 
@@ -117,22 +126,15 @@ int status(const RemoteOptions& o) {
 int list_jobs(const RemoteOptions& o, const std::string& statuses, const std::string& limit) {
   std::string target = "/jobs?limit=" + limit;
   if (!statuses.empty()) target += "&status=" + statuses;
-  const HttpResponse r = make_client(o).request("GET", target);
-  if (r.status != 200) {
-    print_problem(r);
-    return kExitUsage;
-  }
-  if (o.json) {
-    std::printf("%s\n", r.body.c_str());
-    return kExitOk;
-  }
-  const json j = json::parse(r.body, nullptr, false);
-  if (!j.is_object() || !j.contains("jobs")) {
+  const auto j = get_document(o, target);
+  if (!j) return kExitUsage;
+  if (j->is_null()) return kExitOk;
+  if (!j->contains("jobs")) {
     std::fprintf(stderr, "error: the server's answer is not a job list\n");
     return kExitUsage;
   }
-  if (j["jobs"].empty()) std::printf("no jobs\n");
-  for (const json& job : j["jobs"]) std::printf("%-24s %s\n", text(job, "case_name").c_str(), status_line(job).c_str());
+  if ((*j)["jobs"].empty()) std::printf("no jobs\n");
+  for (const json& job : (*j)["jobs"]) std::printf("%-24s %s\n", text(job, "case_name").c_str(), status_line(job).c_str());
   return kExitOk;
 }
 

@@ -30,7 +30,7 @@ constexpr double kShearRateFloor = 1e-12;  // 1/s, regularisation "none"
 class Bingham final : public RheologyModel {
  public:
   explicit Bingham(const RheologySpec& r) : r_(r) {
-    cap_ = r_.max_viscosity > 0 ? r_.max_viscosity : 1000.0 * r_.plastic_viscosity;
+    cap_ = r_.bilinear_cap();
   }
 
   double plastic_viscosity(double strain) const {
@@ -111,7 +111,7 @@ std::unique_ptr<RheologyModel> make_bingham(const MaterialSpec& material) {
   if (r.yield_stress.constant < 0 || r.yield_stress.ratio < 0)
     throw CaseError(at + "/yield_stress", "the yield stress and its pressure ratio must be >= 0");
   if (r.regularisation == Regularisation::Bilinear) {
-    const double cap = r.max_viscosity > 0 ? r.max_viscosity : 1000.0 * r.plastic_viscosity;
+    const double cap = r.bilinear_cap();
     if (!(cap > r.plastic_viscosity) || !(cap > 0))
       throw CaseError(at + "/regularisation/max_viscosity",
                       "the bilinear cap max_viscosity must exceed plastic_viscosity (give max_viscosity "

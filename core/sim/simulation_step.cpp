@@ -65,10 +65,8 @@ template <int D>
 void Simulation<D>::dt_bounds(double& viscous, double& other, StepLimit* other_limit) const {
   const TimeStepBounds b = time_step_bounds();
   viscous = b.viscous;
-  other = b.dt_max;
-  StepLimit limit = StepLimit::MaxDt;
-  if (b.cfl < other) other = b.cfl, limit = StepLimit::Cfl;
-  if (b.force < other) other = b.force, limit = StepLimit::Force;
+  StepLimit limit;
+  other = b.least(limit, false);
   if (other_limit) *other_limit = limit;
 }
 

@@ -25,6 +25,17 @@ inline const char* step_limit_name(StepLimit l) {
 
 struct TimeStepBounds {
   double cfl = 0, force = 0, viscous = 0, dt_max = 0;  // s
+
+  // The least of dt_max, CFL and force (the viscous bound too when `with_viscous`), and which
+  // it is; ties go to the one listed first.
+  double least(StepLimit& which, bool with_viscous = true) const {
+    double dt = dt_max;
+    which = StepLimit::MaxDt;
+    if (cfl < dt) dt = cfl, which = StepLimit::Cfl;
+    if (force < dt) dt = force, which = StepLimit::Force;
+    if (with_viscous && viscous < dt) dt = viscous, which = StepLimit::Viscous;
+    return dt;
+  }
 };
 
 struct TimeStepReport {

@@ -42,12 +42,7 @@ double rough_particle_steps(const CaseSpec& spec) {
     for (int d = 0; d < 3; ++d) g += spec.gravity[d] * spec.gravity[d];
     for (const MaterialSpec& m : spec.materials) {
       c0 = std::max(c0, m.sound_speed);
-      double mu = m.dynamic_viscosity;
-      if (m.rheology && m.rheology->model == "bingham")
-        mu = m.rheology->max_viscosity > 0 ? m.rheology->max_viscosity : 1000 * m.rheology->plastic_viscosity;
-      else if (m.rheology && m.rheology->model == "pseudo_plastic")
-        mu = m.rheology->initial_viscosity;
-      nu = std::max(nu, mu / m.density);
+      nu = std::max(nu, m.viscosity_at_rest() / m.density);
     }
     dt = ts.dt_max;
     if (c0 > 0) dt = std::min(dt, ts.cfl * h / c0);
@@ -94,10 +89,7 @@ SceneEstimate estimate_dim(const CaseSpec& spec) {
       e.caveats.push_back(b);
     }
   } else {
-    e.dt = e.bounds.dt_max, e.dt_limit = StepLimit::MaxDt;
-    if (e.bounds.cfl < e.dt) e.dt = e.bounds.cfl, e.dt_limit = StepLimit::Cfl;
-    if (e.bounds.force < e.dt) e.dt = e.bounds.force, e.dt_limit = StepLimit::Force;
-    if (e.bounds.viscous < e.dt) e.dt = e.bounds.viscous, e.dt_limit = StepLimit::Viscous;
+    e.dt = e.bounds.least(e.dt_limit);
     e.caveats.push_back("the adaptive step is the first one's: a flow that speeds up (CFL on c + |v|), "
                         "accelerates (force) or stiffens (viscous, a rheology) takes smaller steps later");
   }
