@@ -8,6 +8,7 @@
 #include <string>
 #include <type_traits>
 
+#include "api/base_shaking_mapping.hpp"
 #include "api/json_pointer.hpp"
 #include "api/site_mapping.hpp"
 #include "api/validation_error.hpp"
@@ -426,6 +427,8 @@ CaseSpec map_case(const json& doc, const std::vector<std::string>& material_orde
     if (b.material.empty()) b.material = first_fluid_material;
 
   map_physics(section(doc, "physics"), spec);
+  if (section(doc, "physics").contains("base_shaking"))
+    spec.base_shaking = map_base_shaking(doc["physics"]["base_shaking"], spec.dimension, "/physics/base_shaking");
   map_numerics(doc.at("numerics"), spec);
 
   const json& stability = section(doc, "stability");

@@ -242,6 +242,7 @@ class Checker {
 
   void physics() {
     if (has("/physics/gravity")) vec_ok("/physics/gravity");
+    if (has("/physics/base_shaking/sinusoid/amplitude")) vec_ok("/physics/base_shaking/sinusoid/amplitude");
     // the rheology registry is the one judge of a model's parameters
     for (const auto& m : spec_.materials) {
       if (!m.rheology) continue;
@@ -269,6 +270,15 @@ class Checker {
     const TimeStepSpec& ts = spec_.time_step;
     if (!ts.adaptive && !(ts.fixed_dt > 0))
       add("/numerics/time_step/dt", "range", "the fixed time step must be > 0");
+    // a fixed step must resolve the shaking as the adaptive one does (core/sim/simulation_setup)
+    if (!ts.adaptive && ts.fixed_dt > 0 && spec_.base_shaking) {
+      const bool sine = spec_.base_shaking->form == BaseShakingSpec::Form::Sinusoid;
+      const double cap = shaking_time_scale(*spec_.base_shaking) / (sine ? 40.0 : 2.0);
+      if (ts.fixed_dt > cap)
+        add("/numerics/time_step/dt", "range",
+            "the fixed time step " + num(ts.fixed_dt) + " s does not resolve the base shaking: it needs dt <= " +
+                num(cap) + " s (" + (sine ? "40 steps per period" : "2 steps per record sample") + ")");
+    }
     if (ts.adaptive && ts.dt_min > ts.dt_max)
       add("/numerics/time_step", "bounds",
           "dt_min = " + num(ts.dt_min) + " must be <= dt_max = " + num(ts.dt_max));

@@ -12,6 +12,7 @@ add_library(liqsph_core STATIC
   physics/implicit_viscosity.cpp
   physics/particle_shifting.cpp
   physics/walls.cpp
+  physics/base_shaking.cpp
   rheology/registry.cpp
   rheology/newtonian.cpp
   rheology/bingham.cpp
@@ -31,6 +32,7 @@ add_library(liqsph_core STATIC
   studies/convergence.cpp
   studies/quantity.cpp
   studies/reference_errors.cpp
+  studies/sloshing_reference.cpp
   studies/scene_estimate.cpp
   studies/cost_model.cpp
   estimators/lateral_spread.cpp

@@ -9,6 +9,7 @@
 #include <variant>
 #include <vector>
 
+#include "core/physics/base_shaking.hpp"
 #include "core/estimators/lateral_spread.hpp"
 
 namespace liqsph {
@@ -275,6 +276,9 @@ struct CaseSpec {
 
   // physics
   Point gravity{};                 // m/s^2, after any slope rotation
+  // The container's acceleration history, applied as the body force g - a(t)
+  // (core/physics/base_shaking.hpp); absent: gravity alone, and no module for it.
+  std::optional<BaseShakingSpec> base_shaking;
   std::optional<WaterTableSpec> water_table;  // absent: no pore pressure (u = 0)
   DensityMethod density = DensityMethod::Continuity;
   // Start each fluid body in hydrostatic balance (rho from the Tait EOS at its depth below

@@ -17,6 +17,40 @@ namespace liqsph::cli {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// physics.base_shaking.record.file -> the file's text as `csv` (the service reads no files;
+// api/base_shaking_mapping.hpp). The path is relative to the folder of the case file.
+// False with `error` set when the file cannot be read.
+bool inline_record_file(nlohmann::ordered_json& doc, const fs::path& base, const std::string& source,
+                        std::string& error) {
+  if (!doc.is_object() || !doc.contains("physics") || !doc["physics"].is_object()) return true;
+  auto& physics = doc["physics"];
+  if (!physics.contains("base_shaking") || !physics["base_shaking"].is_object()) return true;
+  auto& shaking = physics["base_shaking"];
+  if (!shaking.contains("record") || !shaking["record"].is_object()) return true;
+  auto& record = shaking["record"];
+  if (!record.contains("file") || !record["file"].is_string()) return true;
+  const fs::path file = base / record["file"].get<std::string>();
+  std::ifstream f(file, std::ios::binary);
+  if (!f) {
+    error = source + ": /physics/base_shaking/record/file: cannot read '" + record["file"].get<std::string>() +
+            "' (looked for " + file.string() + ")";
+    return false;
+  }
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  record.erase("file");
+  record["csv"] = ss.str();
+  return true;
+}
+
+bool names_record_file(const std::string& text) {
+  return text.find("\"file\"") != std::string::npos;  // cheap test before a parse
+}
+
+}  // namespace
+
 std::optional<CaseInput> load_case_input(const std::string& path_or_name, const std::vector<std::string>& settings,
                                          const std::string& cases_dir, std::string& error) {
   CaseInput in;
@@ -27,6 +61,7 @@ std::optional<CaseInput> load_case_input(const std::string& path_or_name, const 
     ss << f.rdbuf();
     in.text = ss.str();
     in.source = path_or_name;
+    in.folder = fs::path(path_or_name).parent_path();
   } else {
     const bool a_name = path_or_name.find('/') == std::string::npos && !path_or_name.ends_with(".json");
     const auto shipped = a_name ? find_shipped_case_text(path_or_name, cases_dir) : std::nullopt;
@@ -36,6 +71,18 @@ std::optional<CaseInput> load_case_input(const std::string& path_or_name, const 
     }
     in.text = *shipped;
     in.source = path_or_name + " (shipped)";
+    for (const fs::path& d : shipped_case_dirs(cases_dir))
+      if (fs::is_regular_file(d / (path_or_name + ".json"), ec)) {
+        in.folder = d;
+        break;
+      }
+  }
+  if (names_record_file(in.text)) {
+    auto doc = nlohmann::ordered_json::parse(in.text, nullptr, false);
+    if (!doc.is_discarded() && doc.is_object()) {
+      if (!inline_record_file(doc, in.folder, in.source, error)) return std::nullopt;
+      in.text = doc.dump(2);
+    }
   }
   if (settings.empty()) return in;
   nlohmann::json patch = nlohmann::json::object();

@@ -4,6 +4,7 @@
 // $LIQSPH_CASES_DIR, else ./cases, else the source tree's), changed by --set NAME=VALUE
 // settings (a JSON Merge Patch, api/case_request.hpp), e.g.
 //   liqsph run lateral-spreading-case1 --set numerics.end_time=0.3
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,6 +14,7 @@ namespace liqsph::cli {
 struct CaseInput {
   std::string text;    // the case document
   std::string source;  // the file read, for messages
+  std::filesystem::path folder;  // where files the case names (an acceleration record) are found
 };
 
 // nullopt with `error` set when neither a file nor a shipped case has that name, or a

@@ -81,6 +81,9 @@ void Simulation<D>::settle(const SettlingSpec& s) {
     }
     built = P_;
   }
+  // The settling is under gravity alone: base shaking starts at t = 0.
+  shaking_active_ = false;
+  apply_base_motion(0.0);
   const double tol = 1e-12 * std::max(1.0, s.duration);
   const double give_up = s.give_up_move * dx_;
   std::string gave_up;
@@ -105,6 +108,8 @@ void Simulation<D>::settle(const SettlingSpec& s) {
       break;
     }
   }
+  shaking_active_ = true;
+  apply_base_motion(0.0);
   if (!gave_up.empty()) {
     P_ = std::move(*built);  // the built state, slots and all (as load_state restores one)
     index_slots();

@@ -34,6 +34,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -160,6 +161,9 @@ class Simulation {
   void build_particles();
   void compile_pipeline();
   void evaluate_forces();  // neighbour search .. walls, at the current x, v_eval, rho_eval
+  // The body force g - a(t) of base shaking at time t (core/physics/base_shaking.hpp);
+  // plain g while shaking_active_ is false (the settling before t = 0). No-op without shaking.
+  void apply_base_motion(double t);
   void settle(const SettlingSpec& s);  // damped settling before t = 0 (core/sim/settling.cpp)
   void reorder_by_cell();
   double stable_dt() const;
@@ -203,6 +207,9 @@ class Simulation {
   ModuleClock eos_{"eos.tait"};
   ModuleClock pair_{"pair_forces"};
   std::optional<ModuleClock> wall_clock_, wall_pressure_;
+  std::optional<ModuleClock> shaking_;  // base shaking: sets the pair loop's body force
+  bool shaking_active_ = true;
+  double shaking_dt_cap_ = std::numeric_limits<double>::infinity();  // s
   ModuleClock kick_{"integrator.kick"};
   std::optional<ModuleClock> implicit_clock_;
   std::optional<ImplicitViscosity<D>> implicit_;

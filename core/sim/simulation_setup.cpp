@@ -288,6 +288,14 @@ void Simulation<D>::compile_pipeline() {
   pair_ctx_.h = h_;
   pair_ctx_.support = support_;
   pair_ctx_.gravity = to_vec<D>(spec_.gravity);
+  if (spec_.base_shaking) {
+    shaking_.emplace("body_force.base_shaking[" + shaking_form_name(*spec_.base_shaking) + "]");
+    // The integrator samples a(t) once per step: at least 40 steps per period of a sinusoid
+    // (the kick-drift-kick phase error (w dt)^2 / 24 stays below 0.1 %), and two per sample
+    // interval of a record, so that no sample is stepped over.
+    const double scale = shaking_time_scale(*spec_.base_shaking);
+    shaking_dt_cap_ = spec_.base_shaking->form == BaseShakingSpec::Form::Sinusoid ? scale / 40.0 : scale / 2.0;
+  }
   if (spec_.artificial_viscosity) {
     pair_ctx_.av_alpha = spec_.artificial_viscosity->alpha;
     pair_ctx_.av_beta = spec_.artificial_viscosity->beta;
@@ -344,6 +352,7 @@ void Simulation<D>::compile_pipeline() {
   rheo_ctx_.particles = &P_;
   rheo_ctx_.fluid = &fluid_;
 
+  apply_base_motion(time_);
   evaluate_forces();  // a^0, drho^0 for the first kick (and mu_eff at rest)
   // monitors at t = 0 feed the first adaptive time step
   for (auto i : fluid_) {
@@ -436,10 +445,11 @@ std::vector<ModuleTiming> Simulation<D>::module_timings() const {
   out.push_back(eos_.timing());
   if (rheology_) out.push_back(rheology_->timing());
   if (wall_pressure_) out.push_back(wall_pressure_->timing());
+  if (shaking_) out.push_back(shaking_->timing());
   ModuleTiming pair = pair_.timing();
   std::string terms;
   for (const auto& t : pair_term_names(pair_mask_)) terms += (terms.empty() ? "" : ",") + t;
-  if (to_vec<D>(spec_.gravity).squaredNorm() > 0) terms += ",body_force";
+  if (to_vec<D>(spec_.gravity).squaredNorm() > 0 || shaking_) terms += ",body_force";
   pair.name += "[" + terms + "]";
   out.push_back(pair);
   if (wall_clock_) out.push_back(wall_clock_->timing());

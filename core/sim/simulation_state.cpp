@@ -125,6 +125,7 @@ void Simulation<D>::load_state(const CheckpointReader& in) {
 
   index_slots();
   grid_.build(P_.x);
+  apply_base_motion(time_);  // the body force of the saved state's last evaluation
 
   ModuleClock* clocks[] = {&kick_drift_, &neighbours_, summation_ ? &*summation_ : nullptr,
                            strain_ ? &*strain_ : nullptr, &eos_, rheology_ ? &*rheology_ : nullptr,
@@ -132,7 +133,7 @@ void Simulation<D>::load_state(const CheckpointReader& in) {
                            wall_clock_ ? &*wall_clock_ : nullptr,
                            wall_pressure_ ? &*wall_pressure_ : nullptr, &kick_, &monitor_clock_,
                            implicit_clock_ ? &*implicit_clock_ : nullptr, shifting_ ? &*shifting_ : nullptr,
-                           xsph_velocity_ ? &*xsph_velocity_ : nullptr};
+                           xsph_velocity_ ? &*xsph_velocity_ : nullptr, shaking_ ? &*shaking_ : nullptr};
   for (ModuleClock* c : clocks) {
     if (!c) continue;
     const std::string& full = c->timing().name;  // saved without any "[...]" suffix

@@ -45,6 +45,19 @@ void Simulation<D>::evaluate_forces() {
 }
 
 template <int D>
+void Simulation<D>::apply_base_motion(double t) {
+  if (!shaking_) return;
+  shaking_->run([&] {
+    Vec<D> g = to_vec<D>(spec_.gravity);
+    if (shaking_active_) {
+      const ShakePoint a = base_acceleration(*spec_.base_shaking, t);
+      for (int d = 0; d < D; ++d) g[d] -= a[d];
+    }
+    pair_ctx_.gravity = g;
+  });
+}
+
+template <int D>
 TimeStepBounds Simulation<D>::time_step_bounds() const {
   const TimeStepSpec& ts = spec_.time_step;
   // Morris et al. 1997 (eqs. 9-11): CFL on c (+ the flow speed, for safety in fast
@@ -53,7 +66,7 @@ TimeStepBounds Simulation<D>::time_step_bounds() const {
   const MonitorValues& m = monitors_;
   constexpr double inf = std::numeric_limits<double>::infinity();
   TimeStepBounds b;
-  b.dt_max = ts.dt_max;
+  b.dt_max = std::min(ts.dt_max, shaking_dt_cap_);
   b.cfl = m.max_sound_speed + m.max_speed > 0 ? ts.cfl * h_ / (m.max_sound_speed + m.max_speed) : inf;
   b.force = m.max_acceleration > 0 ? ts.force * std::sqrt(h_ / m.max_acceleration) : inf;
   // the implicit solve is unconditionally stable in the viscous term: no viscous bound
@@ -161,6 +174,7 @@ std::optional<StopReason> Simulation<D>::step() {
   }
   if ((steps_ + 1) % kReorderInterval == 0) neighbours_.run([&] { reorder_by_cell(); });
 
+  apply_base_motion(time_ + dt);  // the forces below are those at t^{n+1}
   evaluate_forces();
 
   kick_.run([&] {
@@ -231,6 +245,7 @@ std::optional<StopReason> Simulation<D>::step() {
 // The class is instantiated in simulation_setup.cpp; these are the members defined here.
 #define LIQSPH_STEP_MEMBERS(D)                                  \
   template void Simulation<D>::evaluate_forces();               \
+  template void Simulation<D>::apply_base_motion(double);       \
   template double Simulation<D>::stable_dt() const;             \
   template TimeStepBounds Simulation<D>::time_step_bounds() const; \
   template double Simulation<D>::next_dt() const;               \

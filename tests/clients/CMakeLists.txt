@@ -1,6 +1,10 @@
 # The clients without a daemon: the CLI's SSE parser, URLs, resumable downloads and remote
 # commands against a scripted server (stub_server.hpp); the Python client against an
 # http.server stub. End-to-end tests against liqsphd are the service's (tests/server).
+liqsph_test(cli_case_input_test LABEL unit
+  SOURCES case_input_test.cpp
+  LIBS liqsph_cli_lib liqsph_api)
+
 liqsph_test(cli_remote_test LABEL unit
   SOURCES sse_parser_test.cpp url_test.cpp download_test.cpp remote_commands_test.cpp
   LIBS liqsph_cli_lib)

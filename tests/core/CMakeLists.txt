@@ -34,3 +34,7 @@ liqsph_test(core_reference_errors_test LABEL unit
 liqsph_test(core_estimators_test LABEL unit
   SOURCES estimators_test.cpp
   LIBS liqsph_core)
+
+liqsph_test(core_base_shaking_test LABEL unit
+  SOURCES base_shaking_test.cpp
+  LIBS liqsph_core)

@@ -42,3 +42,7 @@ liqsph_test(validation_study_poiseuille LABEL validation
 
 liqsph_test(validation_study_references LABEL validation
   SOURCES study_references_test.cpp LIBS liqsph_cli_lib liqsph_api liqsph_io liqsph_core)
+
+# issue 13 §2: base shaking against linear sloshing theory (cases/sloshing-tank.json)
+liqsph_test(validation_shaking LABEL validation
+  SOURCES shaking_test.cpp LIBS liqsph_core liqsph_api)

@@ -252,3 +252,45 @@ TEST(Pipeline, DensityDiffusionNeedsContinuity) {
 
 }  // namespace
 }  // namespace liqsph
+
+namespace liqsph {
+namespace {
+
+// Base shaking (issue 13 §2) is a module only when a case names it, and then the body force
+// is g - a(t) at the time the forces are evaluated: the pressure forces of a closed set of
+// particles cancel in pairs (m_i a_ij = -m_j a_ji), so the fluid's mass-weighted mean
+// acceleration is that body force alone.
+TEST(Pipeline, BaseShakingIsAModuleOnlyWhenNamedAndActsAtTheForceTime) {
+  Simulation<2> plain(inviscid_box());
+  ASSERT_FALSE(plain.step().has_value());
+  EXPECT_FALSE(has(plain.module_names(), "body_force.base_shaking"));
+
+  CaseSpec c = inviscid_box();
+  BaseShakingSpec s;
+  s.sinusoid.amplitude = {0.7, -0.2, 0};
+  s.sinusoid.frequency = 20.0;
+  s.sinusoid.duration = 1.0;
+  s.sinusoid.ramp = 0.0;
+  s.sinusoid.phase = 1.5;  // near the crest at the first steps
+  c.base_shaking = s;
+  c.gravity = {0, -9.81, 0};
+  Simulation<2> sim(c);
+  for (int k = 0; k < 4; ++k) ASSERT_FALSE(sim.step().has_value());
+  const auto names = sim.module_names();
+  EXPECT_TRUE(has(names, "body_force.base_shaking[sinusoid]"));
+  EXPECT_TRUE(has(names, "pair_forces[pressure,continuity,body_force]"));
+  for (const auto& m : sim.module_timings())
+    if (m.name.rfind("body_force.base_shaking", 0) == 0) EXPECT_EQ(m.calls, 5);  // t = 0 and 4 steps
+  const auto& P = sim.particles();
+  Vec<2> mean = Vec<2>::Zero();
+  double mass = 0.0;
+  for (auto i : sim.fluid_slots()) mean += P.m[i] * P.a[i], mass += P.m[i];
+  mean /= mass;
+  const ShakePoint a = base_acceleration(s, sim.time());
+  EXPECT_NEAR(mean[0], -a[0], 1e-9);
+  EXPECT_NEAR(mean[1], -9.81 - a[1], 1e-9);
+  EXPECT_GT(std::abs(a[0]), 0.1);  // the check is not at a zero of the sine
+}
+
+}  // namespace
+}  // namespace liqsph
