@@ -70,7 +70,7 @@ std::vector<std::string> advisories(const CaseSpec& spec) {
   const bool gravity = g2 > 0;
   const bool walls = std::any_of(spec.bodies.begin(), spec.bodies.end(),
                                  [](const BodySpec& b) { return b.kind == BodyKind::Wall; });
-  if (gravity && walls && spec.walls.sph_interaction && !spec.walls.extrapolated_pressure)
+  if (gravity && walls && spec.walls.sph_interaction && !spec.walls.carries_pressure())
     out.push_back(
         "/physics/walls/pressure 'zero' is the thesis's (Liu & Liu's) wall: with p_w = 0 a wall supplies only the "
         "p_i/rho_i^2 half of the pressure term, so the fluid rows by the walls must carry more than the hydrostatic "

@@ -273,7 +273,13 @@ void map_physics(const json& physics, CaseSpec& spec) {
     spec.walls.lennard_jones = out;
   }
   spec.walls.sph_interaction = value_or(walls, "sph_interaction", true);
-  spec.walls.extrapolated_pressure = value_or<std::string>(walls, "pressure", "extrapolated") == "extrapolated";
+  // treatment by name (core/boundary/registry.cpp), or the older 'pressure' spelling of the
+  // two it had: 'extrapolated' (adami) and 'zero' (zero_pressure); semantic_checks refuses both
+  if (walls.contains("treatment"))
+    spec.walls.treatment = wall_treatment_by_name(walls["treatment"].get<std::string>()).value_or(WallTreatmentKind::Adami);
+  else
+    spec.walls.treatment = value_or<std::string>(walls, "pressure", "extrapolated") == "zero" ? WallTreatmentKind::ZeroPressure
+                                                                                                : WallTreatmentKind::Adami;
   spec.walls.no_slip = value_or<std::string>(walls, "no_slip", "zero_velocity") ==
                                "morris_extrapolation"
                            ? NoSlip::MorrisExtrapolation

@@ -12,7 +12,7 @@
 
 #include "api/json_pointer.hpp"
 #include "core/error.hpp"
-#include "core/physics/walls.hpp"
+#include "core/boundary/lennard_jones.hpp"
 #include "core/fields.hpp"
 #include "core/kernels/kernels.hpp"
 #include "core/rheology/rheology.hpp"
@@ -258,12 +258,32 @@ class Checker {
       add("/numerics/viscosity_solver/method", "viscosity_form",
           "the implicit viscosity solver discretises the Morris et al. 1997 term: it needs "
           "physics.viscosity.form 'morris', not 'stress'");
+    walls();
     if (spec_.density_diffusion && spec_.density != DensityMethod::Continuity)
       add("/physics/density_diffusion", "requires",
           "density diffusion acts on the continuity equation: it needs physics.density = 'continuity'");
     if (const auto& lj = spec_.walls.lennard_jones; lj && lj->n1 <= lj->n2)
       add("/physics/walls/lennard_jones", "bounds",
           "n1 = " + std::to_string(lj->n1) + " must be greater than n2 = " + std::to_string(lj->n2));
+  }
+
+  // physics.walls: a treatment that sets the wall velocity itself (core/boundary/) takes no
+  // other no-slip and no implicit solve, and 'treatment' replaces 'pressure'.
+  void walls() {
+    if (has("/physics/walls/treatment") && has("/physics/walls/pressure"))
+      add("/physics/walls/pressure", "exclusive",
+          "give the wall treatment once: 'treatment' replaces 'pressure' ('extrapolated' is 'adami', 'zero' is "
+          "'zero_pressure')");
+    const WallTreatmentInfo& t = wall_treatment_info(spec_.walls.treatment);
+    if (!t.sets_velocity) return;
+    if (spec_.walls.no_slip == NoSlip::MorrisExtrapolation)
+      add("/physics/walls/no_slip", "exclusive",
+          std::string("the '") + t.name + "' walls give the viscous terms their own no-slip velocity (" + t.reference +
+              "): leave no_slip out, or use treatment 'adami' with 'morris_extrapolation'");
+    if (spec_.viscosity_solver && spec_.viscosity_solver->method == ViscositySolver::Implicit)
+      add("/physics/walls/treatment", "viscosity_solver",
+          std::string("the '") + t.name + "' walls take their velocity from the fluid's, which the implicit viscosity "
+              "solve does not couple: use treatment 'adami' with no_slip 'morris_extrapolation'");
   }
 
   void time_step() {

@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
   else if (!dt.empty()) spec.time_step.fixed_dt = std::atof(dt.c_str());
   if (walls != "adami") {  // Monaghan 1994's D = 5 g H, r0 = dx, as the thesis's cases
     spec.walls.lennard_jones = LennardJonesSpec{5 * 9.81 * 0.5, num("lj_r0", 1.0) * spec.spacing, 12, 6};
-    spec.walls.extrapolated_pressure = walls == "adami_lj";
+    spec.walls.treatment = walls == "adami_lj" ? WallTreatmentKind::Adami : WallTreatmentKind::ZeroPressure;
   }
   spec.output.snapshot_times.clear();
   spec.probes.clear();

@@ -11,7 +11,11 @@ add_library(liqsph_core STATIC
   physics/pre_pass.cpp
   physics/implicit_viscosity.cpp
   physics/particle_shifting.cpp
-  physics/walls.cpp
+  boundary/lennard_jones.cpp
+  boundary/adami.cpp
+  boundary/generalized_adami.cpp
+  boundary/mdbc.cpp
+  boundary/registry.cpp
   physics/base_shaking.cpp
   rheology/registry.cpp
   rheology/newtonian.cpp

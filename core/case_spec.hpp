@@ -9,6 +9,7 @@
 #include <variant>
 #include <vector>
 
+#include "core/boundary/wall_treatment_kind.hpp"
 #include "core/physics/base_shaking.hpp"
 #include "core/estimators/lateral_spread.hpp"
 
@@ -144,14 +145,17 @@ struct BodySpec {
 
 struct LennardJonesSpec {  // eq. 3.27
   double strength = 0.0;   // D, m^2/s^2 (Monaghan 1994: 5 g H)
-  double cutoff = 0.0;     // r0, m; 0: lennard_jones_cutoff() (core/physics/walls.hpp)
+  double cutoff = 0.0;     // r0, m; 0: lennard_jones_cutoff() (core/boundary/lennard_jones.hpp)
   int n1 = 12, n2 = 6;
 };
 
 struct WallSpec {
   std::optional<LennardJonesSpec> lennard_jones;
   bool sph_interaction = true;  // walls enter density, pressure and viscous sums (Liu & Liu)
-  bool extrapolated_pressure = true;  // Adami et al. 2012 wall pressure; false: p = 0
+  // How SPH-interacting wall particles take their pressure (and, for some, their velocity):
+  // core/boundary/wall_treatment_kind.hpp. Adami is the default of a case that names none.
+  WallTreatmentKind treatment = WallTreatmentKind::Adami;
+  bool carries_pressure() const { return treatment != WallTreatmentKind::ZeroPressure; }
   NoSlip no_slip = NoSlip::ZeroVelocity;
   double morris_beta_max = 1.5;  // Morris et al. 1997 cap on the extrapolation factor
 };

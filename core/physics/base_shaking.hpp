@@ -9,7 +9,7 @@
 //   - velocities, displacements and probes come out relative to the container, which is
 //     what a shaking-table test measures (displacement of the ground against the box);
 //   - the extrapolated wall pressure of Adami, Hu & Adams 2012 (eq. 27) takes g - a_w for
-//     an accelerating wall, and reads the same body force (core/physics/pre_pass.hpp).
+//     an accelerating wall, and reads the same body force (core/boundary/adami.cpp).
 // Not covered: a container that rotates or deforms (a body force cannot stand for it).
 //
 // Two forms:

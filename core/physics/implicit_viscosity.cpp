@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "core/kernels/kernels.hpp"
-#include "core/physics/no_slip.hpp"
+#include "core/boundary/morris_no_slip.hpp"
 #include "core/physics/pair_viscosity.hpp"
 
 namespace liqsph {

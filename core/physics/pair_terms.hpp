@@ -50,7 +50,7 @@
 #include "core/neighbours/cell_grid.hpp"
 #include "core/particles/particle_set.hpp"
 #include "core/physics/density_diffusion.hpp"
-#include "core/physics/no_slip.hpp"
+#include "core/boundary/morris_no_slip.hpp"
 #include "core/physics/pair_viscosity.hpp"
 
 namespace liqsph {
@@ -100,6 +100,9 @@ struct PairContext {
   double ddt_2delta_h = 0.0;
   bool ddt_fourtakas = false;
   Vec<D> ddt_gravity = Vec<D>::Zero();
+  // The velocity the viscous terms see, by slot: a wall treatment's no-slip velocity at wall
+  // particles (core/boundary/wall_treatment.hpp), v_eval elsewhere; null: v_eval.
+  const Vec<D>* viscous_velocity = nullptr;
   unsigned executed_mask = ~0u;  // written by the loop that ran: the mask it was built with
 };
 
@@ -118,6 +121,7 @@ void pair_forces(PairContext<D>& c) {
   // that nothing in the loop writes through these arrays.
   const V* __restrict X = P.x.data();
   const V* __restrict Vel = P.v_eval.data();
+  [[maybe_unused]] const V* __restrict VelVisc = c.viscous_velocity ? c.viscous_velocity : Vel;
   const double* __restrict Rho = P.rho_eval.data();
   const double* __restrict Prs = P.p.data();
   const double* __restrict Mass = P.m.data();
@@ -178,7 +182,7 @@ void pair_forces(PairContext<D>& c) {
             }
             const double muj = neighbour_viscosity(mui, Mu[j], Kind[j] == ParticleKind::Wall);
             const double mu_pair = morris_pair_viscosity<(Mask & kHarmonicMean) != 0>(mui, muj);
-            acc += (beta * mj * mu_pair * xij.dot(gw) / (rhoi * rhoj * (r2 + eta2))) * vij;
+            acc += (beta * mj * mu_pair * xij.dot(gw) / (rhoi * rhoj * (r2 + eta2))) * (vi - VelVisc[j]);
           }
           if constexpr ((Mask & kArtificialViscosity) != 0) {
             const double vx = vij.dot(xij);

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "core/kernels/kernels.hpp"
-#include "core/physics/no_slip.hpp"
+#include "core/boundary/morris_no_slip.hpp"
 
 namespace liqsph {
 
@@ -43,7 +43,8 @@ void strain_rate(PrePassContext<D>& c) {
 #pragma omp parallel for schedule(static)
     for (std::int64_t k = 0; k < n; ++k) {
       const std::uint32_t i = targets[k];
-      const Vec<D> vi = P.v_eval[i];
+      const Vec<D>* vel = c.viscous_velocity ? c.viscous_velocity : P.v_eval.data();
+      const Vec<D> vi = vel[i];
       M grad = M::Zero();
       c.grid->for_each_neighbour(P.x[i], radius2, P.x, [&](std::uint32_t j, const Vec<D>& xij, double r2) {
         if (j == i) return;
@@ -52,7 +53,7 @@ void strain_rate(PrePassContext<D>& c) {
         double beta = 1.0;
         if (c.wall_extrapolation && P.kind[j] == ParticleKind::Wall)
           beta = no_slip_beta<D>(P.wall_normal[j], P.wall_depth[j], xij, c.beta_max);
-        grad.noalias() += (beta * P.m[j] * (P.v_eval[j] - vi)) * gw.transpose();
+        grad.noalias() += (beta * P.m[j] * (vel[j] - vi)) * gw.transpose();
       });
       grad /= P.rho_eval[i];
       P.strain_rate[i] = grad + grad.transpose() - (2.0 / 3.0) * grad.trace() * M::Identity();
@@ -61,40 +62,6 @@ void strain_rate(PrePassContext<D>& c) {
   });
 }
 
-template <int D>
-void wall_pressure(PrePassContext<D>& c, const std::vector<std::uint32_t>& walls, const Vec<D>& gravity) {
-  kernels::with_kernel<D>(c.kernel, [&](auto kernel) {
-    using K = decltype(kernel);
-    ParticleSet<D>& P = *c.particles;
-    const double h = c.h, radius2 = std::pow(K::support() * h, 2);
-    const double inv_h = 1.0 / h, wn = K::norm(h);
-    [[maybe_unused]] const double gn = wn * inv_h;
-    // A copy local to this lambda: clang 14 refuses a reference to the enclosing function's
-    // parameter from the lambda inside the OpenMP region (the fuzzing build, deploy/fuzz.sh).
-    const Vec<D> g = gravity;
-    const double volume = c.wall_volume;
-    const std::int64_t n = static_cast<std::int64_t>(walls.size());
-#pragma omp parallel for schedule(static)
-    for (std::int64_t k = 0; k < n; ++k) {
-      const std::uint32_t w = walls[k];
-      double sum_w = 0.0, sum_p = 0.0, sum_g = 0.0;
-      c.grid->for_each_neighbour(P.x[w], radius2, P.x, [&](std::uint32_t j, const Vec<D>& xwj, double r2) {
-        if (P.kind[j] != ParticleKind::Fluid) return;
-        const double W = wn * K::shape(std::sqrt(r2) * inv_h);
-        sum_w += W;
-        sum_p += P.p[j] * W;
-        sum_g += P.rho_eval[j] * g.dot(xwj) * W;
-      });
-      const double p = sum_w > 0.0 ? std::max(0.0, (sum_p + sum_g) / sum_w) : 0.0;
-      P.p[w] = p;
-      P.rho_eval[w] = P.rho0[w] * std::pow(1.0 + p / P.B[w], 1.0 / P.gamma[w]);
-      P.m[w] = P.rho_eval[w] * volume;
-    }
-  });
-}
-
-template void wall_pressure<2>(PrePassContext<2>&, const std::vector<std::uint32_t>&, const Vec<2>&);
-template void wall_pressure<3>(PrePassContext<3>&, const std::vector<std::uint32_t>&, const Vec<3>&);
 template void summation_density<2>(PrePassContext<2>&);
 template void summation_density<3>(PrePassContext<3>&);
 template void strain_rate<2>(PrePassContext<2>&);

@@ -40,6 +40,7 @@
 #include <string>
 #include <vector>
 
+#include "core/boundary/wall_treatment.hpp"
 #include "core/case_spec.hpp"
 #include "core/neighbours/cell_grid.hpp"
 #include "core/particles/particle_set.hpp"
@@ -47,7 +48,7 @@
 #include "core/physics/pair_terms.hpp"
 #include "core/physics/particle_shifting.hpp"
 #include "core/physics/pre_pass.hpp"
-#include "core/physics/walls.hpp"
+#include "core/boundary/lennard_jones.hpp"
 #include "core/rheology/rheology.hpp"
 #include "core/rheology/rheology_pass.hpp"
 #include "core/results.hpp"
@@ -169,6 +170,7 @@ class Simulation {
   double stable_dt() const;
   void dt_bounds(double& viscous, double& other, StepLimit* other_limit = nullptr) const;
   void compile_rheology();
+  void compile_wall_treatment();
   Vec<D> hydrostatic_gravity() const;
   Vec<D> balanced_gravity() const;  // hydrostatic_gravity() / M, core/scene/hydrostatic.hpp
 
@@ -206,7 +208,12 @@ class Simulation {
   std::optional<ModuleClock> summation_, strain_, rheology_, strain_history_;
   ModuleClock eos_{"eos.tait"};
   ModuleClock pair_{"pair_forces"};
-  std::optional<ModuleClock> wall_clock_, wall_pressure_;
+  std::optional<ModuleClock> wall_clock_, wall_pressure_, wall_velocity_;
+  // the wall treatment (core/boundary/) and the velocity its velocity pass gives the viscous
+  // terms, by slot (empty without that pass)
+  std::unique_ptr<WallTreatment<D>> wall_treatment_;
+  WallFieldContext<D> wall_ctx_;
+  std::vector<Vec<D>> viscous_velocity_;
   std::optional<ModuleClock> shaking_;  // base shaking: sets the pair loop's body force
   bool shaking_active_ = true;
   double shaking_dt_cap_ = std::numeric_limits<double>::infinity();  // s

@@ -219,6 +219,36 @@ void Simulation<D>::index_slots() {
   }
 }
 
+// The wall seam (core/boundary/wall_treatment.hpp): the treatment's passes become modules
+// only when they have work, a field pass with SPH-interacting walls and a velocity pass with
+// a viscous term or a strain rate to feed.
+template <int D>
+void Simulation<D>::compile_wall_treatment() {
+  if (wall_slots_.empty()) return;
+  const WallTreatmentInfo& info = wall_treatment_info(spec_.walls.treatment);
+  wall_treatment_ = make_wall_treatment<D>(spec_.walls.treatment);
+  wall_ctx_.particles = &P_;
+  wall_ctx_.grid = &grid_;
+  wall_ctx_.walls = &wall_slots_;
+  wall_ctx_.fluid = &fluid_;
+  wall_ctx_.kernel = spec_.kernel;
+  wall_ctx_.h = h_;
+  wall_ctx_.wall_volume = std::pow(dx_, D);
+  const std::string tag = std::string("[") + info.name + "]";
+  if (wall_treatment_->has_field_pass()) wall_pressure_.emplace("walls.pressure" + tag);
+  const bool viscous = (pair_mask_ & (kViscMorris | kViscStress)) != 0 || implicit_ || need_strain_;
+  if (!wall_treatment_->has_velocity_pass() || !viscous) return;
+  if (implicit_)
+    throw CaseError("/physics/walls/treatment",
+                    std::string("the '") + info.name + "' walls take their velocity from the fluid's, which the "
+                    "implicit viscosity solve does not couple: use 'adami' with no_slip 'morris_extrapolation'");
+  wall_velocity_.emplace("walls.velocity" + tag);
+  viscous_velocity_.assign(P_.size(), Vec<D>::Zero());
+  wall_ctx_.viscous_velocity = &viscous_velocity_;
+  pair_ctx_.viscous_velocity = viscous_velocity_.data();
+  pre_ctx_.viscous_velocity = viscous_velocity_.data();
+}
+
 template <int D>
 void Simulation<D>::compile_pipeline() {
   bool viscous = false;
@@ -280,7 +310,7 @@ void Simulation<D>::compile_pipeline() {
     strain_history_.emplace("rheology.strain_history");
   }
   if (spec_.density == DensityMethod::Summation) summation_.emplace("density.summation");
-  if (!wall_slots_.empty() && spec_.walls.extrapolated_pressure) wall_pressure_.emplace("walls.pressure");
+  compile_wall_treatment();
 
   pair_ctx_.particles = &P_;
   pair_ctx_.grid = &grid_;
@@ -337,7 +367,6 @@ void Simulation<D>::compile_pipeline() {
   pre_ctx_.h = h_;
   pre_ctx_.wall_extrapolation = no_slip_extrapolation_;
   pre_ctx_.beta_max = spec_.walls.morris_beta_max;
-  pre_ctx_.wall_volume = std::pow(dx_, D);
 
   if (walls_) {
     if (spec_.walls.lennard_jones) {
@@ -441,6 +470,7 @@ template <int D>
 std::vector<ModuleTiming> Simulation<D>::module_timings() const {
   std::vector<ModuleTiming> out{kick_drift_.timing(), neighbours_.timing()};
   if (summation_) out.push_back(summation_->timing());
+  if (wall_velocity_) out.push_back(wall_velocity_->timing());
   if (strain_) out.push_back(strain_->timing());
   out.push_back(eos_.timing());
   if (rheology_) out.push_back(rheology_->timing());

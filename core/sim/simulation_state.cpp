@@ -131,7 +131,8 @@ void Simulation<D>::load_state(const CheckpointReader& in) {
                            strain_ ? &*strain_ : nullptr, &eos_, rheology_ ? &*rheology_ : nullptr,
                            strain_history_ ? &*strain_history_ : nullptr, &pair_,
                            wall_clock_ ? &*wall_clock_ : nullptr,
-                           wall_pressure_ ? &*wall_pressure_ : nullptr, &kick_, &monitor_clock_,
+                           wall_pressure_ ? &*wall_pressure_ : nullptr, wall_velocity_ ? &*wall_velocity_ : nullptr,
+                           &kick_, &monitor_clock_,
                            implicit_clock_ ? &*implicit_clock_ : nullptr, shifting_ ? &*shifting_ : nullptr,
                            xsph_velocity_ ? &*xsph_velocity_ : nullptr, shaking_ ? &*shaking_ : nullptr};
   for (ModuleClock* c : clocks) {

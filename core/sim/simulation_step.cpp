@@ -24,6 +24,7 @@ template <int D>
 void Simulation<D>::evaluate_forces() {
   neighbours_.run([&] { grid_.build(P_.x); });
   if (summation_) summation_->run([&] { summation_density<D>(pre_ctx_); });
+  if (wall_velocity_) wall_velocity_->run([&] { wall_treatment_->velocity_pass(wall_ctx_); });
   if (strain_) strain_->run([&] { strain_rate<D>(pre_ctx_); });
   eos_.run([&] {
     const std::int64_t n = static_cast<std::int64_t>(fluid_.size());
@@ -34,7 +35,12 @@ void Simulation<D>::evaluate_forces() {
     }
   });
   if (rheology_) rheology_->run([&] { visc_range_ = rheology::update_viscosity<D>(rheo_ctx_); });
-  if (wall_pressure_) wall_pressure_->run([&] { wall_pressure<D>(pre_ctx_, wall_slots_, pair_ctx_.gravity); });
+  if (wall_pressure_) {
+    wall_pressure_->run([&] {
+      wall_ctx_.gravity = pair_ctx_.gravity;  // g - a(t) with base shaking
+      wall_treatment_->field_pass(wall_ctx_);
+    });
+  }
   pair_.run([&] { pair_fn_(pair_ctx_); });
   if (wall_clock_) {
     wall_clock_->run([&] {

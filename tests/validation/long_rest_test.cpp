@@ -102,7 +102,7 @@ TEST(LongRest, LennardJonesOverExtrapolatedPressureStaysAtRest) {
   const double H = 0.25;
   const CaseSpec spec =
       api::parse_case(tank_json(0.5, H, 0.0125, 2.0, R"(, "walls": {"lennard_jones": {"strength": 12.26}})"));
-  ASSERT_TRUE(spec.walls.lennard_jones && spec.walls.extrapolated_pressure);
+  ASSERT_TRUE(spec.walls.lennard_jones && spec.walls.treatment == WallTreatmentKind::Adami);
   const Rest r = hold(spec, H);
   EXPECT_LT(r.v_max, 1e-3);
   EXPECT_LT(r.p_err, 1e-2);
@@ -114,7 +114,7 @@ TEST(LongRest, MorrisNoSlipWallsStayAtRest) {
   const double H = 0.25;
   const CaseSpec spec =
       api::parse_case(tank_json(0.5, H, 0.0125, 2.0, R"(, "walls": {"no_slip": "morris_extrapolation"})"));
-  ASSERT_TRUE(spec.walls.extrapolated_pressure);
+  ASSERT_TRUE(spec.walls.treatment == WallTreatmentKind::Adami);
   ASSERT_EQ(spec.walls.no_slip, NoSlip::MorrisExtrapolation);
   const Rest r = hold(spec, H);
   EXPECT_LT(r.v_max, 1e-3);
@@ -228,6 +228,52 @@ TEST(LongRest, AutoSettlingRefusesAFreeFace) {
   })";
   Simulation<2> sim(api::parse_case(json));
   EXPECT_EQ(sim.settling_summary().rfind("auto: not settled (a particle feels", 0), 0u) << sim.settling_summary();
+}
+
+}  // namespace
+}  // namespace liqsph
+
+namespace liqsph {
+namespace {
+
+// The generalized wall of Adami et al. 2012 (core/boundary/generalized_adami.cpp): its
+// mirrored velocity of a fluid at rest is zero, so the tank holds rest as the default does.
+TEST(LongRest, GeneralizedAdamiWallsStayAtRest) {
+  const double H = 0.25;
+  const CaseSpec spec =
+      api::parse_case(tank_json(0.5, H, 0.0125, 2.0, R"(, "walls": {"treatment": "generalized_adami"})"));
+  ASSERT_EQ(spec.walls.treatment, WallTreatmentKind::GeneralizedAdami);
+  const Rest r = hold(spec, H);
+  EXPECT_LT(r.v_max, 1e-3);
+  EXPECT_LT(r.p_err, 1e-2);
+}
+
+// mDBC (core/boundary/mdbc.cpp) at t = 0: each floor particle's pressure, extrapolated from
+// its ghost node in the fluid, is the hydrostatic pressure at its own depth below the
+// surface, rho0 g (H - y) with y < 0, to the start lattice's 1 % (measured 0.6 %); its
+// walls hold the column without a Lennard-Jones force.
+TEST(LongRest, MdbcWallsCarryTheHydrostaticPressureBelowTheFloor) {
+  const double H = 0.25, dx = 0.0125;
+  std::string text = tank_json(0.5, H, dx, 0.1, R"(, "walls": {"treatment": "mdbc"})");
+  text.replace(text.find("\"end_time\""), 0, "\"initial_settling\": \"off\", ");
+  const CaseSpec spec = api::parse_case(text);
+  Simulation<2> sim(spec);
+  const auto& P = sim.particles();
+  const MaterialSpec& mat = spec.materials[0];
+  const double B = mat.density * mat.sound_speed * mat.sound_speed / mat.gamma;
+  int floor = 0;
+  double worst = 0;
+  for (std::uint32_t i = 0; i < P.size(); ++i) {
+    if (P.kind[i] != ParticleKind::Wall || P.x[i][1] > 0 || P.x[i][0] < 0.1 || P.x[i][0] > 0.4) continue;
+    const double ref = tait_hydrostatic_pressure(mat.density, B, mat.gamma, kG, H - P.x[i][1]);
+    worst = std::max(worst, std::abs(P.p[i] - ref) / (mat.density * kG * H));
+    ++floor;
+  }
+  std::printf("mDBC floor: %d particles, largest pressure error %.2f %% of rho0 g H\n", floor, 100 * worst);
+  EXPECT_GT(floor, 60);
+  EXPECT_LT(worst, 0.01);
+  for (int k = 0; k < 1000; ++k) ASSERT_FALSE(sim.step().has_value());
+  EXPECT_EQ(sim.monitors().wall_crossings, 0);
 }
 
 }  // namespace

@@ -294,3 +294,34 @@ TEST(Pipeline, BaseShakingIsAModuleOnlyWhenNamedAndActsAtTheForceTime) {
 
 }  // namespace
 }  // namespace liqsph
+
+namespace liqsph {
+namespace {
+
+// The wall seam (core/boundary/): a treatment's passes are modules only when they have work.
+TEST(Pipeline, WallTreatmentsCompileOnlyThePassesTheyNeed) {
+  auto walled = [](WallTreatmentKind kind, double mu) {
+    CaseSpec c = inviscid_box();
+    c.gravity = {0, -9.81, 0};
+    c.materials[0].dynamic_viscosity = mu;
+    if (mu > 0) c.viscosity = ViscosityForm::Morris;
+    c.bodies.push_back(testing::box_body("floor", BodyKind::Wall, {-0.04, -0.04, 0}, {0.14, 0, 0}));
+    c.walls.treatment = kind;
+    Simulation<2> sim(c);
+    EXPECT_FALSE(sim.step().has_value());
+    return sim.module_names();
+  };
+  EXPECT_TRUE(has(walled(WallTreatmentKind::Adami, 0), "walls.pressure[adami]"));
+  EXPECT_FALSE(has(walled(WallTreatmentKind::ZeroPressure, 0), "walls.pressure"));
+  // an inviscid fluid has no viscous term to give a wall velocity to
+  auto inviscid = walled(WallTreatmentKind::GeneralizedAdami, 0);
+  EXPECT_TRUE(has(inviscid, "walls.pressure[generalized_adami]"));
+  EXPECT_FALSE(has(inviscid, "walls.velocity"));
+  auto viscous = walled(WallTreatmentKind::Mdbc, 1e-3);
+  EXPECT_TRUE(has(viscous, "walls.pressure[mdbc]"));
+  EXPECT_TRUE(has(viscous, "walls.velocity[mdbc]"));
+  EXPECT_FALSE(has(walled(WallTreatmentKind::Adami, 1e-3), "walls.velocity"));
+}
+
+}  // namespace
+}  // namespace liqsph

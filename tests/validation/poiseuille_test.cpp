@@ -90,3 +90,30 @@ TEST(PoiseuilleValidation, StressFormCentreLineWithinThreePercent) {
 
 }  // namespace
 }  // namespace liqsph
+
+namespace liqsph {
+namespace {
+
+// The wall treatments of core/boundary/ that set their own no-slip velocity, on the same
+// channel at t = 1 s (studies/walls-poiseuille.json; bench/RESULTS.md "Wall treatments"):
+// Adami et al. 2012's mirrored velocity within the thesis's 0.6 % (measured 0.15 %), and
+// mDBC's, mirrored about the ghost node's Shepard velocity (zeroth order, as English et al.
+// 2022), within 2 % (measured 1.4 %), against 5.6 % for zero-velocity walls.
+TEST(PoiseuilleValidation, WallTreatmentsWithTheirOwnNoSlip) {
+  for (const auto& [kind, bound] : {std::pair{WallTreatmentKind::GeneralizedAdami, 0.006},
+                                    std::pair{WallTreatmentKind::Mdbc, 0.02}}) {
+    CaseSpec spec = testing::load_case("poiseuille.json");
+    spec.walls.no_slip = NoSlip::ZeroVelocity;
+    spec.walls.treatment = kind;
+    const double F = spec.gravity[0], L = 1e-3;
+    const double nu = spec.materials[0].dynamic_viscosity / spec.materials[0].density;
+    Simulation<2> sim(spec);
+    while (sim.time() < 1.0 - 0.5 * spec.time_step.fixed_dt) ASSERT_FALSE(sim.step().has_value());
+    const ProfileError e = profile_error(sim, F, nu, L);
+    std::printf("%s: L_inf = %.3f %%\n", wall_treatment_info(kind).name, 100 * e.linf);
+    EXPECT_LT(e.linf, bound) << wall_treatment_info(kind).name;
+  }
+}
+
+}  // namespace
+}  // namespace liqsph

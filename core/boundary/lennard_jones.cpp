@@ -1,4 +1,4 @@
-#include "core/physics/walls.hpp"
+#include "core/boundary/lennard_jones.hpp"
 
 #include <algorithm>
 #include <cmath>

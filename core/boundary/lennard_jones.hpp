@@ -26,7 +26,7 @@ namespace liqsph {
 // engages at rest (bench/RESULTS.md, "Still water at rest").
 inline double lennard_jones_cutoff(const WallSpec& w, double dx) {
   if (w.lennard_jones && w.lennard_jones->cutoff > 0) return w.lennard_jones->cutoff;
-  return w.extrapolated_pressure ? 0.5 * dx : dx;
+  return w.carries_pressure() ? 0.5 * dx : dx;
 }
 
 template <int D>
