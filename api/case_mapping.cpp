@@ -239,6 +239,7 @@ void map_physics(const json& physics, CaseSpec& spec) {
   if (physics.contains("xsph")) {
     XsphSpec out;
     out.epsilon = value_or(physics["xsph"], "epsilon", out.epsilon);
+    out.over_walls = value_or<std::string>(physics["xsph"], "walls", "exclude") == "include";
     out.form = value_or<std::string>(physics["xsph"], "form", "position") == "velocity" ? XsphForm::Velocity
                                                                                         : XsphForm::Position;
     spec.xsph = out;

@@ -176,6 +176,10 @@ enum class XsphForm { Position, Velocity };
 struct XsphSpec {
   double epsilon = 0.5;
   XsphForm form = XsphForm::Position;
+  // Whether the sum runs over wall particles (velocity 0 for fixed walls), which drags the
+  // fluid toward the wall: off by default, as XSPH smooths the fluid's own velocity field
+  // (Monaghan 1989); the thesis's shipped cases keep it on, so that their numbers stand.
+  bool over_walls = false;
 };
 
 // delta-SPH density diffusion in the continuity equation (core/physics/pair_terms.hpp):

@@ -91,7 +91,7 @@ def variants_mudflow(s):
     base = load_case("mudflow-dam-break")
     for eps in (0.001, 0.01, 0.1):
         c = copy.deepcopy(base)
-        c["physics"]["xsph"] = {"epsilon": eps}
+        c["physics"]["xsph"] = {"epsilon": eps, "walls": "include"}
         end = END["mudflow"] if eps == 0.001 else END["mudflow_variant"]
         out["mudflow-xsph%g" % eps] = set_end(c, end * s)
     c = copy.deepcopy(base)

@@ -24,6 +24,7 @@
 //       one side only
 //   artificial_viscosity  a_i -= m_j Pi_ij grad W, Pi_ij from eqs. 3.30-3.32
 //   xsph            dx_i/dt correction  -eps sum m_j v_ij W_ij / rho_bar_ij        eq. 4.1
+//                   over fluid neighbours (walls too with physics.xsph.walls 'include')
 //   density_diffusion (delta-SPH, with continuity only; fluid neighbours only, as
 //     DualSPHysics applies its DDT to fluid-fluid pairs):
 //       drho_i += delta h c0_i sum_j 2 psi_ij (x_ij . grad W) / (r^2 + 0.01 h^2) m_j/rho_j
@@ -93,6 +94,7 @@ struct PairContext {
   Vec<D> gravity = Vec<D>::Zero();
   double av_alpha = 0.0, av_beta = 0.0, av_phi2 = 0.0;  // phi^2 = (phi_factor h)^2
   double xsph_epsilon = 0.0;
+  bool xsph_over_walls = false;  // the XSPH sum takes wall neighbours too (physics.xsph.walls)
   double beta_max = 1.5;  // Morris et al. 1997 cap on the no-slip extrapolation
   double eta2 = 0.0;      // (eta_factor h)^2, keeps 1/r^2 finite in the Morris term
   // density diffusion: 2 delta h (c0_i is per particle); Fourtakas: hydrostatic gravity
@@ -193,7 +195,10 @@ void pair_forces(PairContext<D>& c) {
               acc -= (mj * pi_ij) * gw;
             }
           }
-          if constexpr ((Mask & kXsph) != 0) xs -= (mj * wn * K::shape(q) / (0.5 * (rhoi + rhoj))) * vij;
+          if constexpr ((Mask & kXsph) != 0) {
+            if (c.xsph_over_walls || Kind[j] == ParticleKind::Fluid)
+              xs -= (mj * wn * K::shape(q) / (0.5 * (rhoi + rhoj))) * vij;
+          }
         }
         if constexpr ((Mask & kViscStress) != 0) {
           const bool wall = Kind[j] == ParticleKind::Wall;

@@ -332,7 +332,7 @@ void Simulation<D>::compile_pipeline() {
     const double phi = spec_.artificial_viscosity->phi_factor * h_;
     pair_ctx_.av_phi2 = phi * phi;
   }
-  if (spec_.xsph) pair_ctx_.xsph_epsilon = spec_.xsph->epsilon;
+  if (spec_.xsph) pair_ctx_.xsph_epsilon = spec_.xsph->epsilon, pair_ctx_.xsph_over_walls = spec_.xsph->over_walls;
   if ((pair_mask_ & kXsph) && spec_.xsph->form == XsphForm::Velocity) {
     xsph_velocity_.emplace("xsph.velocity");
     xsph_drift_ = 0.0;
