@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "core/error.hpp"
 #include "core/sim/cancel.hpp"
@@ -104,17 +105,39 @@ void fill_polyline(const PolylineShape& pl, int layers, double dx, std::vector<F
     const double len = std::hypot(ex, ey);
     return std::array<double, 3>{ex / len, ey / len, len};
   };
+  const bool closed_path = pl.closed && pl.points.size() > 2;
+  // Where the path turns right, the next segment's rows would overlap this one's inside the
+  // corner (two particles in one place at a right angle): a row particle that lies in the
+  // band of rows of the segment before it (a turn to the right) is left out, so the corner
+  // belongs to the earlier segment alone.
+  auto in_band_of = [&](std::size_t s, double x, double y) {
+    const auto [tx, ty, len] = dir(s);
+    if (!(len > 0)) return false;
+    const double px = x - pts[s][0], py = y - pts[s][1];
+    const double along = px * tx + py * ty, off = px * ty - py * tx;  // off: to the right
+    const double tol = 1e-9 * dx;
+    return along > -tol && along < len + tol && off > tol && off < layers * dx - tol;
+  };
   for (std::size_t s = 0; s < segs; ++s) {
     const auto [tx, ty, len] = dir(s);
     if (!(len > 0)) continue;
     const double rx = ty, ry = -tx;  // right-hand normal: where the wall material is
     const int n = std::max(1, cells(len, dx));
+    // the segment before this one, when the path turns right from it into this one
+    std::optional<std::size_t> before;
+    if (s > 0 || closed_path) {
+      const std::size_t b = s > 0 ? s - 1 : segs - 1;
+      const auto [bx, by, blen] = dir(b);
+      if (blen > 0 && bx * ty - by * tx < -1e-9) before = b;
+    }
     for (int k = 0; k < layers; ++k) {
       poll_cancel();  // once a row
       for (int i = 0; i < n; ++i) {
         const double a = (i + 0.5) * len / n, off = (k + 0.5) * dx;
+        const double px = pts[s][0] + a * tx + off * rx, py = pts[s][1] + a * ty + off * ry;
+        if (before && in_band_of(*before, px, py)) continue;
         FilledParticle p;
-        p.x = {pts[s][0] + a * tx + off * rx, pts[s][1] + a * ty + off * ry, 0.0};
+        p.x = {px, py, 0.0};
         p.normal = {-rx, -ry, 0.0};
         p.depth = off;
         out.push_back(p);
@@ -123,8 +146,7 @@ void fill_polyline(const PolylineShape& pl, int layers, double dx, std::vector<F
     // Corner at the end of this segment: when the path turns left, the right-hand rows of
     // the two segments leave a wedge open; fill it with the rows' intersections.
     // (On a closed path the last segment's end is the first vertex, followed by segment 0.)
-    const bool closed = pl.closed && pl.points.size() > 2;
-    const bool has_next = s + 1 < segs || closed;
+    const bool has_next = s + 1 < segs || closed_path;
     if (!has_next) continue;
     const auto [ux, uy, len2] = dir((s + 1) % segs);
     if (!(len2 > 0) || tx * uy - ty * ux <= 1e-9) continue;

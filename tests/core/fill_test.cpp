@@ -313,6 +313,27 @@ TEST(FillPolyline, LShapedWallCornerFill) {
   EXPECT_EQ(corner, layers * layers);
 }
 
+// A path that turns right (issue 13 §1's gap): the rows of the second segment would fill the
+// inner corner a second time. The corner belongs to the first segment alone: no two
+// particles share a place, and the count is the two bands less their overlap.
+TEST(FillPolyline, RightTurnLeavesNoOverlapInTheInnerCorner) {
+  const double dx = 0.1;
+  const int layers = 3;
+  // along +x, then down -y: the wall (on the right) lies below the first leg and left of
+  // the second, so both bands cover [0.7, 1] x [-0.3, 0]
+  const auto ps = fill_body(
+      wall(PolylineShape{{{0, 0, 0}, {1, 0, 0}, {1, -1, 0}}, false}, layers), 2, dx, kNoPeriodic);
+  EXPECT_EQ(keys(ps).size(), ps.size());
+  EXPECT_NEAR(min_pair_distance(ps), dx, 1e-12);
+  EXPECT_EQ(ps.size(), static_cast<std::size_t>(layers * 10 + layers * 10 - layers * layers));
+  // a closed tank travelled clockwise (walls inside it) turns right at every vertex
+  const auto inside = fill_body(
+      wall(PolylineShape{{{0, 0, 0}, {0, 1, 0}, {1, 1, 0}, {1, 0, 0}}, true}, 2), 2, dx, kNoPeriodic);
+  EXPECT_EQ(keys(inside).size(), inside.size());
+  EXPECT_NEAR(min_pair_distance(inside), dx, 1e-12);
+  EXPECT_EQ(inside.size(), static_cast<std::size_t>(4 * 2 * 10 - 4 * 2 * 2));
+}
+
 // A closed tank, travelled counter-clockwise so the wall lies outside: all four vertices
 // are left turns and all four get their corner block, the closing vertex included.
 TEST(FillPolyline, ClosedPolylineFillsEveryCorner) {
