@@ -14,6 +14,7 @@
 #include "api/validation_error.hpp"
 #include "core/kernels/lattice_stability.hpp"
 #include "core/rheology/residual_strength.hpp"
+#include "core/rheology/yield_stress.hpp"
 
 namespace liqsph::api::detail {
 
@@ -98,13 +99,12 @@ YieldStressSpec map_yield_stress(const json& y) {
     }
     out.effective = true;
   }
-  if (y.contains("slope_gradient")) {
-    const double theta = std::atan(y["slope_gradient"].get<double>());
-    const double cos_sin = std::cos(theta) * std::sin(theta);
-    if (y.contains("unit_weight"))  // eq. 4.1: tau_min = gamma h cos(theta) sin(theta)
-      out.constant += y["unit_weight"].get<double>() * y.at("thickness").get<double>() * cos_sin;
-    else  // eq. 4.2: R = cos(theta) sin(theta)
-      out.ratio += cos_sin;
+  if (y.contains("slope_gradient")) {  // eqs. 4.1-4.2 (core/rheology/yield_stress.hpp)
+    const double gradient = y["slope_gradient"].get<double>();
+    if (y.contains("unit_weight"))
+      out.constant += rheology::slope_yield_stress(gradient, y["unit_weight"].get<double>(), y.at("thickness").get<double>());
+    else
+      out.ratio += rheology::slope_yield_ratio(gradient);
   }
   return out;
 }

@@ -205,3 +205,18 @@ TEST(Rheology, PassesUpdateViscosityAndIntegrateStrain) {
 
 }  // namespace
 }  // namespace liqsph::rheology
+
+namespace {
+
+// Eqs. 4.1-4.2 (core/rheology/yield_stress.hpp) as Table 4.2 evaluates them: gamma = 18
+// kN/m^3 at mid-depth h = 0.15 m on a 2 % slope gives 54 Pa (Cases 1-2, 53.98 by hand:
+// theta = atan 0.02, cos sin = 0.019992), and R = 0.019992 (Case 3).
+TEST(Rheology, SlopeYieldStressIsEqs41And42) {
+  const double cs = std::cos(std::atan(0.02)) * std::sin(std::atan(0.02));
+  EXPECT_NEAR(cs, 0.02 / 1.0004, 1e-12);  // cos sin = tan / (1 + tan^2)
+  EXPECT_NEAR(liqsph::rheology::slope_yield_stress(0.02, 18000, 0.15), 53.978, 1e-3);
+  EXPECT_NEAR(liqsph::rheology::slope_yield_ratio(0.02), 0.0199920, 1e-7);
+  EXPECT_EQ(liqsph::rheology::slope_yield_ratio(0.0), 0.0);
+}
+
+}  // namespace
