@@ -1,5 +1,9 @@
 #include "api/status_json.hpp"
 
+#include <type_traits>
+
+#include "core/run_summary_fields.hpp"
+
 #include "api/site_mapping.hpp"
 
 #include <algorithm>
@@ -51,42 +55,21 @@ nlohmann::json time_step_json(const TimeStepReport& r) {
 json summary_json(const RunSummary& s) {
   json modules = json::array();
   for (const auto& m : s.modules) modules.push_back({{"name", m.name}, {"seconds", num(m.seconds)}, {"calls", m.calls}});
-  json out = {{"outcome", outcome_name(s.outcome)},
-              {"reason", s.reason},
-              {"monitor", s.monitor},
-              {"value", num(s.value)},
-              {"limit", num(s.limit)},
-              {"time", num(s.time)},
-              {"steps", s.steps},
-              {"wall_seconds", num(s.wall_seconds)},
-              {"cpu_seconds", num(s.cpu_seconds)},
-              {"particle_steps_per_second", num(s.particle_steps_per_second)},
-              {"threads", s.threads},
-              {"fluid_particles", s.fluid_particles},
-              {"cost_key", s.cost_key},
-              {"peak_density_deviation", num(s.peak_density_deviation)},
-              {"peak_speed", num(s.peak_speed)},
-              {"settling", s.settling},
-              {"resumed", s.resumed},
-              {"resume_count", s.resume_count},
-              {"checkpoints_written", s.checkpoints_written},
-              {"checkpoint_seconds", num(s.checkpoint_seconds)},
-              {"viscosity",
-               {{"rheology", s.viscosity.rheology},
-                {"min", num(s.viscosity.min)},
-                {"max", num(s.viscosity.max)},
-                {"cap", num(s.viscosity.cap)},
-                {"unit", "Pa s"},
-                {"max_capped_particles", s.viscosity.max_capped},
-                {"viscous_dt_min", num(s.viscosity.viscous_dt_min)},
-                {"other_dt_min", num(s.viscosity.other_dt_min)},
-                {"viscous_limited_steps", s.viscosity.viscous_limited_steps},
-                {"solver", s.viscosity.implicit_solver ? "implicit" : "explicit"},
-                {"solver_iterations", s.viscosity.solver_iterations},
-                {"solver_max_iterations", s.viscosity.solver_max_iterations},
-                {"solver_unconverged", s.viscosity.solver_unconverged}}},
-              {"time_step", time_step_json(s.time_steps)},
-              {"modules", modules}};
+  // every scalar field by name (core/run_summary_fields.hpp), numbers through num()
+  auto member = [](json& into) {
+    return [&into](const char* name, const auto& value, const char*) {
+      using T = std::decay_t<decltype(value)>;
+      if constexpr (std::is_floating_point_v<T>) into[name] = num(value);
+      else into[name] = value;
+    };
+  };
+  json out = json::object();
+  for_each_summary_field(s, member(out));
+  json viscosity = {{"unit", "Pa s"}};
+  for_each_viscosity_field(s.viscosity, member(viscosity));
+  out["viscosity"] = viscosity;
+  out["time_step"] = time_step_json(s.time_steps);
+  out["modules"] = modules;
   // a case with a site block: the empirical estimates beside the SPH displacement (issue 12 §4)
   if (s.lateral_spread) {
     const auto& r = *s.lateral_spread;

@@ -1,5 +1,9 @@
 #include "core/io/hdf5_writer.hpp"
 
+#include <type_traits>
+
+#include "core/run_summary_fields.hpp"
+
 #include <algorithm>
 #include <cstdio>
 #include <numeric>
@@ -277,43 +281,23 @@ void Hdf5ResultWriter::finish(const RunSummary& summary) {
   {
     GroupHandle run = h5::create_group(file_, h5_.get(), "run");
     const hid_t g = run.get();
-    h5::write_attr_string(file_, g, "outcome", outcome_name(summary.outcome));
-    h5::write_attr_string(file_, g, "reason", summary.reason);
-    h5::write_attr_string(file_, g, "monitor", summary.monitor);
-    h5::write_attr_double(file_, g, "value", summary.value);
-    h5::write_attr_double(file_, g, "limit", summary.limit);
-    h5::write_attr_double(file_, g, "time", summary.time);
-    h5::write_attr_string(file_, g, "time_unit", "s");
-    h5::write_attr_int(file_, g, "steps", summary.steps);
-    h5::write_attr_double(file_, g, "wall_seconds", summary.wall_seconds);
-    h5::write_attr_double(file_, g, "particle_steps_per_second",
-                          summary.particle_steps_per_second);
-    h5::write_attr_double(file_, g, "peak_density_deviation", summary.peak_density_deviation);
-    h5::write_attr_double(file_, g, "peak_speed", summary.peak_speed);
-    h5::write_attr_string(file_, g, "peak_speed_unit", "m/s");
-    h5::write_attr_string(file_, g, "settling", summary.settling);
-    h5::write_attr_int(file_, g, "resume_count", summary.resume_count);
-    h5::write_attr_double(file_, g, "resumed_from_time", summary.resumed_from_time);
+    // every scalar field as an attribute, with "<name>_unit" beside those that have one
+    // (core/run_summary_fields.hpp)
+    auto attr = [&](hid_t where) {
+      return [this, where](const char* name, const auto& value, const char* unit) {
+        using T = std::decay_t<decltype(value)>;
+        if constexpr (std::is_same_v<T, std::string>) h5::write_attr_string(file_, where, name, value);
+        else if constexpr (std::is_same_v<T, bool>) h5::write_attr_int(file_, where, name, value ? 1 : 0);
+        else if constexpr (std::is_integral_v<T>) h5::write_attr_int(file_, where, name, static_cast<std::int64_t>(value));
+        else h5::write_attr_double(file_, where, name, value);
+        if (*unit) h5::write_attr_string(file_, where, std::string(name) + "_unit", unit);
+      };
+    };
+    for_each_summary_field(summary, attr(g));
     {  // what the viscosity (a rheology's mu_eff) did to the run: core/results.hpp
-      const ViscosityReport& v = summary.viscosity;
       GroupHandle visc = h5::create_group(file_, g, "viscosity");
-      const hid_t vg = visc.get();
-      h5::write_attr_int(file_, vg, "rheology", v.rheology ? 1 : 0);
-      h5::write_attr_double(file_, vg, "min", v.min);
-      h5::write_attr_double(file_, vg, "max", v.max);
-      h5::write_attr_double(file_, vg, "cap", v.cap);
-      h5::write_attr_string(file_, vg, "unit", "Pa s");
-      h5::write_attr_int(file_, vg, "max_capped_particles", v.max_capped);
-      h5::write_attr_double(file_, vg, "viscous_dt_min", v.viscous_dt_min);
-      h5::write_attr_double(file_, vg, "other_dt_min", v.other_dt_min);
-      h5::write_attr_int(file_, vg, "viscous_limited_steps", v.viscous_limited_steps);
-      h5::write_attr_string(file_, vg, "solver", v.implicit_solver ? "implicit" : "explicit");
-      if (v.implicit_solver) {
-        h5::write_attr_int(file_, vg, "solver_solves", v.solves);
-        h5::write_attr_int(file_, vg, "solver_iterations", v.solver_iterations);
-        h5::write_attr_int(file_, vg, "solver_max_iterations", v.solver_max_iterations);
-        h5::write_attr_int(file_, vg, "solver_unconverged", v.solver_unconverged);
-      }
+      for_each_viscosity_field(summary.viscosity, attr(visc.get()));
+      h5::write_attr_string(file_, visc.get(), "unit", "Pa s");  // the group's unit, as files before 2026-12-24
     }
 
     if (summary.lateral_spread) write_lateral_spread(g, *summary.lateral_spread);

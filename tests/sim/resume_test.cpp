@@ -69,8 +69,9 @@ RunSummary run_into(const fs::path& dir, const CaseSpec& spec, const RunControl&
 void expect_same_results(const fs::path& a, const fs::path& b) {
   auto A = testing::dump_h5(a / "results.h5"), B = testing::dump_h5(b / "results.h5");
   for (auto* m : {&A, &B})
-    for (const char* k : {"/run@wall_seconds", "/run@particle_steps_per_second", "/run@resume_count",
-                          "/run@resumed_from_time", "/run/modules/seconds"})
+    for (const char* k : {"/run@wall_seconds", "/run@cpu_seconds", "/run@particle_steps_per_second",
+                          "/run@resume_count", "/run@resumed", "/run@resumed_from_time", "/run@checkpoints_written",
+                          "/run@checkpoint_seconds", "/run/modules/seconds"})
       ASSERT_EQ(m->erase(k), 1u) << k;
   ASSERT_EQ(A.size(), B.size());
   std::size_t compared = 0;
