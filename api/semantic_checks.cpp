@@ -275,6 +275,14 @@ class Checker {
           "give the wall treatment once: 'treatment' replaces 'pressure' ('extrapolated' is 'adami', 'zero' is "
           "'zero_pressure')");
     const WallTreatmentInfo& t = wall_treatment_info(spec_.walls.treatment);
+    // mDBC's linear extrapolation from a ghost node up to 2 x 3.5 spacings away amplifies the
+    // fluid's density noise into the wall: without density diffusion a tank at rest leaves
+    // rest within a second (bench/RESULTS.md, "Wall treatments side by side"); English et al.
+    // 2022 and DualSPHysics run it with delta-SPH
+    if (spec_.walls.treatment == WallTreatmentKind::Mdbc && !spec_.density_diffusion)
+      add("/physics/walls/treatment", "requires",
+          "the 'mdbc' walls need physics.density_diffusion (e.g. {}): their ghost-node extrapolation amplifies "
+          "density noise, and a tank at rest leaves rest without it");
     if (!t.sets_velocity) return;
     if (spec_.walls.no_slip == NoSlip::MorrisExtrapolation)
       add("/physics/walls/no_slip", "exclusive",

@@ -15,6 +15,7 @@ add_library(liqsph_core STATIC
   boundary/adami.cpp
   boundary/generalized_adami.cpp
   boundary/mdbc.cpp
+  boundary/mirrored_velocity.cpp
   boundary/registry.cpp
   physics/base_shaking.cpp
   rheology/registry.cpp

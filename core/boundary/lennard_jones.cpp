@@ -28,7 +28,7 @@ WallCrossing wall_pass(WallPassContext<D>& c) {
   const auto& fluid = *c.fluid;
   const bool has_lj = c.lj.has_value();
   const double r0 = has_lj ? c.lj->cutoff : 0.0;
-  const double reach = std::max(r0, 1.5 * c.spacing);
+  const double reach = std::max(r0, kWallPassReach * c.spacing);
   const double reach2 = reach * reach, r02 = r0 * r0;
   const double half2 = 0.25 * c.spacing * c.spacing;
   long crossings = 0;
@@ -67,7 +67,7 @@ Vec<D> lennard_jones_body_force(const WallPassContext<D>& c, std::int32_t body) 
   const ParticleSet<D>& P = *c.particles;
   const WallSet<D>& W = *c.walls;
   const double r0 = c.lj->cutoff, r02 = r0 * r0;
-  const double reach2 = std::pow(std::max(r0, 1.5 * c.spacing), 2);
+  const double reach2 = std::pow(std::max(r0, kWallPassReach * c.spacing), 2);
   for (const std::uint32_t i : *c.fluid) {
     Vec<D> f = Vec<D>::Zero();
     W.grid.for_each_neighbour(P.x[i], reach2, W.x, [&](std::uint32_t j, const Vec<D>& xij, double r2) {

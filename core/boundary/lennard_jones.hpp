@@ -29,6 +29,11 @@ inline double lennard_jones_cutoff(const WallSpec& w, double dx) {
   return w.carries_pressure() ? 0.5 * dx : dx;
 }
 
+// How far from a fluid particle the wall pass looks, in spacings (or the LJ cut-off where
+// that is farther): the nearest wall particle that the crossing monitor judges against lies
+// within one spacing of a particle on the right side of the wall, so 1.5 finds it with room.
+inline constexpr double kWallPassReach = 1.5;
+
 template <int D>
 struct WallSet {
   std::vector<Vec<D>> x, normal;

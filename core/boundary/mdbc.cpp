@@ -89,36 +89,7 @@ class Mdbc : public WallTreatment<D> {
 
   bool has_velocity_pass() const override { return true; }
   void velocity_pass(WallFieldContext<D>& c) const override {
-    copy_fluid_viscous_velocity<D>(c);
-    kernels::with_kernel<D>(c.kernel, [&](auto kernel) {
-      using K = decltype(kernel);
-      const ParticleSet<D>& P = *c.particles;
-      auto& out = *c.viscous_velocity;
-      const auto& walls = *c.walls;
-      const double h = c.h, radius2 = std::pow(K::support() * h, 2), inv_h = 1.0 / h;
-      const std::int64_t n = static_cast<std::int64_t>(walls.size());
-#pragma omp parallel for schedule(static)
-      for (std::int64_t k = 0; k < n; ++k) {
-        const std::uint32_t b = walls[k];
-        double sum_w = 0.0;
-        Vec<D> sum_v = Vec<D>::Zero();
-        c.grid->for_each_neighbour(ghost_node<D>(P, b), radius2, P.x, [&](std::uint32_t j, const Vec<D>&, double r2) {
-          if (P.kind[j] != ParticleKind::Fluid) return;
-          const double W = K::shape(std::sqrt(r2) * inv_h) * P.m[j] / P.rho_eval[j];
-          sum_w += W;
-          sum_v += W * P.v_eval[j];
-        });
-        const Vec<D> wall_velocity = P.v_eval[b];  // fixed walls: zero
-        if (!(sum_w > 0.0)) {
-          out[b] = wall_velocity;
-          continue;
-        }
-        const Vec<D> mirror = 2.0 * wall_velocity - sum_v / sum_w;
-        const Vec<D>& nb = P.wall_normal[b];
-        // tangential part mirrored, normal part the wall's own
-        out[b] = mirror - mirror.dot(nb) * nb + wall_velocity.dot(nb) * nb;
-      }
-    });
+    mirrored_wall_velocity<D>(c, MirrorRule::TangentialAtGhostNode);
   }
 };
 

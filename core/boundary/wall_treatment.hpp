@@ -62,6 +62,13 @@ void adami_wall_pressure(WallFieldContext<D>& c);
 template <int D>
 void copy_fluid_viscous_velocity(WallFieldContext<D>& c);
 
+// A velocity pass that mirrors the fluid's smoothed velocity about the wall's
+// (core/boundary/mirrored_velocity.cpp): at the wall particle, all of it (Adami et al. 2012),
+// or at its ghost node, the tangential part only (English et al. 2022).
+enum class MirrorRule { AtWallParticle, TangentialAtGhostNode };
+template <int D>
+void mirrored_wall_velocity(WallFieldContext<D>& c, MirrorRule rule);
+
 // Writes p, rho and m of wall slot w from its density rho (p >= 0 enforced as in
 // adami_wall_pressure): the Tait EOS inverted the other way round.
 template <int D>

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "api/case_parser.hpp"
+#include "tests/api/case_fixtures.hpp"
 
 namespace {
 
@@ -20,15 +21,6 @@ json tank_case() {
     "physics": {"gravity": [0, -9.81]},
     "numerics": {"end_time": 1.0}
   })");
-}
-
-std::vector<liqsph::api::Violation> violations_of(const json& doc) {
-  try {
-    liqsph::api::parse_case(doc.dump());
-  } catch (const liqsph::api::ValidationError& e) {
-    return e.violations();
-  }
-  return {};
 }
 
 bool mentions(const std::vector<liqsph::api::Violation>& v, const std::string& pointer, const std::string& text) {
@@ -78,7 +70,7 @@ TEST(BaseShakingMapping, RecordProblemsNameTheirLine) {
   json doc = tank_case();
   auto record = [&](const std::string& csv) {
     doc["physics"]["base_shaking"] = {{"record", {{"csv", csv}, {"units", {{"acceleration", "m/s2"}}}}}};
-    return violations_of(doc);
+    return apitest::violations(doc);
   };
   const std::string p = "/physics/base_shaking/record/csv";
   EXPECT_TRUE(mentions(record("t,a\n0,0\n0.1,1\n0.1,2\n"), p, "line 4: time 0.1 is not after"));
@@ -90,30 +82,30 @@ TEST(BaseShakingMapping, RecordProblemsNameTheirLine) {
   EXPECT_TRUE(mentions(record("0,0\n0.1,5000\n"), p, "check the acceleration unit"));
   // the units are part of the record: none given is a schema error
   doc["physics"]["base_shaking"] = {{"record", {{"csv", "0,0\n1,1\n"}}}};
-  EXPECT_FALSE(violations_of(doc).empty());
+  EXPECT_FALSE(apitest::violations(doc).empty());
 }
 
 TEST(BaseShakingMapping, TheServiceReadsNoFiles) {
   json doc = tank_case();
   doc["physics"]["base_shaking"] = {{"record", {{"file", "../../etc/passwd"}, {"units", {{"acceleration", "g"}}}}}};
-  EXPECT_TRUE(mentions(violations_of(doc), "/physics/base_shaking/record/file", "the service"));
+  EXPECT_TRUE(mentions(apitest::violations(doc), "/physics/base_shaking/record/file", "the service"));
 }
 
 TEST(BaseShakingMapping, BadSinusoidsAreRefusedWhereTheyAre) {
   json doc = tank_case();
   doc["physics"]["base_shaking"] = {
       {"sinusoid", {{"amplitude", {1.0, 0, 0}}, {"frequency", 5}, {"duration", 1}, {"ramp", 0.8}}}};
-  const auto v = violations_of(doc);
+  const auto v = apitest::violations(doc);
   EXPECT_TRUE(mentions(v, "/physics/base_shaking/sinusoid/ramp", "longer than half the duration")) << v.size();
   doc["physics"]["base_shaking"]["sinusoid"]["ramp"] = 0.1;
-  EXPECT_TRUE(mentions(violations_of(doc), "/physics/base_shaking/sinusoid/amplitude", "components but the case is 2D"));
+  EXPECT_TRUE(mentions(apitest::violations(doc), "/physics/base_shaking/sinusoid/amplitude", "components but the case is 2D"));
   doc["physics"]["base_shaking"]["sinusoid"]["amplitude"] = {1.0, 0};
   doc["physics"]["base_shaking"]["sinusoid"]["frequency"] = 0;
-  EXPECT_FALSE(violations_of(doc).empty());
+  EXPECT_FALSE(apitest::violations(doc).empty());
   // a fixed step too long for the shaking: 40 steps per period at 5 Hz is 5 ms
   doc["physics"]["base_shaking"]["sinusoid"]["frequency"] = 5;
   doc["numerics"]["time_step"] = {{"mode", "fixed"}, {"dt", 0.01}};
-  EXPECT_TRUE(mentions(violations_of(doc), "/numerics/time_step/dt", "does not resolve the base shaking"));
+  EXPECT_TRUE(mentions(apitest::violations(doc), "/numerics/time_step/dt", "does not resolve the base shaking"));
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "api/case_parser.hpp"
+#include "tests/api/case_fixtures.hpp"
 #include "core/boundary/wall_treatment_kind.hpp"
 
 namespace {
@@ -28,15 +29,6 @@ json walled_case(const json& walls) {
   return doc;
 }
 
-std::vector<liqsph::api::Violation> violations_of(const json& doc) {
-  try {
-    liqsph::api::parse_case(doc.dump());
-  } catch (const liqsph::api::ValidationError& e) {
-    return e.violations();
-  }
-  return {};
-}
-
 bool at(const std::vector<liqsph::api::Violation>& v, const std::string& pointer) {
   for (const auto& x : v)
     if (x.pointer == pointer) return true;
@@ -53,22 +45,38 @@ TEST(WallTreatments, TheSchemaNamesEveryRegisteredTreatment) {
 
 TEST(WallTreatments, NamesAndTheOlderSpellingMapOntoTheRegistry) {
   using liqsph::WallTreatmentKind;
-  EXPECT_EQ(liqsph::api::parse_case(walled_case(json::object()).dump()).walls.treatment, WallTreatmentKind::Adami);
+  // a case that names none gets generalized_adami, or adami where it asks for Morris's
+  // no-slip or the implicit solve, which generalized_adami does not take
+  EXPECT_EQ(liqsph::api::parse_case(walled_case(json::object()).dump()).walls.treatment,
+            WallTreatmentKind::GeneralizedAdami);
+  EXPECT_EQ(liqsph::api::parse_case(walled_case({{"no_slip", "morris_extrapolation"}}).dump()).walls.treatment,
+            WallTreatmentKind::Adami);
+  json implicit = walled_case(json::object());
+  implicit["numerics"]["viscosity_solver"] = {{"method", "implicit"}};
+  EXPECT_EQ(liqsph::api::parse_case(implicit.dump()).walls.treatment, WallTreatmentKind::Adami);
   EXPECT_EQ(liqsph::api::parse_case(walled_case({{"pressure", "zero"}}).dump()).walls.treatment,
             WallTreatmentKind::ZeroPressure);
-  for (const auto& t : liqsph::wall_treatments())
-    EXPECT_EQ(liqsph::api::parse_case(walled_case({{"treatment", t.name}}).dump()).walls.treatment, t.kind) << t.name;
+  for (const auto& t : liqsph::wall_treatments()) {
+    json doc = walled_case({{"treatment", t.name}});
+    doc["physics"]["density_diffusion"] = json::object();  // which mdbc needs
+    EXPECT_EQ(liqsph::api::parse_case(doc.dump()).walls.treatment, t.kind) << t.name;
+  }
 }
 
 TEST(WallTreatments, ConflictsAreRefusedAtTheirPointer) {
-  EXPECT_TRUE(at(violations_of(walled_case({{"treatment", "adami"}, {"pressure", "zero"}})), "/physics/walls/pressure"));
-  EXPECT_TRUE(at(violations_of(walled_case({{"treatment", "mdbc"}, {"no_slip", "morris_extrapolation"}})),
+  EXPECT_TRUE(at(apitest::violations(walled_case({{"treatment", "adami"}, {"pressure", "zero"}})), "/physics/walls/pressure"));
+  EXPECT_TRUE(at(apitest::violations(walled_case({{"treatment", "mdbc"}, {"no_slip", "morris_extrapolation"}})),
                  "/physics/walls/no_slip"));
   json implicit = walled_case({{"treatment", "generalized_adami"}});
   implicit["numerics"]["viscosity_solver"] = {{"method", "implicit"}};
-  EXPECT_TRUE(at(violations_of(implicit), "/physics/walls/treatment"));
-  EXPECT_FALSE(violations_of(walled_case({{"treatment", "adami"}, {"no_slip", "morris_extrapolation"}})).size());
-  EXPECT_FALSE(violations_of(walled_case({{"treatment", "spongy"}})).empty());
+  EXPECT_TRUE(at(apitest::violations(implicit), "/physics/walls/treatment"));
+  EXPECT_FALSE(apitest::violations(walled_case({{"treatment", "adami"}, {"no_slip", "morris_extrapolation"}})).size());
+  EXPECT_FALSE(apitest::violations(walled_case({{"treatment", "spongy"}})).empty());
+  // mdbc needs density diffusion (its ghost-node extrapolation amplifies density noise)
+  EXPECT_TRUE(at(apitest::violations(walled_case({{"treatment", "mdbc"}})), "/physics/walls/treatment"));
+  json with_ddt = walled_case({{"treatment", "mdbc"}});
+  with_ddt["physics"]["density_diffusion"] = json::object();
+  EXPECT_TRUE(apitest::violations(with_ddt).empty());
 }
 
 }  // namespace

@@ -102,7 +102,7 @@ TEST(LongRest, LennardJonesOverExtrapolatedPressureStaysAtRest) {
   const double H = 0.25;
   const CaseSpec spec =
       api::parse_case(tank_json(0.5, H, 0.0125, 2.0, R"(, "walls": {"lennard_jones": {"strength": 12.26}})"));
-  ASSERT_TRUE(spec.walls.lennard_jones && spec.walls.treatment == WallTreatmentKind::Adami);
+  ASSERT_TRUE(spec.walls.lennard_jones && spec.walls.carries_pressure());
   const Rest r = hold(spec, H);
   EXPECT_LT(r.v_max, 1e-3);
   EXPECT_LT(r.p_err, 1e-2);
@@ -249,12 +249,12 @@ TEST(LongRest, GeneralizedAdamiWallsStayAtRest) {
 }
 
 // mDBC (core/boundary/mdbc.cpp) at t = 0: each floor particle's pressure, extrapolated from
-// its ghost node in the fluid, is the hydrostatic pressure at its own depth below the
-// surface, rho0 g (H - y) with y < 0, to the start lattice's 1 % (measured 0.6 %); its
-// walls hold the column without a Lennard-Jones force.
+// its ghost node in the fluid (with the density diffusion mdbc needs), is the hydrostatic
+// pressure at its own depth below the surface, rho0 g (H - y) with y < 0, to the start
+// lattice's 1 % (measured 0.35 %); its walls hold the column without a Lennard-Jones force.
 TEST(LongRest, MdbcWallsCarryTheHydrostaticPressureBelowTheFloor) {
   const double H = 0.25, dx = 0.0125;
-  std::string text = tank_json(0.5, H, dx, 0.1, R"(, "walls": {"treatment": "mdbc"})");
+  std::string text = tank_json(0.5, H, dx, 0.1, R"(, "walls": {"treatment": "mdbc"}, "density_diffusion": {})");
   text.replace(text.find("\"end_time\""), 0, "\"initial_settling\": \"off\", ");
   const CaseSpec spec = api::parse_case(text);
   Simulation<2> sim(spec);
