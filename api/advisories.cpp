@@ -50,6 +50,21 @@ std::vector<std::string> advisories(const CaseSpec& spec) {
                   " not taken (the run still ends with a snapshot at end_time); {\"every\": T} keeps a grid of "
                   "snapshots whatever the end time");
   }
+  // base shaking that never acts within the run, or with no amplitude
+  if (spec.base_shaking) {
+    const BaseShakingSpec& b = *spec.base_shaking;
+    if (b.start >= spec.end_time)
+      out.push_back("/physics/base_shaking/start " + fmt(b.start) + " s is at or after end_time = " + fmt(spec.end_time) +
+                    " s: the run ends before the shaking begins");
+    double peak = 0;
+    if (b.form == BaseShakingSpec::Form::Sinusoid)
+      for (double a : b.sinusoid.amplitude) peak = std::max(peak, std::abs(a));
+    else
+      for (const auto& a : b.record.acceleration)
+        for (double c : a) peak = std::max(peak, std::abs(c));
+    if (peak == 0)
+      out.push_back("/physics/base_shaking: the acceleration is zero throughout; the case runs as if unshaken");
+  }
   // a fixed dt past the explicit viscous limit (the run's monitor, viscous_time_step, stops it
   // at its first step): nu_max from the materials at rest, a Bingham cap included
   const bool implicit = spec.viscosity_solver && spec.viscosity_solver->method == ViscositySolver::Implicit;
@@ -72,10 +87,10 @@ std::vector<std::string> advisories(const CaseSpec& spec) {
                                  [](const BodySpec& b) { return b.kind == BodyKind::Wall; });
   if (gravity && walls && spec.walls.sph_interaction && !spec.walls.carries_pressure())
     out.push_back(
-        "/physics/walls/pressure 'zero' is the thesis's (Liu & Liu's) wall: with p_w = 0 a wall supplies only the "
+        "/physics/walls: zero-pressure walls are the thesis's (Liu & Liu's): with p_w = 0 a wall supplies only the "
         "p_i/rho_i^2 half of the pressure term, so the fluid rows by the walls must carry more than the hydrostatic "
         "pressure (+58 % measured on the floor rows of a settled tank) and still water does not come to rest "
-        "(bench/RESULTS.md, 'Still water at rest'); 'extrapolated', the default, holds it");
+        "(bench/RESULTS.md, 'Still water at rest'); an extrapolated pressure ('adami', 'generalized_adami') holds it");
   if (gravity && walls && !spec.walls.sph_interaction)
     out.push_back("/physics/walls/sph_interaction false: the walls enter no SPH sum, so the fluid by them lacks half "
                   "its kernel support and leans on the Lennard-Jones force alone; still water does not come to rest "

@@ -75,13 +75,19 @@ RecordShaking rows_to_record(const std::vector<std::vector<double>>& rows, int d
   const double tf = time_factor(units.value("time", "s"));
   const double af = acceleration_factor(units.at("acceleration").get<std::string>()) * scale;
   const std::size_t width = rows.front().size();
+  if (width < 2 || width > static_cast<std::size_t>(dimension) + 1) {
+    out.push_back({pointer, "dimension",
+                   where(0) + " has " + std::to_string(width) + " values: a row is the time and 1 to " +
+                       std::to_string(dimension) + " acceleration components in a " + std::to_string(dimension) +
+                       "D case"});
+    return r;
+  }
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const auto& row = rows[k];
-    if (row.size() != width || width < 2 || width > static_cast<std::size_t>(dimension) + 1) {
+    if (row.size() != width) {
       out.push_back({pointer, "record",
-                     where(k) + " has " + std::to_string(row.size()) + " values; every row must hold time and 1 to " +
-                         std::to_string(dimension) + " acceleration components, as many as the first row (" +
-                         std::to_string(width) + ")"});
+                     where(k) + " has " + std::to_string(row.size()) + " values, the first row " +
+                         std::to_string(width) + ": every row holds the same columns"});
       return r;
     }
     bool finite = true;

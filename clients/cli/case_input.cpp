@@ -32,10 +32,12 @@ bool inline_record_file(nlohmann::ordered_json& doc, const fs::path& base, const
   auto& record = shaking["record"];
   if (!record.contains("file") || !record["file"].is_string()) return true;
   const fs::path file = base / record["file"].get<std::string>();
-  std::ifstream f(file, std::ios::binary);
-  if (!f) {
+  std::error_code ec;
+  std::ifstream f;
+  if (fs::is_regular_file(file, ec)) f.open(file, std::ios::binary);
+  if (!f.is_open() || !f) {
     error = source + ": /physics/base_shaking/record/file: cannot read '" + record["file"].get<std::string>() +
-            "' (looked for " + file.string() + ")";
+            "' (looked for " + file.string() + (fs::is_directory(file, ec) ? ", a folder" : "") + ")";
     return false;
   }
   std::ostringstream ss;

@@ -234,7 +234,14 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
           return summary;  // no finish(): the run goes on from the checkpoint
         }
       }
-      if (spec.time_step.adaptive) sim.clamp_next_dt(outputs.next_target(end) - sim.time());
+      if (spec.time_step.adaptive) {
+        // Land on the next snapshot time (or the end): a step that would leave a sliver of
+        // less than a step before it shares the way with the step before (two equal steps),
+        // so that no snapshot is taken a fraction of a step early and then again at its time.
+        const double remaining = outputs.next_target(end) - sim.time();
+        const double dt = sim.next_dt();
+        sim.clamp_next_dt(remaining > dt && remaining < 2.0 * dt ? 0.5 * remaining : remaining);
+      }
       auto stop = sim.step();
       summary.peak_density_deviation = std::max(summary.peak_density_deviation, sim.monitors().max_density_deviation);
       summary.peak_speed = std::max(summary.peak_speed, sim.monitors().max_speed);

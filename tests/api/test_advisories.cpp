@@ -29,11 +29,22 @@ TEST(Advisories, TheDefaultsGetNone) {
 
 TEST(Advisories, TheThesisWallsAndSmoothingRatioAreNamed) {
   const CaseSpec s = parse_case(shipped("dam-break"));  // zero-pressure walls, h = 1.1 dx
-  EXPECT_TRUE(says(s, "/physics/walls/pressure"));
+  EXPECT_TRUE(says(s, "/physics/walls: zero-pressure walls"));
   EXPECT_TRUE(says(s, "/numerics/smoothing_ratio 1.1 "));
   auto doc = shipped("still-water-tank");
   doc["physics"]["walls"] = {{"sph_interaction", false}, {"lennard_jones", {{"strength", 24.5}}}};
   EXPECT_TRUE(says(parse_case(doc), "/physics/walls/sph_interaction"));
+}
+
+// Base shaking that cannot act (issue 13 §2): it starts after the run, or it is zero.
+TEST(Advisories, ShakingThatNeverActsIsNamed) {
+  auto doc = shipped("sloshing-tank");
+  EXPECT_TRUE(parse_case(doc).advisories.empty());
+  doc["physics"]["base_shaking"]["start"] = 100;
+  EXPECT_TRUE(says(parse_case(doc), "/physics/base_shaking/start 100 s"));
+  doc["physics"]["base_shaking"]["start"] = 0;
+  doc["physics"]["base_shaking"]["sinusoid"]["amplitude"] = {0, 0};
+  EXPECT_TRUE(says(parse_case(doc), "/physics/base_shaking: the acceleration is zero"));
 }
 
 TEST(Advisories, TheQuinticIn3DIsNamed) {

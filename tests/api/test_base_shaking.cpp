@@ -75,7 +75,8 @@ TEST(BaseShakingMapping, RecordProblemsNameTheirLine) {
   const std::string p = "/physics/base_shaking/record/csv";
   EXPECT_TRUE(mentions(record("t,a\n0,0\n0.1,1\n0.1,2\n"), p, "line 4: time 0.1 is not after"));
   EXPECT_TRUE(mentions(record("0,0\n0.1,nan\n"), p, "line 2 holds a value that is not a finite number"));
-  EXPECT_TRUE(mentions(record("0,0\n0.1,1,2,3\n"), p, "line 2 has 4 values"));
+  EXPECT_TRUE(mentions(record("0,0\n0.1,1,2\n"), p, "line 2 has 3 values, the first row 2"));
+  EXPECT_TRUE(mentions(record("t,ax,ay,az\n0,0,0,0\n0.1,1,2,3\n"), p, "line 2 has 4 values: a row is the time and 1 to 2"));
   EXPECT_TRUE(mentions(record("0,0\n0.1,abc\n"), p, "line 2: 'abc' is not a number"));
   EXPECT_TRUE(mentions(record("0,0\n"), p, "at least two"));
   EXPECT_TRUE(mentions(record("-1,0\n0.1,1\n"), p, "is negative"));

@@ -55,6 +55,12 @@ TEST(CaseInput, AMissingRecordFileIsNamedWithItsPointer) {
   const auto in = liqsph::cli::load_case_input((f.path / "case.json").string(), {}, "", error);
   EXPECT_FALSE(in);
   EXPECT_NE(error.find("/physics/base_shaking/record/file: cannot read 'records/motion.csv'"), std::string::npos) << error;
+  // a folder is no record either
+  auto doc = nlohmann::json::parse(kCase);
+  doc["physics"]["base_shaking"]["record"]["file"] = "records";
+  f.write("folder.json", doc.dump());
+  EXPECT_FALSE(liqsph::cli::load_case_input((f.path / "folder.json").string(), {}, "", error));
+  EXPECT_NE(error.find("a folder"), std::string::npos) << error;
 }
 
 }  // namespace
