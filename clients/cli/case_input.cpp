@@ -23,7 +23,7 @@ namespace {
 // api/base_shaking_mapping.hpp). The path is relative to the folder of the case file.
 // False with `error` set when the file cannot be read.
 bool inline_record_file(nlohmann::ordered_json& doc, const fs::path& base, const std::string& source,
-                        std::string& error) {
+                        std::string& error, std::string& record_file) {
   if (!doc.is_object() || !doc.contains("physics") || !doc["physics"].is_object()) return true;
   auto& physics = doc["physics"];
   if (!physics.contains("base_shaking") || !physics["base_shaking"].is_object()) return true;
@@ -42,6 +42,7 @@ bool inline_record_file(nlohmann::ordered_json& doc, const fs::path& base, const
   }
   std::ostringstream ss;
   ss << f.rdbuf();
+  record_file = record["file"].get<std::string>();
   record.erase("file");
   record["csv"] = ss.str();
   return true;
@@ -82,7 +83,7 @@ std::optional<CaseInput> load_case_input(const std::string& path_or_name, const 
   if (names_record_file(in.text)) {
     auto doc = nlohmann::ordered_json::parse(in.text, nullptr, false);
     if (!doc.is_discarded() && doc.is_object()) {
-      if (!inline_record_file(doc, in.folder, in.source, error)) return std::nullopt;
+      if (!inline_record_file(doc, in.folder, in.source, error, in.record_file)) return std::nullopt;
       in.text = doc.dump(2);
     }
   }
@@ -100,6 +101,12 @@ std::optional<CaseInput> load_case_input(const std::string& path_or_name, const 
   doc.merge_patch(nlohmann::ordered_json::parse(patch.dump()));
   in.text = doc.dump(2);
   return in;
+}
+
+std::string violation_pointer(const CaseInput& in, const std::string& pointer) {
+  const std::string csv = "/physics/base_shaking/record/csv";
+  if (in.record_file.empty() || pointer != csv) return pointer;
+  return "/physics/base_shaking/record/file (" + in.record_file + ")";
 }
 
 int run_cases_command(int argc, char** argv) {

@@ -15,12 +15,17 @@ struct CaseInput {
   std::string text;    // the case document
   std::string source;  // the file read, for messages
   std::filesystem::path folder;  // where files the case names (an acceleration record) are found
+  std::string record_file;       // the record file read into physics.base_shaking.record.csv, if any
 };
 
 // nullopt with `error` set when neither a file nor a shipped case has that name, or a
 // setting is malformed.
 std::optional<CaseInput> load_case_input(const std::string& path_or_name, const std::vector<std::string>& settings,
                                          const std::string& cases_dir, std::string& error);
+
+// A problem the parser found in the csv the CLI made of a record file, said of the file:
+// "/physics/base_shaking/record/csv" becomes "/physics/base_shaking/record/file (NAME)".
+std::string violation_pointer(const CaseInput& in, const std::string& pointer);
 
 // liqsph cases [--cases-dir DIR]: the shipped cases by name, each with what it is.
 int run_cases_command(int argc, char** argv);

@@ -13,6 +13,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <optional>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -76,11 +77,13 @@ int usage(bool asked = false) {
 
 bool is_help(const char* a) { return !std::strcmp(a, "--help") || !std::strcmp(a, "-h") || !std::strcmp(a, "help"); }
 
-int report_invalid(const std::string& path, const liqsph::api::ValidationError& e) {
+int report_invalid(const std::string& path, const liqsph::api::ValidationError& e,
+                   const liqsph::cli::CaseInput* input = nullptr) {
   std::fprintf(stderr, "%s: invalid case (%zu problem%s)\n", path.c_str(), e.violations().size(),
                e.violations().size() == 1 ? "" : "s");
   for (const auto& v : e.violations())
-    std::fprintf(stderr, "  %s: [%s] %s\n", v.pointer.empty() ? "(root)" : v.pointer.c_str(),
+    std::fprintf(stderr, "  %s: [%s] %s\n",
+                 v.pointer.empty() ? "(root)" : (input ? liqsph::cli::violation_pointer(*input, v.pointer) : v.pointer).c_str(),
                  v.rule.c_str(), v.message.c_str());
   return kExitBadCase;
 }
@@ -119,6 +122,7 @@ int main(int argc, char** argv) {
     return kExitOk;
   }
   std::string out_dir, text, cases_dir;
+  std::optional<liqsph::cli::CaseInput> input;
   std::vector<std::string> settings;  // --set NAME=VALUE: a merge patch of the case
   int threads = -1;
   bool quiet = false, resume = false;
@@ -138,7 +142,7 @@ int main(int argc, char** argv) {
   if (command != "run" && command != "validate") return usage();
   {
     std::string error;
-    const auto input = liqsph::cli::load_case_input(path, settings, cases_dir, error);
+    input = liqsph::cli::load_case_input(path, settings, cases_dir, error);
     if (!input) {
       std::fprintf(stderr, "%s\n", error.c_str());
       return kExitUsage;
@@ -149,7 +153,7 @@ int main(int argc, char** argv) {
   try {
     spec = liqsph::api::parse_case(text);
   } catch (const liqsph::api::ValidationError& e) {
-    return report_invalid(path, e);
+    return report_invalid(path, e, &*input);
   }
   if (command == "validate") {
     std::printf("%s: valid case '%s'\n", path.c_str(), spec.name.c_str());

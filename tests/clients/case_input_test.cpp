@@ -46,6 +46,10 @@ TEST(CaseInput, ARecordFileIsReadBesideTheCaseAndSentAsCsv) {
   const auto spec = liqsph::api::parse_case(in->text);
   ASSERT_TRUE(spec.base_shaking);
   EXPECT_NEAR(spec.base_shaking->record.acceleration[1][0], 0.980665, 1e-12);
+  // a problem in the csv the CLI made of the file is said of the file
+  EXPECT_EQ(liqsph::cli::violation_pointer(*in, "/physics/base_shaking/record/csv"),
+            "/physics/base_shaking/record/file (records/motion.csv)");
+  EXPECT_EQ(liqsph::cli::violation_pointer(*in, "/physics/gravity"), "/physics/gravity");
 }
 
 TEST(CaseInput, AMissingRecordFileIsNamedWithItsPointer) {
