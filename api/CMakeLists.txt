@@ -35,6 +35,7 @@ add_library(liqsph_api STATIC
   schema_validator.cpp
   schema_walk.cpp
   semantic_checks.cpp
+  scene_size.cpp
   advisories.cpp
   validation_error.cpp
   status_json.cpp

@@ -276,17 +276,12 @@ void map_physics(const json& physics, CaseSpec& spec) {
   spec.walls.sph_interaction = value_or(walls, "sph_interaction", true);
   // treatment by name (core/boundary/registry.cpp), or the older 'pressure' spelling of the
   // two it had: 'extrapolated' (adami) and 'zero' (zero_pressure); semantic_checks refuses both.
-  // A case that names neither gets generalized_adami (bench/RESULTS.md, "Wall treatments side
-  // by side": as still at rest as adami, and no-slip without a choice to make), unless it asks
-  // for what that treatment does not take, Morris's no-slip or the implicit viscosity solve,
-  // set after this (map_numerics): then adami.
+  // A case that names neither gets default_wall_treatment(), once the numerics are mapped.
   if (walls.contains("treatment"))
     spec.walls.treatment = wall_treatment_by_name(walls["treatment"].get<std::string>()).value_or(WallTreatmentKind::Adami);
   else if (walls.contains("pressure"))
     spec.walls.treatment = walls["pressure"].get<std::string>() == "zero" ? WallTreatmentKind::ZeroPressure
                                                                          : WallTreatmentKind::Adami;
-  else
-    spec.walls.treatment = WallTreatmentKind::GeneralizedAdami;
   spec.walls.no_slip = value_or<std::string>(walls, "no_slip", "zero_velocity") ==
                                "morris_extrapolation"
                            ? NoSlip::MorrisExtrapolation
@@ -440,15 +435,11 @@ CaseSpec map_case(const json& doc, const std::vector<std::string>& material_orde
     if (b.material.empty()) b.material = first_fluid_material;
 
   map_physics(section(doc, "physics"), spec);
-  // generalized_adami is the default only where it applies (map_physics above)
-  if (!section(section(doc, "physics"), "walls").contains("treatment") &&
-      !section(section(doc, "physics"), "walls").contains("pressure") &&
-      (spec.walls.no_slip == NoSlip::MorrisExtrapolation ||
-       value_or<std::string>(section(section(doc, "numerics"), "viscosity_solver"), "method", "explicit") == "implicit"))
-    spec.walls.treatment = WallTreatmentKind::Adami;
   if (section(doc, "physics").contains("base_shaking"))
     spec.base_shaking = map_base_shaking(doc["physics"]["base_shaking"], spec.dimension, "/physics/base_shaking");
   map_numerics(doc.at("numerics"), spec);
+  if (const json& walls = section(section(doc, "physics"), "walls"); !walls.contains("treatment") && !walls.contains("pressure"))
+    spec.walls.treatment = default_wall_treatment(spec);
 
   const json& stability = section(doc, "stability");
   spec.limits.max_density_deviation = value_or(stability, "max_density_deviation", 0.1);

@@ -31,6 +31,8 @@ add_library(liqsph_core STATIC
   sim/checkpoint.cpp
   sim/checkpoint_reader.cpp
   sim/run.cpp
+  sim/output_schedule.cpp
+  sim/simulation_walls.cpp
   sim/body_force.cpp
   sim/finite_guard.cpp
   sim/openmp_runtime.cpp

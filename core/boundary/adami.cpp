@@ -14,6 +14,7 @@
 
 #include "core/boundary/treatments.hpp"
 #include "core/kernels/kernels.hpp"
+#include "core/physics/tait.hpp"
 
 namespace liqsph {
 
@@ -21,7 +22,7 @@ template <int D>
 void set_wall_density(ParticleSet<D>& P, std::uint32_t w, double rho, double volume) {
   const double r = std::max(rho, P.rho0[w]);  // p >= 0
   P.rho_eval[w] = r;
-  P.p[w] = P.B[w] * (std::pow(r / P.rho0[w], P.gamma[w]) - 1.0);
+  P.p[w] = tait_pressure(r, P.rho0[w], P.B[w], P.gamma[w]);
   P.m[w] = r * volume;
 }
 
@@ -51,7 +52,7 @@ void adami_wall_pressure(WallFieldContext<D>& c) {
       });
       const double p = sum_w > 0.0 ? std::max(0.0, (sum_p + sum_g) / sum_w) : 0.0;
       P.p[w] = p;
-      P.rho_eval[w] = P.rho0[w] * std::pow(1.0 + p / P.B[w], 1.0 / P.gamma[w]);
+      P.rho_eval[w] = tait_density(P.rho0[w], P.B[w], P.gamma[w], p);
       P.m[w] = P.rho_eval[w] * volume;
     }
   });

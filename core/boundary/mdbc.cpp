@@ -31,11 +31,6 @@ namespace {
 constexpr double kDeterminantLimit = 1e-3;  // DualSPHysics's MdbcCorrection determlimit
 
 template <int D>
-Vec<D> ghost_node(const ParticleSet<D>& P, std::uint32_t b) {
-  return P.x[b] + 2.0 * P.wall_depth[b] * P.wall_normal[b];
-}
-
-template <int D>
 class Mdbc : public WallTreatment<D> {
  public:
   bool has_field_pass() const override { return true; }

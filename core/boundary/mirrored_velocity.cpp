@@ -25,7 +25,7 @@ void mirrored_wall_velocity(WallFieldContext<D>& c, MirrorRule rule) {
 #pragma omp parallel for schedule(static)
     for (std::int64_t k = 0; k < n; ++k) {
       const std::uint32_t b = walls[k];
-      const Vec<D> at = ghost ? Vec<D>(P.x[b] + 2.0 * P.wall_depth[b] * P.wall_normal[b]) : P.x[b];
+      const Vec<D> at = ghost ? ghost_node<D>(P, b) : P.x[b];
       double sum_w = 0.0;
       Vec<D> sum_v = Vec<D>::Zero();
       c.grid->for_each_neighbour(at, radius2, P.x, [&](std::uint32_t j, const Vec<D>&, double r2) {

@@ -29,6 +29,12 @@ std::optional<WallTreatmentKind> wall_treatment_by_name(std::string_view name) {
   return std::nullopt;
 }
 
+WallTreatmentKind default_wall_treatment(const CaseSpec& spec) {
+  const bool implicit = spec.viscosity_solver && spec.viscosity_solver->method == ViscositySolver::Implicit;
+  if (spec.walls.no_slip == NoSlip::MorrisExtrapolation || implicit) return WallTreatmentKind::Adami;
+  return WallTreatmentKind::GeneralizedAdami;
+}
+
 namespace {
 template <int D>
 class ZeroPressure : public WallTreatment<D> {};  // no pass: the walls keep rho0, p = 0

@@ -46,6 +46,14 @@ class WallTreatment {
   virtual void velocity_pass(WallFieldContext<D>&) const {}
 };
 
+// Wall particle b's ghost node: its mirror across the wall surface into the fluid,
+// x_b + 2 d_b n_b (d_b its depth behind the surface, n_b the normal into the fluid), where
+// mDBC samples the fluid (English et al. 2022).
+template <int D>
+inline Vec<D> ghost_node(const ParticleSet<D>& P, std::uint32_t b) {
+  return P.x[b] + 2.0 * P.wall_depth[b] * P.wall_normal[b];
+}
+
 // The treatment `kind` names (core/boundary/registry.cpp).
 template <int D>
 std::unique_ptr<WallTreatment<D>> make_wall_treatment(WallTreatmentKind kind);

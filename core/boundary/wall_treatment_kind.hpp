@@ -27,4 +27,11 @@ const std::vector<WallTreatmentInfo>& wall_treatments();
 const WallTreatmentInfo& wall_treatment_info(WallTreatmentKind kind);
 std::optional<WallTreatmentKind> wall_treatment_by_name(std::string_view name);
 
+// The treatment of a case that names none: generalized_adami (bench/RESULTS.md, "Wall
+// treatments side by side": as still at rest as adami, and no-slip without a parameter to
+// choose), unless the case asks for what a treatment that sets its own wall velocity does not
+// take, Morris's no-slip or the implicit viscosity solve: then adami.
+struct CaseSpec;
+WallTreatmentKind default_wall_treatment(const CaseSpec& spec);
+
 }  // namespace liqsph

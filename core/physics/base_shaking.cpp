@@ -58,6 +58,10 @@ double shaking_time_scale(const BaseShakingSpec& s) {
   return least;
 }
 
+double shaking_step_cap(const BaseShakingSpec& s) {
+  return shaking_time_scale(s) / (s.form == BaseShakingSpec::Form::Sinusoid ? 40.0 : 2.0);
+}
+
 std::string shaking_form_name(const BaseShakingSpec& s) {
   return s.form == BaseShakingSpec::Form::Sinusoid ? "sinusoid" : "record";
 }

@@ -54,8 +54,14 @@ ShakePoint base_acceleration(const BaseShakingSpec& s, double t);
 double shaking_end_time(const BaseShakingSpec& s);
 
 // The shortest time scale the motion carries: 1/f, or the smallest sample interval of a
-// record. The adaptive time step is capped at a fraction of it (core/sim/simulation_setup).
+// record.
 double shaking_time_scale(const BaseShakingSpec& s);
+
+// The longest step that resolves the motion, s: 40 steps a period of a sinusoid (the
+// kick-drift-kick phase error (w dt)^2 / 24 stays below 0.1 %), and two per sample interval
+// of a record, so that no sample is stepped over. The adaptive step is capped there; a fixed
+// step longer than it is refused.
+double shaking_step_cap(const BaseShakingSpec& s);
 
 // "sinusoid" or "record": the module's name in the pipeline.
 std::string shaking_form_name(const BaseShakingSpec& s);

@@ -55,8 +55,4 @@ double tait_hydrostatic_pressure(double rho0, double B, double gamma, double g, 
   return B * (std::pow(1.0 + e * s, 1.0 / e) - 1.0);
 }
 
-double tait_density(double rho0, double B, double gamma, double p) {
-  return rho0 * std::pow(1.0 + p / B, 1.0 / gamma);
-}
-
 }  // namespace liqsph

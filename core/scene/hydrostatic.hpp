@@ -14,6 +14,7 @@
 // dp/dd = rho(p) g, rather than the linear p = rho0 g d, so that m = rho V holds the
 // right weight of fluid over every depth.
 #include "core/case_spec.hpp"
+#include "core/physics/tait.hpp"  // tait_density, for the profile's densities
 
 namespace liqsph {
 
@@ -27,7 +28,5 @@ double lattice_gradient_moment(KernelKind kernel, int dimension, double smoothin
 //   p = B (exp(rho0 g d / B) - 1)                                          (gamma = 1).
 double tait_hydrostatic_pressure(double rho0, double B, double gamma, double g, double depth);
 
-// rho from p by the inverse Tait EOS.
-double tait_density(double rho0, double B, double gamma, double p);
 
 }  // namespace liqsph

@@ -219,36 +219,6 @@ void Simulation<D>::index_slots() {
   }
 }
 
-// The wall seam (core/boundary/wall_treatment.hpp): the treatment's passes become modules
-// only when they have work, a field pass with SPH-interacting walls and a velocity pass with
-// a viscous term or a strain rate to feed.
-template <int D>
-void Simulation<D>::compile_wall_treatment() {
-  if (wall_slots_.empty()) return;
-  const WallTreatmentInfo& info = wall_treatment_info(spec_.walls.treatment);
-  wall_treatment_ = make_wall_treatment<D>(spec_.walls.treatment);
-  wall_ctx_.particles = &P_;
-  wall_ctx_.grid = &grid_;
-  wall_ctx_.walls = &wall_slots_;
-  wall_ctx_.fluid = &fluid_;
-  wall_ctx_.kernel = spec_.kernel;
-  wall_ctx_.h = h_;
-  wall_ctx_.wall_volume = std::pow(dx_, D);
-  const std::string tag = std::string("[") + info.name + "]";
-  if (wall_treatment_->has_field_pass()) wall_pressure_.emplace("walls.pressure" + tag);
-  const bool viscous = (pair_mask_ & (kViscMorris | kViscStress)) != 0 || implicit_ || need_strain_;
-  if (!wall_treatment_->has_velocity_pass() || !viscous) return;
-  if (implicit_)
-    throw CaseError("/physics/walls/treatment",
-                    std::string("the '") + info.name + "' walls take their velocity from the fluid's, which the "
-                    "implicit viscosity solve does not couple: use 'adami' with no_slip 'morris_extrapolation'");
-  wall_velocity_.emplace("walls.velocity" + tag);
-  viscous_velocity_.assign(P_.size(), Vec<D>::Zero());
-  wall_ctx_.viscous_velocity = &viscous_velocity_;
-  pair_ctx_.viscous_velocity = viscous_velocity_.data();
-  pre_ctx_.viscous_velocity = viscous_velocity_.data();
-}
-
 template <int D>
 void Simulation<D>::compile_pipeline() {
   bool viscous = false;
@@ -320,11 +290,7 @@ void Simulation<D>::compile_pipeline() {
   pair_ctx_.gravity = to_vec<D>(spec_.gravity);
   if (spec_.base_shaking) {
     shaking_.emplace("body_force.base_shaking[" + shaking_form_name(*spec_.base_shaking) + "]");
-    // The integrator samples a(t) once per step: at least 40 steps per period of a sinusoid
-    // (the kick-drift-kick phase error (w dt)^2 / 24 stays below 0.1 %), and two per sample
-    // interval of a record, so that no sample is stepped over.
-    const double scale = shaking_time_scale(*spec_.base_shaking);
-    shaking_dt_cap_ = spec_.base_shaking->form == BaseShakingSpec::Form::Sinusoid ? scale / 40.0 : scale / 2.0;
+    shaking_dt_cap_ = shaking_step_cap(*spec_.base_shaking);  // a(t) is sampled once a step
   }
   if (spec_.artificial_viscosity) {
     pair_ctx_.av_alpha = spec_.artificial_viscosity->alpha;

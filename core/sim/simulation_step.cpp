@@ -3,20 +3,12 @@
 #include <cmath>
 #include <limits>
 
+#include "core/physics/tait.hpp"
 #include "core/sim/simulation.hpp"
 
 namespace liqsph {
 
 namespace {
-// Tait EOS, eq. 3.23: p = B ((rho/rho0)^gamma - 1). gamma = 7 avoids std::pow.
-inline double tait(double rho, double rho0, double B, double gamma) {
-  const double s = rho / rho0;
-  if (gamma == 7.0) {
-    const double s2 = s * s, s3 = s2 * s;
-    return B * (s3 * s3 * s - 1.0);
-  }
-  return B * (std::pow(s, gamma) - 1.0);
-}
 constexpr int kReorderInterval = 16;  // steps between memory reorders by cell
 }  // namespace
 
@@ -31,7 +23,7 @@ void Simulation<D>::evaluate_forces() {
 #pragma omp parallel for schedule(static)
     for (std::int64_t k = 0; k < n; ++k) {
       const auto i = fluid_[k];
-      P_.p[i] = tait(P_.rho_eval[i], P_.rho0[i], P_.B[i], P_.gamma[i]);
+      P_.p[i] = tait_pressure(P_.rho_eval[i], P_.rho0[i], P_.B[i], P_.gamma[i]);  // eq. 3.23
     }
   });
   if (rheology_) rheology_->run([&] { visc_range_ = rheology::update_viscosity<D>(rheo_ctx_); });
