@@ -7,6 +7,7 @@
 #include "core/kernels/kernels.hpp"
 #include "core/kernels/lattice_stability.hpp"
 #include "core/physics/xsph.hpp"
+#include "core/rheology/rheology.hpp"
 
 namespace liqsph::api::detail {
 namespace {
@@ -71,7 +72,7 @@ std::vector<std::string> advisories(const CaseSpec& spec) {
   if (!spec.time_step.adaptive && !implicit && spec.limits.max_viscous_dt_ratio > 0) {
     const double h = spec.spacing * spec.smoothing_ratio;
     for (const MaterialSpec& m : spec.materials) {
-      const double mu = m.viscosity_at_rest();
+      const double mu = rheology::viscosity_at_rest(m);
       const double limit = spec.limits.max_viscous_dt_ratio * h * h * m.density / mu;
       if (mu > 0 && spec.time_step.fixed_dt > limit)
         out.push_back("/numerics/time_step/dt " + fmt(spec.time_step.fixed_dt) + " s is above the explicit viscous limit " +
@@ -115,7 +116,7 @@ std::vector<std::string> advisories(const CaseSpec& spec) {
       at = ", at dt = " + fmt(spec.time_step.fixed_dt) + " s: " + fmt(per_dt / spec.time_step.fixed_dt) + " m^2/s";
       for (const MaterialSpec& m : spec.materials)
         at += ", " + fmt(m.density * per_dt / spec.time_step.fixed_dt) + " Pa s in '" + m.name + "' (its own mu at rest " +
-              fmt(m.viscosity_at_rest()) + " Pa s)";
+              fmt(rheology::viscosity_at_rest(m)) + " Pa s)";
     }
     out.push_back("/physics/xsph/form 'velocity' (Liu & Liu 2003) adds a numerical viscosity nu = epsilon M2 / (2 D dt) = " +
                   fmt(per_dt) + " m^2 / dt" + at +

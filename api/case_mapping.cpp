@@ -13,7 +13,9 @@
 #include "api/site_mapping.hpp"
 #include "api/validation_error.hpp"
 #include "core/kernels/lattice_stability.hpp"
+#include "core/error.hpp"
 #include "core/rheology/residual_strength.hpp"
+#include "core/rheology/rheology.hpp"
 #include "core/rheology/yield_stress.hpp"
 
 namespace liqsph::api::detail {
@@ -113,7 +115,11 @@ RheologySpec map_rheology(const json& r, const std::string& pointer) {
   RheologySpec out;
   out.json_pointer = pointer;
   out.model = r.at("model").get<std::string>();
-  out.plastic_viscosity = value_or(r, "plastic_viscosity", 0.0);
+  // the model's own block, generically (the schema, api/registry_schema.cpp, already checked
+  // types and bounds; core/rheology checks them again for cases built without JSON)
+  if (const rheology::ModelEntry* entry = rheology::find_model(out.model))
+    for (const params::Parameter& p : entry->parameters)
+      if (auto it = r.find(std::string(p.name)); it != r.end()) out.parameters.set(p.name, it->get<double>());
   if (r.contains("yield_stress")) out.yield_stress = map_yield_stress(r["yield_stress"]);
   const json& reg = section(r, "regularisation");
   const std::string kind = value_or<std::string>(reg, "kind", "bilinear");
@@ -133,8 +139,6 @@ RheologySpec map_rheology(const json& r, const std::string& pointer) {
     rec.max_viscosity = value_or(rc, "max_viscosity", 0.0);
     out.recovery = rec;
   }
-  out.initial_viscosity = value_or(r, "initial_viscosity", 0.0);
-  out.reference_shear_rate = value_or(r, "reference_shear_rate", 0.0);
   return out;
 }
 
@@ -151,8 +155,11 @@ MaterialSpec map_material(const std::string& name, const json& m) {
   if (m.contains("rheology")) {
     out.rheology = map_rheology(m["rheology"], "/materials/" + escape_pointer_token(name) + "/rheology");
     // the viscosity particles start with, before the first rheology update
-    if (out.rheology->model == "bingham") out.dynamic_viscosity = out.rheology->plastic_viscosity;
-    if (out.rheology->model == "pseudo_plastic") out.dynamic_viscosity = out.rheology->initial_viscosity;
+    try {
+      out.dynamic_viscosity = rheology::initial_viscosity(out);
+    } catch (const CaseError&) {
+      // parameters the model cannot use: semantic_checks reports them, at their pointer
+    }
   }
   return out;
 }

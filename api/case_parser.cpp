@@ -2,6 +2,7 @@
 
 #include "api/case_mapping.hpp"
 #include "api/json_parse.hpp"
+#include "api/registry_schema.hpp"
 #include "api/schema_validator.hpp"
 #include "api/advisories.hpp"
 #include "api/semantic_checks.hpp"
@@ -59,7 +60,12 @@ std::vector<Violation> schema_violations(const json& doc) {
 }
 
 const std::string& case_schema_text() {
-  static const std::string text = detail::embedded_case_schema();
+  // the file as written, completed with what core/rheology's models declare
+  static const std::string text = [] {
+    auto schema = nlohmann::ordered_json::parse(detail::embedded_case_schema());
+    detail::complete_schema_from_registries(schema);
+    return schema.dump(2);
+  }();
   return text;
 }
 

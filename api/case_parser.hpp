@@ -28,7 +28,8 @@ CaseSpec parse_case(const nlohmann::json& doc);
 // Schema check only (step 2): every violation, empty when the document conforms.
 std::vector<Violation> schema_violations(const nlohmann::json& doc);
 
-// The case schema (JSON Schema draft-07) as compiled into the library.
+// The case schema (JSON Schema draft-07) as compiled into the library, its rheology members
+// written from core/rheology's registry (api/registry_schema.hpp).
 const std::string& case_schema_text();
 
 // Folder that held the schema when the library was built (for tools run from a source

@@ -23,6 +23,7 @@
 #endif
 
 #include "api/json_pointer.hpp"
+#include "api/case_parser.hpp"
 #include "api/schema_walk.hpp"
 
 namespace liqsph::api::detail {
@@ -335,7 +336,7 @@ class Translator {
 }  // namespace
 
 const json& case_schema_json() {
-  static const json schema = json::parse(embedded_case_schema());
+  static const json schema = json::parse(case_schema_text());
   return schema;
 }
 

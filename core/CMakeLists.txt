@@ -1,5 +1,11 @@
 # liqsph_core: the SPH engine. Knows nothing of HTTP, SQLite or JSON.
+# The pluggable folders are globbed, so that a new rheology model or wall treatment is its
+# file and its line in core/rheology/models.def or core/boundary/treatments.def
+# (CONTRIBUTING.md), with no build edit; CONFIGURE_DEPENDS makes a new file re-run CMake.
+file(GLOB LIQSPH_PLUGGABLE_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/rheology/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/boundary/*.cpp)
 add_library(liqsph_core STATIC
+  ${LIQSPH_PLUGGABLE_SOURCES}
   scene/fill.cpp
   scene/hydrostatic.cpp
   scene/initial_fields.cpp
@@ -11,18 +17,8 @@ add_library(liqsph_core STATIC
   physics/pre_pass.cpp
   physics/implicit_viscosity.cpp
   physics/particle_shifting.cpp
-  boundary/lennard_jones.cpp
-  boundary/adami.cpp
-  boundary/generalized_adami.cpp
-  boundary/mdbc.cpp
-  boundary/mirrored_velocity.cpp
-  boundary/registry.cpp
   physics/base_shaking.cpp
-  rheology/registry.cpp
-  rheology/newtonian.cpp
-  rheology/bingham.cpp
-  rheology/pseudo_plastic.cpp
-  rheology/rheology_pass.cpp
+  params/parameter_block.cpp
   sim/simulation_setup.cpp
   sim/simulation_step.cpp
   sim/settling.cpp
@@ -43,7 +39,6 @@ add_library(liqsph_core STATIC
   studies/scene_estimate.cpp
   studies/cost_model.cpp
   estimators/lateral_spread.cpp
-  rheology/residual_strength.cpp
 )
 target_include_directories(liqsph_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(liqsph_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE PkgConfig::MUPARSER)

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/boundary/wall_treatment_kind.hpp"
+#include "core/params/parameter_block.hpp"
 #include "core/physics/base_shaking.hpp"
 #include "core/estimators/lateral_spread.hpp"
 
@@ -74,23 +75,19 @@ struct RecoverySpec {
   double max_viscosity = 0.0;
 };
 
-// A material's constitutive law, selected by name from core/rheology's registry.
+// A material's constitutive law, selected by name from core/rheology's registry
+// (core/rheology/models.def). The model's own scalars are a parameter block, declared in its
+// file and checked there (core/params/parameter_block.hpp); the blocks models share follow.
 struct RheologySpec {
-  std::string model = "newtonian";  // "newtonian", "bingham", "pseudo_plastic"
-  // bingham (eq. 3.24): tau = tau_min + mu_B gamma-dot
-  double plastic_viscosity = 0.0;   // mu_B (the thesis's "yield viscosity" eta_y), Pa s
+  std::string model = "newtonian";  // a ModelEntry's name, e.g. "bingham", "pseudo_plastic"
+  params::Values parameters;        // the model's block, as given (defaults filled on build)
+  // Shared blocks, read where the model takes them (rheology::SharedBlocks):
   YieldStressSpec yield_stress;
   Regularisation regularisation = Regularisation::Bilinear;
-  double max_viscosity = 0.0;       // bilinear cap mu_max, Pa s; 0 = 1000 mu_B
+  double max_viscosity = 0.0;       // bilinear cap mu_max, Pa s; 0 = the model's default
   double papanastasiou_exponent = 0.0;  // m, s
   std::optional<RecoverySpec> recovery;
-  // pseudo_plastic (Hamada & Wakamatsu 1998, eq. 2.4): tau = eta0 gd / (1 + gd / gd_r)
-  double initial_viscosity = 0.0;       // eta0, Pa s
-  double reference_shear_rate = 0.0;    // gd_r, 1/s
   std::string json_pointer;             // where the rheology sits in the case
-
-  // mu_max of the bilinear law: max_viscosity, or 1000 mu_B when it is not given
-  double bilinear_cap() const { return max_viscosity > 0 ? max_viscosity : 1000.0 * plastic_viscosity; }
 };
 
 struct MaterialSpec {
@@ -98,16 +95,11 @@ struct MaterialSpec {
   double density = 1000.0;        // rho0, kg/m^3
   double sound_speed = 20.0;      // c0, m/s (Tait EOS, eq. 3.23: B = rho0 c0^2 / gamma)
   double gamma = 7.0;             // Tait exponent
-  double dynamic_viscosity = 0.0; // mu, Pa s; 0 means inviscid (Newtonian materials)
+  // mu, Pa s; 0 means inviscid. With a rheology, the viscosity particles start with
+  // (rheology::initial_viscosity, which the case mapping stores here).
+  double dynamic_viscosity = 0.0;
   std::optional<RheologySpec> rheology;  // absent: Newtonian with dynamic_viscosity
   bool viscous() const { return dynamic_viscosity > 0 || (rheology && rheology->model != "newtonian"); }
-  // The largest viscosity the material has, at rest (Pa s): what bounds an explicit viscous
-  // step before a run (a Bingham fluid at rest sits on its cap; a pseudo-plastic one at eta0).
-  double viscosity_at_rest() const {
-    if (rheology && rheology->model == "bingham") return rheology->bilinear_cap();
-    if (rheology && rheology->model == "pseudo_plastic") return rheology->initial_viscosity;
-    return dynamic_viscosity;
-  }
 };
 
 struct BoxShape {

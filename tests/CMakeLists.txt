@@ -2,9 +2,15 @@ include(GoogleTest)
 
 # liqsph_test(NAME LABEL <unit|validation|service> SOURCES ... LIBS ...)
 # One GoogleTest executable per concept, every test case registered with CTest.
+# `unit_tests` builds every unit-labelled test and what it runs (deploy/sanitize.sh builds only
+# that in its sanitized tree).
+add_custom_target(unit_tests)
 function(liqsph_test name)
   cmake_parse_arguments(T "" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
+  if(T_LABEL STREQUAL "unit")
+    add_dependencies(unit_tests ${name})
+  endif()
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     LIQSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -21,6 +27,8 @@ foreach(dir core api io sim validation clients server ui)
     add_subdirectory(${dir})
   endif()
 endforeach()
+# the unit tests that are not gtest programs run the CLI and the io sample writer
+add_dependencies(unit_tests liqsph io_write_sample)
 
 # libFuzzer targets (clang only, their own build folder): see tests/fuzz and deploy/fuzz.sh.
 option(LIQSPH_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; instruments every library)" OFF)

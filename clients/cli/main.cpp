@@ -2,6 +2,7 @@
 //   liqsph run CASE.json [--out DIR] [--threads N] [--quiet]
 //              [--checkpoint FILE [--checkpoint-every SECONDS] [--resume]]
 //   liqsph validate CASE.json
+//   liqsph schema                                   the case schema, as GET /schemas/case serves it
 //   liqsph study STUDY.json [--out DIR] [--threads N] [--dry-run]   (study_command.hpp)
 //   liqsph estimate CASE.json [--threads N] [--json] [--server URL]  (estimate_command.hpp)
 //   liqsph submit | status | watch | fetch ...   a liqsphd daemon (remote_commands.hpp)
@@ -55,6 +56,8 @@ int usage(bool asked = false) {
                "                  [--checkpoint FILE [--checkpoint-every SECONDS] [--resume]]\n"
                "       liqsph validate CASE [--set NAME=VALUE ...]\n"
                "       liqsph cases                    the shipped cases by name\n"
+               "       liqsph schema                   the case schema, completed with every rheology model's\n"
+               "                                  parameters and every wall treatment (as GET /schemas/case)\n"
                "       liqsph study STUDY.json [--out DIR] [--threads N] [--dry-run]   a convergence or\n"
                "                                  sensitivity study, members run here (liqsph study -h)\n"
                "       liqsph estimate CASE [--set ...] [--threads N] [--json] [--server URL]   what it will\n"
@@ -103,6 +106,10 @@ int main(int argc, char** argv) {
   if (argc >= 2 && !std::strcmp(argv[1], "estimate")) return liqsph::cli::run_estimate_command(argc, argv);
   if (argc >= 2 && !std::strcmp(argv[1], "cases")) return liqsph::cli::run_cases_command(argc, argv);
   if (argc >= 2 && !std::strcmp(argv[1], "plot")) return liqsph::cli::run_plot_command(argc, argv);
+  if (argc == 2 && !std::strcmp(argv[1], "schema")) {
+    std::printf("%s\n", liqsph::api::case_schema_text().c_str());
+    return kExitOk;
+  }
   for (int i = 2; i < argc; ++i)
     if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) return usage(true);
   if (argc < 3) return usage();

@@ -12,7 +12,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/boundary/treatments.hpp"
+#include "core/boundary/wall_treatment.hpp"
 #include "core/kernels/kernels.hpp"
 #include "core/physics/tait.hpp"
 

@@ -6,7 +6,7 @@
 // velocity interpolated across the wall surface vanishes there. A wall particle with no fluid
 // in reach keeps the wall's velocity. Unlike Morris et al. 1997 (morris_no_slip.hpp) the
 // mirror is a per-wall field, independent of the fluid particle it meets.
-#include "core/boundary/treatments.hpp"
+#include "core/boundary/wall_treatment.hpp"
 
 namespace liqsph {
 

@@ -21,7 +21,7 @@
 
 #include <Eigen/Dense>
 
-#include "core/boundary/treatments.hpp"
+#include "core/boundary/wall_treatment.hpp"
 #include "core/kernels/kernels.hpp"
 
 namespace liqsph {

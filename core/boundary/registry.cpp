@@ -1,18 +1,24 @@
-// The wall treatments by name. A new treatment: its file in core/boundary/, a factory in
-// treatments.hpp, one row in each table below, and the name in the schema's enum
-// (schemas/case.schema.json, physics.walls.treatment; tests/api checks the two agree).
+// The wall treatments by name, all from core/boundary/treatments.def: a new treatment is its
+// file (core/boundary/<name>.cpp with make_<name><D>()), its line there, and its tests
+// (CONTRIBUTING.md). The case schema's enum and description follow (api/registry_schema.cpp).
 #include <stdexcept>
 
-#include "core/boundary/treatments.hpp"
+#include "core/boundary/wall_treatment.hpp"
 
 namespace liqsph {
 
+#define LIQSPH_WALL_TREATMENT(kind, name, sets_velocity, reference, summary) \
+  template <int D>                                                \
+  std::unique_ptr<WallTreatment<D>> make_##name();
+#include "core/boundary/treatments.def"
+#undef LIQSPH_WALL_TREATMENT
+
 const std::vector<WallTreatmentInfo>& wall_treatments() {
   static const std::vector<WallTreatmentInfo> table = {
-      {WallTreatmentKind::Adami, "adami", "Adami, Hu & Adams 2012, eq. 27 (pressure)", false},
-      {WallTreatmentKind::GeneralizedAdami, "generalized_adami", "Adami, Hu & Adams 2012, eqs. 22-23 and 27", true},
-      {WallTreatmentKind::Mdbc, "mdbc", "English et al. 2022 (mDBC, no-slip)", true},
-      {WallTreatmentKind::ZeroPressure, "zero_pressure", "Liu & Liu 2003 (walls at rho0, p = 0)", false},
+#define LIQSPH_WALL_TREATMENT(kind, name, sets_velocity, reference, summary) \
+  {WallTreatmentKind::kind, #name, reference, summary, sets_velocity},
+#include "core/boundary/treatments.def"
+#undef LIQSPH_WALL_TREATMENT
   };
   return table;
 }
@@ -20,7 +26,7 @@ const std::vector<WallTreatmentInfo>& wall_treatments() {
 const WallTreatmentInfo& wall_treatment_info(WallTreatmentKind kind) {
   for (const auto& t : wall_treatments())
     if (t.kind == kind) return t;
-  throw std::logic_error("wall treatment missing from core/boundary/registry.cpp");
+  throw std::logic_error("wall treatment missing from core/boundary/treatments.def");
 }
 
 std::optional<WallTreatmentKind> wall_treatment_by_name(std::string_view name) {
@@ -35,18 +41,14 @@ WallTreatmentKind default_wall_treatment(const CaseSpec& spec) {
   return WallTreatmentKind::GeneralizedAdami;
 }
 
-namespace {
-template <int D>
-class ZeroPressure : public WallTreatment<D> {};  // no pass: the walls keep rho0, p = 0
-}  // namespace
-
 template <int D>
 std::unique_ptr<WallTreatment<D>> make_wall_treatment(WallTreatmentKind kind) {
   switch (kind) {
-    case WallTreatmentKind::Adami: return make_adami<D>();
-    case WallTreatmentKind::GeneralizedAdami: return make_generalized_adami<D>();
-    case WallTreatmentKind::Mdbc: return make_mdbc<D>();
-    case WallTreatmentKind::ZeroPressure: return std::make_unique<ZeroPressure<D>>();
+#define LIQSPH_WALL_TREATMENT(kind, name, sets_velocity, reference, summary) \
+  case WallTreatmentKind::kind:                                     \
+    return make_##name<D>();
+#include "core/boundary/treatments.def"
+#undef LIQSPH_WALL_TREATMENT
   }
   throw std::logic_error("wall treatment missing from make_wall_treatment");
 }

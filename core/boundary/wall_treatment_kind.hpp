@@ -1,24 +1,25 @@
 #pragma once
 // The wall treatments by name (issue 13 §1): what a case's physics.walls.treatment selects.
-// Each is one file in core/boundary/ (the table in core/boundary/registry.cpp names it);
-// this header is the light part that core/case_spec.hpp and api/ need.
+// Each is one file in core/boundary/ and one line in core/boundary/treatments.def; this
+// header is the light part that core/case_spec.hpp and api/ need.
 #include <optional>
 #include <string_view>
 #include <vector>
 
 namespace liqsph {
 
+// One value per line of core/boundary/treatments.def.
 enum class WallTreatmentKind {
-  Adami,             // extrapolated pressure (Adami, Hu & Adams 2012, eq. 27); velocity per no_slip
-  GeneralizedAdami,  // and the extrapolated no-slip velocity (Adami et al. 2012, eqs. 22-23)
-  Mdbc,              // modified dynamic boundary (English et al. 2022), no-slip at the ghost node
-  ZeroPressure,      // walls at rest with rho0 and p = 0 (Liu & Liu 2003, the thesis's code)
+#define LIQSPH_WALL_TREATMENT(kind, name, sets_velocity, reference, summary) kind,
+#include "core/boundary/treatments.def"
+#undef LIQSPH_WALL_TREATMENT
 };
 
 struct WallTreatmentInfo {
   WallTreatmentKind kind;
   const char* name;       // as physics.walls.treatment spells it
   const char* reference;  // the paper it follows
+  const char* summary;    // what it does, as the case schema describes it
   bool sets_velocity;     // the treatment itself gives the wall velocity the viscous terms see
 };
 

@@ -18,7 +18,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
-#include "core/rheology/models.hpp"
+#include "core/rheology/rheology.hpp"
 #include "core/rheology/recovery_law.hpp"
 #include "core/rheology/yield_stress.hpp"
 
@@ -29,12 +29,15 @@ constexpr double kShearRateFloor = 1e-12;  // 1/s, regularisation "none"
 
 class Bingham final : public RheologyModel {
  public:
-  explicit Bingham(const RheologySpec& r) : r_(r) {
-    cap_ = r_.bilinear_cap();
+  Bingham(const RheologySpec& r, double mu_b) : r_(r), mu_b_(mu_b), cap_(bilinear_cap(r, mu_b)) {}
+
+  // mu_max of the bilinear law: max_viscosity, or 1000 mu_B when it is not given
+  static double bilinear_cap(const RheologySpec& r, double mu_b) {
+    return r.max_viscosity > 0 ? r.max_viscosity : 1000.0 * mu_b;
   }
 
   double plastic_viscosity(double strain) const {
-    return r_.recovery ? recovered_viscosity(*r_.recovery, strain) : r_.plastic_viscosity;
+    return r_.recovery ? recovered_viscosity(*r_.recovery, strain) : mu_b_;
   }
 
   RheologyState evaluate(const RheologyPoint& q) const override {
@@ -47,7 +50,7 @@ class Bingham final : public RheologyModel {
       case Regularisation::Bilinear: {
         // the cap bounds the yield term: eta_y + min(tau/gd, mu_max - mu_B); without
         // recovery (eta_y = mu_B) that is min(mu_max, mu_B + tau/gd)
-        const double room = cap_ - r_.plastic_viscosity;
+        const double room = cap_ - mu_b_;
         // tau / gd >= room <=> gd <= tau / room: tested without dividing by 0
         out.rigid = tau >= room * gd;
         out.viscosity = eta + (out.rigid ? room : tau / gd);
@@ -73,7 +76,7 @@ class Bingham final : public RheologyModel {
     if (r_.recovery) {  // eta_y(gamma) is not bounded by the regularisation, only by its own cap
       if (!(r_.recovery->max_viscosity > 0)) return std::numeric_limits<double>::infinity();
       const double eta_max = std::max(r_.recovery->max_viscosity, r_.recovery->A);
-      if (r_.regularisation == Regularisation::Bilinear) return eta_max + cap_ - r_.plastic_viscosity;
+      if (r_.regularisation == Regularisation::Bilinear) return eta_max + cap_ - mu_b_;
       if (r_.regularisation == Regularisation::Papanastasiou && r_.yield_stress.ratio == 0)
         return eta_max + r_.papanastasiou_exponent * r_.yield_stress.constant;
       return std::numeric_limits<double>::infinity();
@@ -82,12 +85,14 @@ class Bingham final : public RheologyModel {
       case Regularisation::Bilinear: return cap_;
       case Regularisation::Papanastasiou:
         if (r_.yield_stress.ratio == 0)
-          return r_.plastic_viscosity + r_.papanastasiou_exponent * r_.yield_stress.constant;
+          return mu_b_ + r_.papanastasiou_exponent * r_.yield_stress.constant;
         return std::numeric_limits<double>::infinity();
       case Regularisation::None: return std::numeric_limits<double>::infinity();
     }
     return cap_;
   }
+  double initial_viscosity() const override { return mu_b_; }
+  double viscosity_at_rest() const override { return cap_; }
   std::string describe() const override {
     std::string s = "bingham[";
     s += r_.regularisation == Regularisation::Bilinear        ? "bilinear"
@@ -100,19 +105,25 @@ class Bingham final : public RheologyModel {
 
  private:
   RheologySpec r_;
+  double mu_b_ = 0.0;
   double cap_ = 0.0;
 };
-}  // namespace
 
-std::unique_ptr<RheologyModel> make_bingham(const MaterialSpec& material) {
+const params::Parameter kParameters[] = {
+    {.name = "plastic_viscosity", .unit = "Pa s",
+     .description = "mu_B, the plastic viscosity (the thesis's 'yield viscosity' eta_y, Tables 3.6, 4.2, 4.5)",
+     .minimum = 0, .maximum = 1e12},
+};
+
+std::unique_ptr<RheologyModel> make(const MaterialSpec& material, const params::Values& v) {
   const RheologySpec& r = *material.rheology;
   const std::string& at = r.json_pointer;
-  if (!(r.plastic_viscosity >= 0)) throw CaseError(at + "/plastic_viscosity", "plastic_viscosity must be >= 0 (Pa s)");
+  const double mu_b = v["plastic_viscosity"];
   if (r.yield_stress.constant < 0 || r.yield_stress.ratio < 0)
     throw CaseError(at + "/yield_stress", "the yield stress and its pressure ratio must be >= 0");
   if (r.regularisation == Regularisation::Bilinear) {
-    const double cap = r.bilinear_cap();
-    if (!(cap > r.plastic_viscosity) || !(cap > 0))
+    const double cap = Bingham::bilinear_cap(r, mu_b);
+    if (!(cap > mu_b) || !(cap > 0))
       throw CaseError(at + "/regularisation/max_viscosity",
                       "the bilinear cap max_viscosity must exceed plastic_viscosity (give max_viscosity "
                       "when plastic_viscosity is 0)");
@@ -124,7 +135,19 @@ std::unique_ptr<RheologyModel> make_bingham(const MaterialSpec& material) {
     if (!(rc.critical_strain > 0)) throw CaseError(at + "/recovery/critical_strain", "critical_strain must be > 0");
     if (!(rc.A >= 0)) throw CaseError(at + "/recovery/A", "A must be >= 0 (Pa s)");
   }
-  return std::make_unique<Bingham>(r);
+  return std::make_unique<Bingham>(r, mu_b);
+}
+}  // namespace
+
+const ModelEntry& bingham_model() {
+  static const ModelEntry entry{
+      "bingham",
+      "thesis eqs. 3.24-3.25: tau = tau_min + mu_B gamma-dot, mu_eff = mu_B + tau_min/gamma-dot, regularised at "
+      "small gamma-dot",
+      kParameters,
+      {.yield_stress = Takes::Required, .regularisation = Takes::Optional, .recovery = Takes::Optional},
+      make};
+  return entry;
 }
 
 }  // namespace liqsph::rheology

@@ -6,6 +6,7 @@
 
 #include "core/scene/hydrostatic.hpp"
 #include "core/studies/analytic_references.hpp"
+#include "core/rheology/rheology.hpp"
 
 namespace liqsph::studies {
 
@@ -165,7 +166,7 @@ std::string reference_unavailable(Reference r, const CaseSpec& spec) {
       if (!spec.periodic[0]) return who + "needs a layer periodic along x (an infinite slope)";
       return "";
     case Reference::BinghamPoiseuille:
-      if (!(along_x && m.rheology && m.rheology->model == "bingham" && m.rheology->plastic_viscosity > 0))
+      if (!(along_x && m.rheology && m.rheology->model == "bingham" && rheology::initial_viscosity(m) > 0))
         return who + "needs a flow driven along x (gravity[0] != 0) of a Bingham material";
       if (m.rheology->yield_stress.ratio != 0) return who + "needs a constant yield stress (its ratio is not 0)";
       return "";
@@ -199,7 +200,7 @@ double snapshot_reference_error(Reference r, const CaseSpec& spec, const Snapsho
     }
     case Reference::BinghamPoiseuille: {
       const RheologySpec& rh = *mat.rheology;
-      const double tau = rh.yield_stress.constant, mu = rh.plastic_viscosity;
+      const double tau = rh.yield_stress.constant, mu = rheology::initial_viscosity(mat);
       const double plug = reference::bingham_poiseuille_velocity(0.5 * L, F, mat.density, mu, tau, L);
       return velocity_linf(snap, y0, std::abs(plug), [&](double y) {
         return reference::bingham_poiseuille_velocity(y, F, mat.density, mu, tau, L);

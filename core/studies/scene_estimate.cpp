@@ -8,6 +8,7 @@
 
 #include "core/kernels/kernels.hpp"
 #include "core/sim/simulation.hpp"
+#include "core/rheology/rheology.hpp"
 
 namespace liqsph::studies {
 
@@ -42,7 +43,7 @@ double rough_particle_steps(const CaseSpec& spec) {
     for (int d = 0; d < 3; ++d) g += spec.gravity[d] * spec.gravity[d];
     for (const MaterialSpec& m : spec.materials) {
       c0 = std::max(c0, m.sound_speed);
-      nu = std::max(nu, m.viscosity_at_rest() / m.density);
+      nu = std::max(nu, rheology::viscosity_at_rest(m) / m.density);
     }
     dt = ts.dt_max;
     if (c0 > 0) dt = std::min(dt, ts.cfl * h / c0);

@@ -8,6 +8,7 @@
 
 #include "api/case_parser.hpp"
 #include "api/json_pointer.hpp"
+#include "api/registry_schema.hpp"
 #include "api/study_spec.hpp"
 
 namespace {
@@ -37,8 +38,12 @@ void visit(const json& node, const std::string& path,
 
 bool has(const std::string& text, const char* what) { return text.find(what) != std::string::npos; }
 
+// The embedded schema is the file in schemas/ completed with the rheology models' members
+// (api/registry_schema.hpp): everything the file says, the library says too.
 TEST(SchemaText, EmbeddedMatchesSourceTree) {
-  EXPECT_EQ(liqsph::api::case_schema_text(), schema_file_text());
+  auto file = nlohmann::ordered_json::parse(schema_file_text());
+  liqsph::api::detail::complete_schema_from_registries(file);
+  EXPECT_EQ(liqsph::api::case_schema_text(), file.dump(2));
   EXPECT_FALSE(std::string(liqsph::api::case_schema_source_dir()).empty());
 }
 

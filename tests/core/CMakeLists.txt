@@ -15,6 +15,10 @@ liqsph_test(core_monitors_test LABEL unit
   SOURCES monitors_test.cpp
   LIBS liqsph_core)
 
+liqsph_test(core_parameter_block_test LABEL unit
+  SOURCES parameter_block_test.cpp
+  LIBS liqsph_core)
+
 liqsph_test(core_rheology_test LABEL unit
   SOURCES rheology_test.cpp
   LIBS liqsph_core)

@@ -123,7 +123,7 @@ TEST(EffectiveStressYield, ReadsPressureLessThePorePressureBelowTheWaterTable) {
   m.density = 1900;
   RheologySpec r;
   r.model = "bingham";
-  r.plastic_viscosity = 1.0;
+  r.parameters.set("plastic_viscosity", 1.0);
   r.yield_stress = {0.0, 0.09, true};
   m.rheology = r;
   const auto model = rheology::make_model(m);

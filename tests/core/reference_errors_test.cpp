@@ -150,7 +150,7 @@ TEST(ReferenceErrors, ASnapshotOfTheReferenceHasNoErrorAndOneOffParticleIsTheLin
     c.spec.gravity = {2e-4, 0, 0};
     RheologySpec r;
     r.model = "bingham";
-    r.plastic_viscosity = 1e-3;
+    r.parameters.set("plastic_viscosity", 1e-3);
     r.yield_stress.constant = 3e-5;
     c.spec.materials[0].dynamic_viscosity = 0;
     c.spec.materials[0].rheology = r;

@@ -21,7 +21,7 @@ MaterialSpec bingham(double mu_b, double tau, Regularisation reg = Regularisatio
   mat.density = 1452;
   RheologySpec r;
   r.model = "bingham";
-  r.plastic_viscosity = mu_b;
+  r.parameters.set("plastic_viscosity", mu_b);
   r.yield_stress.constant = tau;
   r.regularisation = reg;
   r.max_viscosity = cap;
@@ -139,8 +139,8 @@ TEST(Rheology, PseudoPlasticHalvesAtTheReferenceRate) {
   MaterialSpec mat;
   RheologySpec r;
   r.model = "pseudo_plastic";
-  r.initial_viscosity = 10.0;
-  r.reference_shear_rate = 0.5;
+  r.parameters.set("initial_viscosity", 10.0);
+  r.parameters.set("reference_shear_rate", 0.5);
   mat.rheology = r;
   auto model = make_model(mat);
   EXPECT_DOUBLE_EQ(mu(*model, 0.0), 10.0);

@@ -76,3 +76,13 @@ TEST(CliHelp, CliUsageErrorExitsOneOnStderr) {
     EXPECT_TRUE(o.out.empty()) << args << ": " << o.out;
   }
 }
+
+// `liqsph schema` prints the completed case schema (api/registry_schema.hpp): the rheology
+// models' parameters are in it, though schemas/case.schema.json does not spell them.
+TEST(CliHelp, CliSchemaPrintsTheCompletedSchema) {
+  const auto o = run(kCli + " schema");
+  EXPECT_EQ(o.exit_code, 0);
+  EXPECT_TRUE(has(o.out, "\"$schema\": \"http://json-schema.org/draft-07/schema#\"")) << o.out.substr(0, 200);
+  EXPECT_TRUE(has(o.out, "\"reference_shear_rate\"")) << "pseudo_plastic's block is missing";
+  EXPECT_TRUE(has(o.out, "\"generalized_adami\""));
+}

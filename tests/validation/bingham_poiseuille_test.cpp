@@ -21,7 +21,7 @@ struct BinghamCase {
 
 BinghamCase parameters(const CaseSpec& spec) {
   const auto& r = *spec.materials[0].rheology;
-  return {spec.gravity[0], spec.materials[0].density, r.plastic_viscosity, r.yield_stress.constant};
+  return {spec.gravity[0], spec.materials[0].density, r.parameters["plastic_viscosity"], r.yield_stress.constant};
 }
 
 // max |u - u_ref| over the fluid, relative to the analytic plug speed.

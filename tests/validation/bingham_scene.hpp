@@ -22,7 +22,7 @@ inline CaseSpec bingham_channel(int n, double plug_fraction, double cap_ratio, b
   const double length = std::max(5e-4, 8 * dx);  // a periodic axis needs 2.5 kernel supports
   RheologySpec& r = *spec.materials[0].rheology;
   r.yield_stress.constant = plug_fraction * 0.5 * W * spec.materials[0].density * spec.gravity[0];
-  r.max_viscosity = cap_ratio * r.plastic_viscosity;
+  r.max_viscosity = cap_ratio * r.parameters["plastic_viscosity"];
   spec.spacing = dx;
   spec.domain_min = {0, -wall - dx, 0};
   spec.domain_max = {length, W + wall + dx, 0};
@@ -46,7 +46,7 @@ struct PlugErrors {
 inline PlugErrors plug_errors(const Simulation<2>& sim, const CaseSpec& spec) {
   const auto& r = *spec.materials[0].rheology;
   const double F = spec.gravity[0], rho = spec.materials[0].density, W = kChannelWidth;
-  const double mu = r.plastic_viscosity, tau = r.yield_stress.constant, s0 = tau / (rho * F);
+  const double mu = r.parameters["plastic_viscosity"], tau = r.yield_stress.constant, s0 = tau / (rho * F);
   const double u_plug = reference::bingham_poiseuille_velocity(0.5 * W, F, rho, mu, tau, W);
   const auto& P = sim.particles();
   PlugErrors e;

@@ -33,7 +33,7 @@ TEST(HamadaBingham, APlugRidesTheShearedBaseWithTheSteadyBinghamProfile) {
 
   const auto& rh = *spec.materials.at(0).rheology;
   const double rho = spec.materials.at(0).density, F = spec.gravity[0];  // g sin(theta)
-  const double tau = rh.yield_stress.constant, mu = rh.plastic_viscosity;
+  const double tau = rh.yield_stress.constant, mu = rh.parameters["plastic_viscosity"];
   EXPECT_NEAR(tau, 54.0, 0.05);
   const double d0 = tau / (rho * F), y_plug = kH - d0;  // 7.3 cm
   auto steady = [&](double y) {

@@ -112,7 +112,7 @@ TEST(Pipeline, BinghamAndRecoveryAddTheirModules) {
   CaseSpec c = inviscid_box();
   RheologySpec r;
   r.model = "bingham";
-  r.plastic_viscosity = 0.1;
+  r.parameters.set("plastic_viscosity", 0.1);
   r.yield_stress.constant = 10.0;
   c.materials[0].rheology = r;
   c.materials[0].dynamic_viscosity = 0.1;

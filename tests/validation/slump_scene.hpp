@@ -29,7 +29,7 @@ inline CaseSpec slump(const SlumpParameters& s) {
   MaterialSpec m{"water", s.rho, 10.0 * std::sqrt(9.81 * s.H), 7.0, 0.0, {}};
   RheologySpec r;
   r.model = "bingham";
-  r.plastic_viscosity = s.mu_b;
+  r.parameters.set("plastic_viscosity", s.mu_b);
   r.yield_stress.constant = s.tau_y;
   r.regularisation = Regularisation::Bilinear;
   r.max_viscosity = s.cap_ratio * s.mu_b;
