@@ -77,6 +77,18 @@ void complete_rheology(ordered_json& schema) {
     cond["then"] = {{"required", required}, {"additionalProperties", false}, {"properties", admitted}};
     conditions.push_back(cond);
   }
+  // which models take each shared block, from their entries
+  for (std::size_t i = 0; i < shared.size(); ++i) {
+    std::string takers;
+    for (const rheology::ModelEntry& m : rheology::models()) {
+      const rheology::Takes takes[] = {m.shared.yield_stress, m.shared.regularisation, m.shared.recovery};
+      if (takes[i] == rheology::Takes::No) continue;
+      takers += std::string(takers.empty() ? "" : ", ") + "'" + std::string(m.name) + "'" +
+                (takes[i] == rheology::Takes::Required ? " (required)" : "");
+    }
+    ordered_json& block = props.at(shared[i]);
+    block["description"] = block.at("description").get<std::string>() + " Taken by: " + takers + ".";
+  }
   props.at("model")["enum"] = names;
   r["description"] = r.at("description").get<std::string>() + summary + ".";
   r["allOf"] = conditions;

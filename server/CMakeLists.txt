@@ -14,9 +14,12 @@ add_custom_command(OUTPUT ${LIQSPH_UI_SOURCE}
   DEPENDS ${LIQSPH_UI_ASSETS} ${CMAKE_CURRENT_SOURCE_DIR}/ui/embed_assets.cmake
   COMMENT "Embedding the dashboard (server/ui)")
 
+# Route handlers are globbed (server/routes_<area>.cpp), so a new area is its file, its line
+# in server/router.cpp and its declaration in server/routes.hpp (CONTRIBUTING.md).
+file(GLOB LIQSPH_ROUTE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/routes_*.cpp)
 add_library(liqsphd_lib STATIC
   ${LIQSPH_UI_SOURCE}
-  routes_ui.cpp
+  ${LIQSPH_ROUTE_SOURCES}
   admission.cpp
   config.cpp
   disk_guard.cpp
@@ -33,14 +36,8 @@ add_library(liqsphd_lib STATIC
   problem.cpp
   request_checks.cpp
   router.cpp
-  routes_jobs.cpp
-  routes_studies.cpp
-  routes_estimate.cpp
-  routes_plots.cpp
   study_state.cpp
   study_stream_session.cpp
-  routes_meta.cpp
-  routes_results.cpp
   snapshot_reader.cpp
   sqlite.cpp
   startup.cpp

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "api/validation_error.hpp"
 #include "core/case_spec.hpp"
 #include "core/studies/cost_model.hpp"

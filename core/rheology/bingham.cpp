@@ -92,7 +92,14 @@ class Bingham final : public RheologyModel {
     return cap_;
   }
   double initial_viscosity() const override { return mu_b_; }
-  double viscosity_at_rest() const override { return cap_; }
+  // mu_eff at gd = 0: the bilinear cap, mu_B + m tau_min for papanastasiou (with a constant
+  // strength; a pressure-proportional one is bounded only by the pressure, so the cap stands
+  // in), unbounded unregularised
+  double viscosity_at_rest() const override {
+    if (r_.regularisation == Regularisation::Bilinear || r_.recovery) return cap_;
+    const double at_rest = viscosity_cap();
+    return std::isfinite(at_rest) ? at_rest : cap_;
+  }
   std::string describe() const override {
     std::string s = "bingham[";
     s += r_.regularisation == Regularisation::Bilinear        ? "bilinear"

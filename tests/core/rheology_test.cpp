@@ -148,9 +148,72 @@ TEST(Rheology, PseudoPlasticHalvesAtTheReferenceRate) {
   EXPECT_DOUBLE_EQ(mu(*model, 1.5) * 1.5, 10.0 * 1.5 / (1.0 + 3.0));  // tau of eq. 2.4
 }
 
+// Herschel & Bulkley 1926: tau = tau_min + K gd^n. With n = 1 it is the Bingham law
+// (eqs. 3.24-3.25, mu_B = K) on both sides of the bilinear knee; with n = 0.5 its value at
+// gd = 4 1/s is K 4^-0.5 + tau / 4, and the cap bounds the shear-thinning term at rest too.
+TEST(Rheology, HerschelBulkleyIsBinghamAtUnitFlowIndexAndItsClosedFormOtherwise) {
+  auto hb = [](double k, double n, double tau, Regularisation reg, double cap, double m = 0) {
+    MaterialSpec mat = bingham(0, tau, reg, cap, m);
+    mat.rheology->model = "herschel_bulkley";
+    mat.rheology->parameters = params::Values{{"consistency_index", k}, {"flow_index", n}};
+    return mat;
+  };
+  const auto b = make_model(bingham(0.07, 15.0, Regularisation::Bilinear, 70.0));
+  const auto h1 = make_model(hb(0.07, 1.0, 15.0, Regularisation::Bilinear, 70.0));
+  for (double gd : {0.0, 0.1, 15.0 / (70.0 - 0.07), 0.5, 1.0, 10.0, 1e3}) {
+    EXPECT_DOUBLE_EQ(mu(*h1, gd), mu(*b, gd)) << gd;
+    EXPECT_EQ(h1->on_rigid_branch({gd, 0, 0}), b->on_rigid_branch({gd, 0, 0})) << gd;
+  }
+  EXPECT_DOUBLE_EQ(h1->viscosity_cap(), 70.0);
+  EXPECT_DOUBLE_EQ(h1->initial_viscosity(), b->initial_viscosity());
+  const auto bp = make_model(bingham(0.07, 15.0, Regularisation::Papanastasiou, 0, 100.0));
+  const auto hp = make_model(hb(0.07, 1.0, 15.0, Regularisation::Papanastasiou, 0, 100.0));
+  for (double gd : {0.0, 1e-12, 0.01, 1.0}) EXPECT_NEAR(mu(*hp, gd), mu(*bp, gd), 1e-9) << gd;
+
+  const auto thin = make_model(hb(2.0, 0.5, 3.0, Regularisation::Bilinear, 1e3));
+  EXPECT_DOUBLE_EQ(mu(*thin, 4.0), 2.0 / 2.0 + 3.0 / 4.0);      // K gd^(n-1) + tau/gd
+  EXPECT_DOUBLE_EQ(mu(*thin, 4.0) * 4.0, 3.0 + 2.0 * 2.0);       // tau = tau_min + K gd^n
+  EXPECT_DOUBLE_EQ(mu(*thin, 0.0), 1e3);                          // at rest: the cap
+  EXPECT_TRUE(thin->on_rigid_branch({1e-4, 0, 0}));
+  EXPECT_FALSE(thin->on_rigid_branch({4.0, 0, 0}));
+  // no yield stress: a power law, capped at rest
+  const auto power = make_model(hb(2.0, 0.5, 0.0, Regularisation::Bilinear, 1e3));
+  EXPECT_DOUBLE_EQ(mu(*power, 0.25), 4.0);
+  EXPECT_DOUBLE_EQ(mu(*power, 0.0), 1e3);
+  EXPECT_FALSE(power->on_rigid_branch({0.0, 0, 0}));
+
+  MaterialSpec no_cap = hb(2.0, 0.5, 3.0, Regularisation::Bilinear, 0);
+  try {
+    make_model(no_cap);
+    FAIL() << "bilinear without max_viscosity accepted";
+  } catch (const CaseError& e) {
+    EXPECT_EQ(e.where(), "/materials/mud/rheology/regularisation/max_viscosity");
+  }
+  MaterialSpec thin_papa = hb(2.0, 0.5, 3.0, Regularisation::Papanastasiou, 0, 100.0);
+  EXPECT_THROW(make_model(thin_papa), CaseError);
+  MaterialSpec bad_n = hb(2.0, 0.0, 3.0, Regularisation::Bilinear, 1e3);
+  try {
+    make_model(bad_n);
+    FAIL() << "flow_index 0 accepted";
+  } catch (const CaseError& e) {
+    EXPECT_EQ(e.where(), "/materials/mud/rheology/flow_index");
+  }
+}
+
+// The viscosity at rest, which bounds the explicit viscous step before a run: the bilinear
+// cap, or mu_B + m tau_min for Papanastasiou's law (it used to report the bilinear cap
+// whatever the regularisation, so a Papanastasiou case passed validation with no advisory
+// and stopped at its first step).
+TEST(Rheology, BinghamViscosityAtRestFollowsTheRegularisation) {
+  EXPECT_DOUBLE_EQ(make_model(bingham(0.07, 15.0, Regularisation::Bilinear, 70.0))->viscosity_at_rest(), 70.0);
+  const auto p = make_model(bingham(0.07, 15.0, Regularisation::Papanastasiou, 0, 100.0));
+  EXPECT_DOUBLE_EQ(p->viscosity_at_rest(), 0.07 + 100.0 * 15.0);
+  EXPECT_NEAR(p->viscosity({1e-12, 0.0, 0.0}), p->viscosity_at_rest(), 1e-6);
+}
+
 TEST(Rheology, BadParametersNameTheirPointer) {
   MaterialSpec unknown = bingham(0.1, 1.0);
-  unknown.rheology->model = "herschel_bulkley";
+  unknown.rheology->model = "no_such_model";
   try {
     make_model(unknown);
     FAIL() << "unknown model accepted";

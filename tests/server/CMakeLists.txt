@@ -5,8 +5,11 @@ set(_svc_defs
   LIQSPH_CLI="$<TARGET_FILE:liqsph>"
   LIQSPH_PYTHON="${LIQSPH_SERVICE_PYTHON}")
 
-foreach(t e2e bad_input crash auth faults disk_full startup web stream_limits reply_limits
-    cancel_dismiss live_probes studies estimate cases_by_name ui)
+# every tests/server/<area>_test.cpp but the two unit tests below (no daemon serves in them)
+file(GLOB _svc_sources CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+list(REMOVE_ITEM _svc_sources cli_help_test.cpp openmp_env_test.cpp)
+foreach(source ${_svc_sources})
+  string(REGEX REPLACE "_test\\.cpp$" "" t ${source})
   liqsph_test(service_${t} LABEL service TIMEOUT 180
     SOURCES ${t}_test.cpp
     LIBS nlohmann_json::nlohmann_json)
