@@ -18,11 +18,11 @@ foreach(source ${_svc_sources})
 endforeach()
 
 # --help / --version of both programs: no daemon serves, so it is a unit test.
-liqsph_test(cli_help_test LABEL unit TIMEOUT 60 SOURCES cli_help_test.cpp)
+liqsph_test(cli_help_test DAEMON LABEL unit TIMEOUT 60 SOURCES cli_help_test.cpp)
 target_compile_definitions(cli_help_test PRIVATE ${_svc_defs})
 add_dependencies(cli_help_test liqsphd liqsph)
 
 # OpenMP wait policy and thread counts of both programs, as libgomp reports them.
-liqsph_test(openmp_env_test LABEL unit TIMEOUT 60 SOURCES openmp_env_test.cpp)
+liqsph_test(openmp_env_test DAEMON LABEL unit TIMEOUT 60 SOURCES openmp_env_test.cpp)
 target_compile_definitions(openmp_env_test PRIVATE ${_svc_defs})
 add_dependencies(openmp_env_test liqsphd liqsph)
