@@ -16,6 +16,7 @@
 #include "core/error.hpp"
 #include "core/rheology/residual_strength.hpp"
 #include "core/rheology/rheology.hpp"
+#include "core/sim/probe_types.hpp"
 #include "core/rheology/yield_stress.hpp"
 
 namespace liqsph::api::detail {
@@ -343,25 +344,30 @@ void map_numerics(const json& n, CaseSpec& spec) {
   spec.max_particles = int_or<long>(n, "max_particles", 2000000L, "/numerics");
 }
 
-ProbeKind probe_kind(const std::string& type) {
-  if (type == "line") return ProbeKind::Line;
-  if (type == "surge_front") return ProbeKind::SurgeFront;
-  if (type == "column_height") return ProbeKind::ColumnHeight;
-  if (type == "force") return ProbeKind::Force;
-  return ProbeKind::Particle;
-}
 
 ProbeSpec map_probe(const json& p, std::size_t index) {
   ProbeSpec out;
   out.json_pointer = child_pointer("/probes", index);
   out.name = p.at("name").get<std::string>();
-  out.kind = probe_kind(p.at("type").get<std::string>());
+  const ProbeTypeInfo* type = probe_type_by_name(p.at("type").get<std::string>());
+  if (!type)  // the schema's enum is the table's (api/registry_schema.cpp)
+    throw ValidationError({{out.json_pointer + "/type", "enum", "unknown probe type " + p["type"].dump()}});
+  out.kind = type->kind;
   if (p.contains("position")) out.position = to_point(p["position"]);
   if (p.contains("from")) out.from = to_point(p["from"]);
   if (p.contains("to")) out.to = to_point(p["to"]);
-  out.samples = int_or(p, "samples", 50, out.json_pointer);
-  out.wall_x = value_or(p, "wall_x", 0.0);
-  out.strip_width = value_or(p, "strip_width", 0.0);
+  // the type's numeric members, generically (core/sim/probe_types.cpp declares them)
+  params::Values given;
+  for (const params::Parameter& q : type->parameters) {
+    const char* key = q.name.data();  // the table's names are literals
+    if (!p.contains(key)) continue;
+    given.set(q.name, q.integer ? static_cast<double>(int_or<long>(p, key, 0, out.json_pointer)) : p[key].get<double>());
+  }
+  try {
+    out.parameters = params::resolve(type->parameters, given, out.json_pointer);
+  } catch (const CaseError& e) {  // the schema holds the same bounds: only a case that skipped it
+    throw ValidationError({{e.where(), "range", e.what()}});
+  }
   out.body = value_or<std::string>(p, "body", "");
   if (out.kind == ProbeKind::Particle)
     out.fields = string_list(p, "fields", {"displacement", "velocity"});

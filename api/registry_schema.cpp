@@ -6,6 +6,7 @@
 
 #include "core/boundary/wall_treatment_kind.hpp"
 #include "core/rheology/rheology.hpp"
+#include "core/sim/probe_types.hpp"
 
 namespace liqsph::api::detail {
 
@@ -13,17 +14,22 @@ using nlohmann::ordered_json;
 
 namespace {
 
-// One parameter as a schema member, in the house style: "<model>: <what>. Unit: <u>.
-// Required for <model>, <bounds>." or "Default: <v>, <bounds>." (tests/api checks the style).
-ordered_json parameter_schema(const params::Parameter& p, std::string_view model) {
+// One parameter as a schema member, in the house style: "<owner>: <what>. Unit: <u>.
+// Required for <owner>, <bounds>." or "Default: <v>, <bounds>." (tests/api checks the style).
+ordered_json parameter_schema(const params::Parameter& p, std::string_view owner) {
   ordered_json s;
-  std::string d = std::string(model) + ": " + std::string(p.description) + ". Unit: " + std::string(p.unit) + ". ";
-  d += p.required() ? "Required for " + std::string(model) : "Default: " + params::format_number(p.default_value);
+  std::string d = std::string(owner) + ": " + std::string(p.description) + ". Unit: " + std::string(p.unit) + ". ";
+  d += p.required() ? "Required for " + std::string(owner) : "Default: " + params::format_number(p.default_value);
   const std::string bounds = params::describe_bounds(p);
-  d += (bounds.empty() ? "" : ", " + bounds) + ".";
+  d += std::string(p.integer ? ", integer" : "") + (bounds.empty() ? "" : ", " + bounds) + ".";
   s["description"] = d;
-  if (!p.required()) s["default"] = p.default_value;
-  s["type"] = "number";
+  if (!p.required()) {
+    if (p.integer)
+      s["default"] = static_cast<long long>(p.default_value);
+    else
+      s["default"] = p.default_value;
+  }
+  s["type"] = p.integer ? "integer" : "number";
   if (std::isfinite(p.minimum)) s[p.exclusive_minimum ? "exclusiveMinimum" : "minimum"] = p.minimum;
   if (std::isfinite(p.maximum)) s["maximum"] = p.maximum;
   return s;
@@ -32,7 +38,7 @@ ordered_json parameter_schema(const params::Parameter& p, std::string_view model
 bool same_parameter(const params::Parameter& a, const params::Parameter& b) {
   auto eq = [](double x, double y) { return x == y || (std::isnan(x) && std::isnan(y)); };
   return a.unit == b.unit && eq(a.default_value, b.default_value) && a.minimum == b.minimum &&
-         a.maximum == b.maximum && a.exclusive_minimum == b.exclusive_minimum;
+         a.maximum == b.maximum && a.exclusive_minimum == b.exclusive_minimum && a.integer == b.integer;
 }
 
 void complete_rheology(ordered_json& schema) {
@@ -111,11 +117,40 @@ void complete_wall_treatments(ordered_json& schema) {
   t["enum"] = names;
 }
 
+// definitions/probe: the type enum and each type's numeric members, added to the clause that
+// lists what the type admits (core/sim/probe_types.cpp).
+void complete_probes(ordered_json& schema) {
+  ordered_json& probe = schema.at("definitions").at("probe");
+  ordered_json& props = probe.at("properties");
+  ordered_json names = ordered_json::array();
+  std::vector<const params::Parameter*> declared;
+  for (const ProbeTypeInfo& type : probe_types()) {
+    names.push_back(type.name);
+    if (type.parameters.empty()) continue;
+    ordered_json* admitted = nullptr;
+    for (ordered_json& clause : probe.at("allOf"))
+      if (clause.at("if").at("properties").at("type").value("const", "") == type.name)
+        admitted = &clause.at("then").at("properties");
+    if (!admitted)
+      throw std::logic_error("the case schema has no clause for probe type " + std::string(type.name));
+    for (const params::Parameter& p : type.parameters) {
+      (*admitted)[std::string(p.name)] = true;
+      for (const params::Parameter* q : declared)
+        if (q->name == p.name && !same_parameter(*q, p))
+          throw std::logic_error("probe parameter '" + std::string(p.name) + "' is declared twice, differently");
+      declared.push_back(&p);
+      props[std::string(p.name)] = parameter_schema(p, type.name);
+    }
+  }
+  props.at("type")["enum"] = names;
+}
+
 }  // namespace
 
 void complete_schema_from_registries(ordered_json& schema) {
   complete_rheology(schema);
   complete_wall_treatments(schema);
+  complete_probes(schema);
 }
 
 }  // namespace liqsph::api::detail

@@ -353,9 +353,9 @@ class Checker {
         if (has(p) && vec_ok(p)) require_inside(p, std::string("probe ") + member, *point, *point);
       }
       if (probe.kind == ProbeKind::ColumnHeight && domain_ok_ &&
-          (probe.wall_x < spec_.domain_min[0] - tol_ || probe.wall_x > spec_.domain_max[0] + tol_))
+          (probe.parameters["wall_x"] < spec_.domain_min[0] - tol_ || probe.parameters["wall_x"] > spec_.domain_max[0] + tol_))
         add(at + "/wall_x", "inside_domain",
-            "wall_x = " + num(probe.wall_x) + " lies outside the domain's x range");
+            "wall_x = " + num(probe.parameters["wall_x"]) + " lies outside the domain's x range");
       if (has(at + "/fields")) fields(at + "/fields", doc_.at(json::json_pointer(at + "/fields")));
       if (probe.kind == ProbeKind::Force) force_probe(probe);
     }

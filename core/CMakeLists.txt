@@ -23,6 +23,7 @@ add_library(liqsph_core STATIC
   sim/simulation_step.cpp
   sim/settling.cpp
   sim/probes.cpp
+  sim/probe_types.cpp
   sim/simulation_state.cpp
   sim/checkpoint.cpp
   sim/checkpoint_reader.cpp

@@ -248,9 +248,9 @@ struct ProbeSpec {
   ProbeKind kind = ProbeKind::Particle;
   Point position{};                 // particle probe: nearest fluid particle at t = 0
   Point from{}, to{};               // line probe
-  int samples = 50;                 // line probe
-  double strip_width = 0.0;         // column height: x-range [x_wall, x_wall + width]; 0 = 2 dx
-  double wall_x = 0.0;              // column height: x of the wall the column stands on
+  // the type's numeric members (a line's samples, a column's wall_x and strip_width), declared
+  // with their defaults in core/sim/probe_types.cpp and resolved there
+  params::Values parameters;
   std::string body;                 // force: the wall body (bodies[].name)
   std::int32_t body_index = -1;     // force: its index in CaseSpec::bodies
   std::vector<std::string> fields;  // quantities to record

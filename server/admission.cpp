@@ -100,7 +100,7 @@ ResultEstimate estimate_results(const liqsph::CaseSpec& spec, long max_steps) {
     } else if (p.kind == liqsph::ProbeKind::Line) {
       double w = 1;  // the "support" profile
       for (const auto& f : p.fields) w += width(f, spec.dimension);
-      values = w * std::max(2, p.samples);
+      values = w * p.parameters["samples"];  // resolved by the case mapping (core/sim/probe_types.cpp)
     }
     per_record += 1 + values;  // its time stamp, then its values
   }
@@ -161,14 +161,15 @@ std::vector<liqsph::api::Violation> admission_violations(const liqsph::CaseSpec&
   for (std::size_t i = 0; i < spec.probes.size(); ++i) {
     const auto& p = spec.probes[i];
     if (p.kind != liqsph::ProbeKind::Line) continue;
-    samples += std::max(2, p.samples);  // each <= 1e6 (schema), at most 1e5 probes: no overflow
-    if (biggest < 0 || p.samples > spec.probes[static_cast<std::size_t>(biggest)].samples) biggest = static_cast<long>(i);
+    const long n = static_cast<long>(p.parameters["samples"]);  // resolved by the case mapping
+    samples += n;  // each <= 1e6 (its block), at most 1e5 probes: no overflow
+    if (biggest < 0 || n > spec.probes[static_cast<std::size_t>(biggest)].parameters["samples"]) biggest = static_cast<long>(i);
   }
   if (samples > L.max_probe_samples) {
     const auto& p = spec.probes[static_cast<std::size_t>(biggest)];
     out.push_back({p.json_pointer + "/samples", "server_sample_limit",
                    "the line probes sample " + std::to_string(samples) + " points (probe '" + p.name + "': " +
-                       std::to_string(p.samples) + "); this server samples at most " +
+                       std::to_string(static_cast<long>(p.parameters["samples"])) + "); this server samples at most " +
                        std::to_string(L.max_probe_samples) + " in all"});
   }
   if (!(est.snapshot_values <= L.max_snapshot_values))

@@ -47,6 +47,18 @@ std::string format_number(double v) {
   return s;
 }
 
+namespace {
+// A value as given, to the digit: a whole number in full, any other with 17 significant digits.
+std::string exact_number(double v) {
+  char buf[40];
+  if (std::isfinite(v) && v == std::floor(v) && std::abs(v) < 1e15)
+    std::snprintf(buf, sizeof buf, "%.0f", v);
+  else
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+}  // namespace
+
 std::string describe_bounds(const Parameter& p) {
   const std::string name(p.name);
   const bool lo = std::isfinite(p.minimum), hi = std::isfinite(p.maximum);
@@ -78,7 +90,7 @@ Values resolve(Block block, const Values& given, const std::string& pointer) {
     }
     const double v = given[p.name];
     if (!p.admits(v))
-      throw CaseError(at, std::string(p.name) + " = " + format_number(v) + " is out of bounds: " + describe_bounds(p) +
+      throw CaseError(at, std::string(p.name) + " = " + exact_number(v) + " is out of bounds: " + describe_bounds(p) +
                               " (" + std::string(p.unit) + ")");
     out.set(p.name, v);
   }

@@ -27,10 +27,12 @@ struct Parameter {
   double minimum = -kUnbounded;
   double maximum = kUnbounded;
   bool exclusive_minimum = false;  // value > minimum rather than >= minimum
+  bool integer = false;            // a whole number (the schema's "integer")
 
   bool required() const { return std::isnan(default_value); }
   bool admits(double v) const {
-    return std::isfinite(v) && (exclusive_minimum ? v > minimum : v >= minimum) && v <= maximum;
+    return std::isfinite(v) && (exclusive_minimum ? v > minimum : v >= minimum) && v <= maximum &&
+           (!integer || v == std::floor(v));
   }
 };
 

@@ -18,6 +18,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/rheology/regularisation.hpp"
 #include "core/rheology/rheology.hpp"
 #include "core/rheology/recovery_law.hpp"
 #include "core/rheology/yield_stress.hpp"
@@ -25,7 +26,6 @@
 namespace liqsph::rheology {
 
 namespace {
-constexpr double kShearRateFloor = 1e-12;  // 1/s, regularisation "none"
 
 class Bingham final : public RheologyModel {
  public:
@@ -57,10 +57,7 @@ class Bingham final : public RheologyModel {
         break;
       }
       case Regularisation::Papanastasiou: {
-        const double m = r_.papanastasiou_exponent;
-        const double x = m * gd;
-        // (1 - e^{-x}) / gd = m (1 - e^{-x}) / x; -expm1 keeps it exact for small x
-        const double f = x > 1e-8 ? -std::expm1(-x) / gd : m * (1.0 - 0.5 * x);
+        const double f = papanastasiou_factor(r_.papanastasiou_exponent, gd);
         out.viscosity = eta + tau * f;
         break;
       }
@@ -101,11 +98,7 @@ class Bingham final : public RheologyModel {
     return std::isfinite(at_rest) ? at_rest : cap_;
   }
   std::string describe() const override {
-    std::string s = "bingham[";
-    s += r_.regularisation == Regularisation::Bilinear        ? "bilinear"
-         : r_.regularisation == Regularisation::Papanastasiou ? "papanastasiou"
-                                                              : "unregularised";
-    s += r_.yield_stress.ratio > 0 ? ",yield=pressure" : ",yield=constant";
+    std::string s = describe_yield_model("bingham", r_);
     if (r_.recovery) s += r_.recovery->continuous ? ",recovery.continuous" : ",recovery";
     return s + "]";
   }

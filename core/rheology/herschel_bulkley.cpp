@@ -20,13 +20,13 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/rheology/regularisation.hpp"
 #include "core/rheology/rheology.hpp"
 #include "core/rheology/yield_stress.hpp"
 
 namespace liqsph::rheology {
 
 namespace {
-constexpr double kShearRateFloor = 1e-12;  // 1/s, regularisation "none"
 
 class HerschelBulkley final : public RheologyModel {
  public:
@@ -53,10 +53,7 @@ class HerschelBulkley final : public RheologyModel {
         break;
       }
       case Regularisation::Papanastasiou: {
-        const double m = r_.papanastasiou_exponent;
-        const double x = m * gd;
-        // (1 - e^{-x}) / gd = m (1 - e^{-x}) / x; -expm1 keeps it exact for small x
-        const double f = x > 1e-8 ? -std::expm1(-x) / gd : m * (1.0 - 0.5 * x);
+        const double f = papanastasiou_factor(r_.papanastasiou_exponent, gd);
         out.viscosity = k_ * std::pow(gd, n_ - 1.0) + tau * f;  // n >= 1 here (make)
         break;
       }
@@ -85,11 +82,7 @@ class HerschelBulkley final : public RheologyModel {
     return evaluate({0.0, 0.0, 0.0}).viscosity;
   }
   std::string describe() const override {
-    std::string s = "herschel_bulkley[";
-    s += r_.regularisation == Regularisation::Bilinear        ? "bilinear"
-         : r_.regularisation == Regularisation::Papanastasiou ? "papanastasiou"
-                                                              : "unregularised";
-    s += r_.yield_stress.ratio > 0 ? ",yield=pressure" : ",yield=constant";
+    std::string s = describe_yield_model("herschel_bulkley", r_);
     return s + "]";
   }
 

@@ -8,6 +8,7 @@
 #include "core/fields.hpp"
 #include "core/kernels/kernels.hpp"
 #include "core/sim/cancel.hpp"
+#include "core/sim/probe_types.hpp"
 
 namespace liqsph {
 
@@ -52,6 +53,8 @@ ProbeRecorder<D>::ProbeRecorder(const CaseSpec& spec, const Simulation<D>& sim) 
     Tracked t;
     t.kind = ps.kind;
     t.fields = ps.fields;
+    // the type's numeric members, defaults filled (core/sim/probe_types.cpp)
+    const params::Values v = params::resolve(probe_type(ps.kind).parameters, ps.parameters, ps.json_pointer);
     switch (ps.kind) {
       case ProbeKind::Particle: {
         layout.kind = "particle";
@@ -73,7 +76,7 @@ ProbeRecorder<D>::ProbeRecorder(const CaseSpec& spec, const Simulation<D>& sim) 
       }
       case ProbeKind::Line: {
         layout.kind = "line";
-        const int n = std::max(2, ps.samples);
+        const int n = static_cast<int>(v["samples"]);  // >= 2 (its block)
         for (int s = 0; s < n; ++s) {
           if ((s & 4095) == 4095) poll_cancel();
           Vec<D> p;
@@ -98,8 +101,8 @@ ProbeRecorder<D>::ProbeRecorder(const CaseSpec& spec, const Simulation<D>& sim) 
         break;
       case ProbeKind::ColumnHeight:
         layout.kind = "column_height";
-        t.strip_lo = ps.wall_x;
-        t.strip_hi = ps.wall_x + (ps.strip_width > 0 ? ps.strip_width : 2.0 * dx_);
+        t.strip_lo = v["wall_x"];
+        t.strip_hi = v["wall_x"] + (v["strip_width"] > 0 ? v["strip_width"] : 2.0 * dx_);
         layout.quantities.push_back({"height", "m", 1});
         break;
       case ProbeKind::Force:

@@ -120,12 +120,12 @@ TEST(ParseValid, FullCaseValues) {
   EXPECT_EQ(s.probes[0].kind, ProbeKind::Particle);
   EXPECT_EQ(s.probes[0].fields, (std::vector<std::string>{"displacement", "velocity"}));
   EXPECT_EQ(s.probes[1].kind, ProbeKind::Line);
-  EXPECT_EQ(s.probes[1].samples, 20);
+  EXPECT_EQ(s.probes[1].parameters["samples"], 20);
   EXPECT_DOUBLE_EQ(s.probes[1].to[1], 0.5);
   EXPECT_EQ(s.probes[1].fields, (std::vector<std::string>{"velocity", "pressure"}));
   EXPECT_EQ(s.probes[2].kind, ProbeKind::SurgeFront);
   EXPECT_EQ(s.probes[3].kind, ProbeKind::ColumnHeight);
-  EXPECT_DOUBLE_EQ(s.probes[3].strip_width, 0.0);
+  EXPECT_DOUBLE_EQ(s.probes[3].parameters["strip_width"], 0.0);
   EXPECT_EQ(s.probes[3].json_pointer, "/probes/3");
 
   EXPECT_EQ(s.output.snapshot_times, (std::vector<double>{0.1, 0.5}));  // sorted
@@ -156,7 +156,7 @@ TEST(ParseValid, MinimalCaseGetsDefaults) {
   EXPECT_DOUBLE_EQ(s.time_step.fixed_dt, 1e-4);
   EXPECT_EQ(s.probes[0].fields, (std::vector<std::string>{"displacement", "velocity"}));
   EXPECT_EQ(s.probes[1].fields, (std::vector<std::string>{"velocity"}));
-  EXPECT_EQ(s.probes[1].samples, 50);
+  EXPECT_EQ(s.probes[1].parameters["samples"], 50);
   EXPECT_TRUE(s.output.snapshot_times.empty());
   EXPECT_TRUE(s.output.snapshot_fields.empty());
   EXPECT_TRUE(s.limits.stop_on_wall_crossing);

@@ -194,11 +194,11 @@ std::map<std::string, Row> rows() {
   add("/definitions/time_step/dt_min", adaptive,
       [](const CaseSpec& s) { return json(s.time_step.dt_min); });
   add("/definitions/probe/samples", {{"probes", {{{"name", "l"}, {"type", "line"}, {"from", {0.1, 0.1}}, {"to", {0.9, 0.1}}}}}},
-      [](const CaseSpec& s) { return json(s.probes[0].samples); });
+      [](const CaseSpec& s) { return json(static_cast<int>(s.probes[0].parameters["samples"])); });
   add("/definitions/probe/wall_x", {{"probes", {{{"name", "c"}, {"type", "column_height"}}}}},
-      [](const CaseSpec& s) { return json(s.probes[0].wall_x); });
+      [](const CaseSpec& s) { return json(s.probes[0].parameters["wall_x"]); });
   add("/definitions/probe/strip_width", {{"probes", {{{"name", "c"}, {"type", "column_height"}}}}},
-      [](const CaseSpec& s) { return json(s.probes[0].strip_width); });
+      [](const CaseSpec& s) { return json(s.probes[0].parameters["strip_width"]); });
   add("/definitions/quantity/reduction", json::object(),
       nullptr);
   return t;

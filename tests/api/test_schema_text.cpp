@@ -9,7 +9,9 @@
 #include "api/case_parser.hpp"
 #include "api/json_pointer.hpp"
 #include "api/registry_schema.hpp"
+#include "api/validation_error.hpp"
 #include "api/study_spec.hpp"
+#include "core/sim/probe_types.hpp"
 
 namespace {
 
@@ -108,4 +110,37 @@ TEST(SchemaText, TheCaseAndStudySchemasShareTheQuantityDefinition) {
   const json c = json::parse(liqsph::api::case_schema_text());
   const json s = json::parse(liqsph::api::study_schema_text());
   EXPECT_EQ(c.at("definitions").at("quantity"), s.at("definitions").at("quantity"));
+}
+
+// Each probe type's numeric members come from its block (core/sim/probe_types.cpp): the schema
+// lists them, with the bounds, in the clause of that type only, and the mapping fills their
+// defaults.
+TEST(SchemaText, ProbeTypesCarryTheirParameterBlocks) {
+  const json schema = json::parse(liqsph::api::case_schema_text());
+  const json& probe = schema["definitions"]["probe"];
+  ASSERT_EQ(probe["properties"]["type"]["enum"].size(), liqsph::probe_types().size());
+  for (const auto& type : liqsph::probe_types())
+    for (const auto& p : type.parameters) {
+      const std::string name(p.name);
+      EXPECT_EQ(probe["properties"][name]["maximum"].get<double>(), p.maximum) << name;
+      EXPECT_EQ(probe["properties"][name]["type"], p.integer ? "integer" : "number") << name;
+      for (const json& clause : probe["allOf"])
+        EXPECT_EQ(clause["then"]["properties"].contains(name), clause["if"]["properties"]["type"]["const"] == type.name)
+            << name << " in " << clause["if"].dump();
+    }
+}
+
+TEST(SchemaText, AProbeTypeRefusesAnotherTypesMember) {
+  std::ifstream in(std::string(LIQSPH_SOURCE_DIR) + "/cases/dam-break.json");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  json doc = json::parse(ss.str());
+  doc["probes"] = json::array({{{"name", "front"}, {"type", "surge_front"}, {"samples", 10}}});
+  try {
+    liqsph::api::parse_case(doc.dump());
+    ADD_FAILURE() << "a surge_front probe with samples was accepted";
+  } catch (const liqsph::api::ValidationError& e) {
+    ASSERT_FALSE(e.violations().empty());
+    EXPECT_EQ(e.violations()[0].pointer, "/probes/0/samples");
+  }
 }
