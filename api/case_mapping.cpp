@@ -359,9 +359,10 @@ ProbeSpec map_probe(const json& p, std::size_t index) {
   // the type's numeric members, generically (core/sim/probe_types.cpp declares them)
   params::Values given;
   for (const params::Parameter& q : type->parameters) {
-    const char* key = q.name.data();  // the table's names are literals
+    const std::string key(q.name);
     if (!p.contains(key)) continue;
-    given.set(q.name, q.integer ? static_cast<double>(int_or<long>(p, key, 0, out.json_pointer)) : p[key].get<double>());
+    given.set(q.name, q.integer ? static_cast<double>(int_or<long>(p, key.c_str(), 0, out.json_pointer))
+                                : p[key].get<double>());
   }
   try {
     out.parameters = params::resolve(type->parameters, given, out.json_pointer);

@@ -1,6 +1,7 @@
 #include "api/registry_schema.hpp"
 
 #include <cmath>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 
@@ -35,6 +36,13 @@ ordered_json parameter_schema(const params::Parameter& p, std::string_view owner
   return s;
 }
 
+// Whether model m takes shared block i (the order of `kSharedBlocks`).
+const char* const kSharedBlocks[] = {"yield_stress", "regularisation", "recovery"};
+rheology::Takes takes_block(const rheology::ModelEntry& m, std::size_t i) {
+  const rheology::Takes takes[] = {m.shared.yield_stress, m.shared.regularisation, m.shared.recovery};
+  return takes[i];
+}
+
 bool same_parameter(const params::Parameter& a, const params::Parameter& b) {
   auto eq = [](double x, double y) { return x == y || (std::isnan(x) && std::isnan(y)); };
   return a.unit == b.unit && eq(a.default_value, b.default_value) && a.minimum == b.minimum &&
@@ -44,7 +52,7 @@ bool same_parameter(const params::Parameter& a, const params::Parameter& b) {
 void complete_rheology(ordered_json& schema) {
   ordered_json& r = schema.at("definitions").at("rheology");
   ordered_json& props = r.at("properties");
-  const std::vector<std::string> shared = {"yield_stress", "regularisation", "recovery"};
+  const std::vector<std::string> shared(std::begin(kSharedBlocks), std::end(kSharedBlocks));
   for (const auto& name : shared)
     if (!props.contains(name)) throw std::logic_error("the case schema's rheology lacks the shared block " + name);
 
@@ -72,11 +80,10 @@ void complete_rheology(ordered_json& schema) {
         props[std::string(p.name)] = parameter_schema(p, m.name);
       }
     }
-    const rheology::Takes takes[] = {m.shared.yield_stress, m.shared.regularisation, m.shared.recovery};
     for (std::size_t i = 0; i < shared.size(); ++i) {
-      if (takes[i] == rheology::Takes::No) continue;
+      if (takes_block(m, i) == rheology::Takes::No) continue;
       admitted[shared[i]] = true;
-      if (takes[i] == rheology::Takes::Required) required.push_back(shared[i]);
+      if (takes_block(m, i) == rheology::Takes::Required) required.push_back(shared[i]);
     }
     ordered_json cond;
     cond["if"] = {{"required", {"model"}}, {"properties", {{"model", {{"const", m.name}}}}}};
@@ -87,10 +94,9 @@ void complete_rheology(ordered_json& schema) {
   for (std::size_t i = 0; i < shared.size(); ++i) {
     std::string takers;
     for (const rheology::ModelEntry& m : rheology::models()) {
-      const rheology::Takes takes[] = {m.shared.yield_stress, m.shared.regularisation, m.shared.recovery};
-      if (takes[i] == rheology::Takes::No) continue;
+      if (takes_block(m, i) == rheology::Takes::No) continue;
       takers += std::string(takers.empty() ? "" : ", ") + "'" + std::string(m.name) + "'" +
-                (takes[i] == rheology::Takes::Required ? " (required)" : "");
+                (takes_block(m, i) == rheology::Takes::Required ? " (required)" : "");
     }
     ordered_json& block = props.at(shared[i]);
     block["description"] = block.at("description").get<std::string>() + " Taken by: " + takers + ".";
