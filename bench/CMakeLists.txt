@@ -34,3 +34,6 @@ endif()
 
 # issue 11: OpenMP wait policy on a loaded machine
 liqsph_solver_bench(bench_omp_wait_policy omp_wait_policy.cpp)
+
+# issue 15: against DualSPHysics on its own dam break (its binary only where an operator supplies it)
+liqsph_solver_bench(bench_dualsphysics_dam_break dualsphysics_dam_break.cpp)

@@ -44,6 +44,9 @@ add_library(liqsph_core STATIC
 target_include_directories(liqsph_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(liqsph_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE PkgConfig::MUPARSER)
 target_compile_options(liqsph_core PRIVATE $<$<CONFIG:Release>:-O3>)
+# No code here reads errno after a math call: without it sqrt is one instruction in the
+# pair loop instead of a call guarded by a branch (issue 15).
+target_compile_options(liqsph_core PRIVATE -fno-math-errno)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/io/CMakeLists.txt)
   add_subdirectory(io)

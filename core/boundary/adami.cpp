@@ -13,6 +13,7 @@
 #include <cmath>
 
 #include "core/boundary/wall_treatment.hpp"
+#include "core/parallel_loops.hpp"
 #include "core/kernels/kernels.hpp"
 #include "core/physics/tait.hpp"
 
@@ -64,7 +65,7 @@ void copy_fluid_viscous_velocity(WallFieldContext<D>& c) {
   const auto& fluid = *c.fluid;
   const auto& v = c.particles->v_eval;
   const std::int64_t n = static_cast<std::int64_t>(fluid.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kLightLoopMinParallel)
   for (std::int64_t k = 0; k < n; ++k) out[fluid[k]] = v[fluid[k]];
 }
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/parallel_loops.hpp"
+
 namespace liqsph {
 
 namespace {
@@ -35,9 +37,11 @@ WallCrossing wall_pass(WallPassContext<D>& c) {
   std::int32_t first = -1;
   const std::int64_t n = static_cast<std::int64_t>(fluid.size());
 
-#pragma omp parallel for schedule(static) reduction(+ : crossings)
+  // with near_wall, most particles are skipped and the loop is light (core/parallel_loops.hpp)
+#pragma omp parallel for schedule(static) if (!c.near_wall || n >= kLightLoopMinParallel) reduction(+ : crossings)
   for (std::int64_t k = 0; k < n; ++k) {
     const std::uint32_t i = fluid[k];
+    if (c.near_wall && !c.near_wall[i]) continue;
     Vec<D> f = Vec<D>::Zero();
     double nearest2 = reach2;
     std::int64_t nearest = -1;

@@ -54,6 +54,10 @@ struct WallPassContext {
   const WallSet<D>* walls = nullptr;
   std::optional<LennardJonesSpec> lj;  // with r0 resolved; absent = monitor only
   double spacing = 0.0;
+  // Where set (the pair loop's near_wall, core/physics/pair_terms.hpp): only the fluid
+  // slots marked 1 have a wall particle within the pass's reach. The simulation sets it when
+  // the walls are SPH particles and the reach is shorter than the kernel support.
+  const std::uint8_t* near_wall = nullptr;
 };
 
 // Adds the LJ force to P.a (when configured) and returns the wall crossings found.

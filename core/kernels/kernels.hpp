@@ -6,6 +6,9 @@
 // Every kernel provides, for q = r/h:
 //   support()            radius of compact support in units of h
 //   sigma(), shape(q)    W = sigma / h^D shape(q); dshape(q) = d shape / dq
+//   dshape_over_q(q)     dshape(q) / q, written without the division where the shape allows:
+//                        the pair loop's grad W = x_ij (sigma/h^(D+2)) dshape_over_q(q)
+//                        then needs no 1/r (issue 15)
 //   w(q, h), dw(q, h)    W and dW/dr (not dW/dq), for code off the hot path
 // The normalisation constants are chosen so that the integral of W over space is 1
 // (eq. 3.3); tests check that by lattice sums in 2D and 3D.
@@ -48,6 +51,11 @@ struct Quintic {
     if (q < 1.0) s -= 75.0 * c * c * c * c;
     return s;
   }
+  // inside q < 1 the three quartics sum to -120 q + 120 q^3 - 50 q^4
+  static double dshape_over_q(double q) {
+    if (q < 1.0) return -120.0 + q * q * (120.0 - 50.0 * q);
+    return dshape(q) / q;
+  }
 };
 
 // Cubic B-spline (Monaghan & Lattanzio 1985). Support 2h.
@@ -75,6 +83,10 @@ struct CubicSpline {
     if (q < 1.0) return -3.0 * q + 2.25 * q * q;
     const double b = 2.0 - q;
     return -0.75 * b * b;
+  }
+  static double dshape_over_q(double q) {
+    if (q < 1.0) return -3.0 + 2.25 * q;
+    return dshape(q) / q;
   }
 };
 
@@ -105,6 +117,12 @@ struct WendlandC2 {
     if constexpr (D == 1) return -3.0 * q * t * t;
     else return -5.0 * q * t * t * t;
   }
+  static double dshape_over_q(double q) {
+    if (q >= 2.0) return 0.0;
+    const double t = 1.0 - 0.5 * q;
+    if constexpr (D == 1) return -3.0 * t * t;
+    else return -5.0 * t * t * t;
+  }
 };
 
 // Gaussian, thesis eq. 3.10: W = alpha_D exp(-q^2), truncated at 3h. The truncation drops
@@ -125,6 +143,7 @@ struct Gaussian {
   }
   static double shape(double q) { return q >= 3.0 ? 0.0 : std::exp(-q * q); }
   static double dshape(double q) { return q >= 3.0 ? 0.0 : -2.0 * q * std::exp(-q * q); }
+  static double dshape_over_q(double q) { return q >= 3.0 ? 0.0 : -2.0 * std::exp(-q * q); }
 };
 
 // W and dW/dr from a kernel's dimensionless shape: W = sigma/h^D shape(q), q = r/h.

@@ -74,6 +74,7 @@ class CellGrid {
     const std::size_t n = x.size();
     cell_id_.resize(n);
     sorted_.resize(n);
+    rank_.resize(n);
     std::fill(cell_start_.begin(), cell_start_.end(), 0u);
     for (std::size_t i = 0; i < n; ++i) {
       cell_id_[i] = linear(cell_of(x[i]));
@@ -81,11 +82,18 @@ class CellGrid {
     }
     for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
     cursor_.assign(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) sorted_[cursor_[cell_id_[i]]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t k = cursor_[cell_id_[i]]++;
+      sorted_[k] = static_cast<std::uint32_t>(i);
+      rank_[i] = k;
+    }
   }
 
   // Particle indices in cell order: the permutation that reorders storage by cell.
   const std::vector<std::uint32_t>& sorted() const { return sorted_; }
+  // The inverse: rank()[i] is particle i's place in sorted(). The symmetric pair loop takes
+  // a pair from the particle of lower rank.
+  const std::vector<std::uint32_t>& rank() const { return rank_; }
 
   // A contiguous run [begin, end) of sorted() whose particles are seen shifted by `shift`.
   struct Range {
@@ -165,7 +173,7 @@ class CellGrid {
   V lo_ = V::Zero(), length_ = V::Ones(), inv_cell_ = V::Ones();
   std::array<int, D> n_{}, stride_{};
   std::array<bool, D> periodic_{};
-  std::vector<std::uint32_t> cell_start_, cursor_, cell_id_, sorted_;
+  std::vector<std::uint32_t> cell_start_, cursor_, cell_id_, sorted_, rank_;
 };
 
 }  // namespace liqsph

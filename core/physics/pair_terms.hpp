@@ -41,6 +41,8 @@
 //               g is the start's g / M; on the start's lattice every psi_ij is zero to
 //               round-off, so the term leaves still water alone
 //   body_force      the accumulator starts at g
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -85,6 +87,13 @@ inline std::vector<std::string> pair_term_names(unsigned mask) {
   return names;
 }
 
+// What one thread adds to one fluid particle in the symmetric pair loop below.
+template <int D>
+struct PairPartial {
+  Vec<D> a = Vec<D>::Zero(), xs = Vec<D>::Zero();
+  double drho = 0.0, diff = 0.0;
+};
+
 template <int D>
 struct PairContext {
   ParticleSet<D>* particles = nullptr;
@@ -106,8 +115,31 @@ struct PairContext {
   // particles (core/boundary/wall_treatment.hpp), v_eval elsewhere; null: v_eval.
   const Vec<D>* viscous_velocity = nullptr;
   unsigned executed_mask = ~0u;  // written by the loop that ran: the mask it was built with
+  // Where set, the loop writes 1 at each fluid slot with a wall particle within the support
+  // and 0 elsewhere: the wall-crossing monitor then visits those particles only.
+  std::uint8_t* near_wall = nullptr;
+
+  // Scratch the loop keeps between steps (so that it does not allocate): per particle
+  // p/rho^2, m/rho and the Fourtakas slope, and one PairPartial per thread and slot, zero
+  // between calls (the loop clears what it reads).
+  std::vector<double> p_over_rho2, volume, ddt_slope;
+  std::vector<PairPartial<D>> partial;
+  std::size_t scratch_bytes() const {
+    return (p_over_rho2.capacity() + volume.capacity() + ddt_slope.capacity()) * sizeof(double) +
+           partial.capacity() * sizeof(PairPartial<D>);
+  }
 };
 
+// The pair loop takes each pair once (Newton's third law; issue 15): a fluid particle i
+// visits its fluid neighbours j that come after it in the cell order (grid rank), and adds
+// to j what the pair gives j, with i and j swapped in every term: the pressure, artificial
+// viscosity, Morris and stress terms are antisymmetric in ij, continuity and the Molteni
+// diffusion symmetric, and the Fourtakas psi_ji is computed on j's own hydrostatic profile.
+// Wall neighbours are taken from the fluid side only, as walls carry no rates. Each thread
+// adds into a partial sum of its own (no two threads write one slot), and the partials are
+// summed per particle at the end, so a run is reproducible for a given thread count. The
+// sums run in another order than a loop over every (i, j) would: they agree with it to
+// round-off (tests/core/pair_symmetry_test.cpp holds them to 1e-10 of the largest term).
 template <int D, class K, unsigned Mask>
 void pair_forces(PairContext<D>& c) {
   using V = Vec<D>;
@@ -115,10 +147,19 @@ void pair_forces(PairContext<D>& c) {
   using Range = typename CellGrid<D>::Range;
   ParticleSet<D>& P = *c.particles;
   const auto& fluid = *c.fluid;
+  constexpr bool kFourtakas_possible = (Mask & kDensityDiffusion) != 0;
+  const bool fourtakas = kFourtakas_possible && c.ddt_fourtakas;
   const double h = c.h, radius2 = (c.support * h) * (c.support * h);
   const double eta2 = c.eta2;
   const double inv_h = 1.0 / h;
-  const double wn = K::norm(h), gn = wn * inv_h;  // W = wn shape(q), dW/dr = gn dshape(q)
+  // W = wn shape(q); grad W = x_ij dW/dr / r = x_ij (wn / h^2) dshape(q) / q
+  const double wn = K::norm(h), gq = wn * inv_h * inv_h;
+  const std::size_t N = P.size();
+  const int max_threads = omp_get_max_threads();
+  c.p_over_rho2.resize(N);
+  if constexpr ((Mask & kDensityDiffusion) != 0) c.volume.resize(N);
+  if (fourtakas) c.ddt_slope.resize(N);
+  if (c.partial.size() < N * static_cast<std::size_t>(max_threads)) c.partial.resize(N * max_threads);
   // Raw pointers: the accumulators below stay in registers when the compiler can see
   // that nothing in the loop writes through these arrays.
   const V* __restrict X = P.x.data();
@@ -130,91 +171,171 @@ void pair_forces(PairContext<D>& c) {
   [[maybe_unused]] const double* __restrict Mu = P.mu.data();
   [[maybe_unused]] const double* __restrict C0 = P.c0.data();
   [[maybe_unused]] const M* __restrict E = P.strain_rate.data();
-  [[maybe_unused]] const ParticleKind* __restrict Kind = P.kind.data();
+  const ParticleKind* __restrict Kind = P.kind.data();
   [[maybe_unused]] const V* __restrict WallN = P.wall_normal.data();
   [[maybe_unused]] const double* __restrict WallD = P.wall_depth.data();
   [[maybe_unused]] const double* __restrict Rho0 = P.rho0.data();
   [[maybe_unused]] const double* __restrict Gam = P.gamma.data();
   [[maybe_unused]] const double ddt_eta2 = 0.01 * h * h;
+  double* __restrict Pr2 = c.p_over_rho2.data();
+  [[maybe_unused]] double* __restrict Vol = c.volume.data();
+  [[maybe_unused]] double* __restrict Slope = c.ddt_slope.data();
+  PairPartial<D>* __restrict partial = c.partial.data();
   const std::uint32_t* __restrict sorted = c.grid->sorted().data();
-  const std::int64_t n = static_cast<std::int64_t>(fluid.size());
+  const std::uint32_t* __restrict rank = c.grid->rank().data();
+  const std::int64_t n = static_cast<std::int64_t>(fluid.size()), n_all = static_cast<std::int64_t>(N);
 
-#pragma omp parallel for schedule(static)
-  for (std::int64_t k = 0; k < n; ++k) {
-    const std::uint32_t i = fluid[k];
-    const V xi = X[i], vi = Vel[i];
-    const double rhoi = Rho[i];
-    const double pi_r2 = Prs[i] / (rhoi * rhoi);
-    [[maybe_unused]] const double mui = Mu[i], ci = C0[i];
-    [[maybe_unused]] M si = M::Zero();
-    if constexpr ((Mask & kViscStress) != 0) si = E[i] * (mui / (rhoi * rhoi));
-    V acc = c.gravity;
-    [[maybe_unused]] double drho = 0.0;
-    [[maybe_unused]] V xs = V::Zero();
-    [[maybe_unused]] double diff = 0.0;  // density diffusion sum, times 2 delta h c0_i at the end
-    [[maybe_unused]] const DiffusionAtParticle ddt(
-        (Mask & kDensityDiffusion) != 0 && c.ddt_fourtakas, rhoi, Rho0[i], Gam[i], ci);
-
-    Range ranges[CellGrid<D>::kMaxRanges];
-    const int nr = c.grid->neighbour_ranges(xi, ranges);
-    for (int rr = 0; rr < nr; ++rr) {
-      const V origin = xi - ranges[rr].shift;
-      for (std::uint32_t kk = ranges[rr].begin; kk < ranges[rr].end; ++kk) {
-        const std::uint32_t j = sorted[kk];
-        const V xij = origin - X[j];
-        const double r2 = xij.squaredNorm();
-        if (r2 >= radius2 || j == i) continue;
-        const double r = std::sqrt(r2), q = r * inv_h;
-        const V gw = xij * (gn * K::dshape(q) / r);
-        const double mj = Mass[j], rhoj = Rho[j];
-        acc -= (mj * (pi_r2 + Prs[j] / (rhoj * rhoj))) * gw;
-        if constexpr ((Mask & (kContinuity | kViscMorris | kArtificialViscosity | kXsph)) != 0) {
-          const V vij = vi - Vel[j];
-          if constexpr ((Mask & kContinuity) != 0) drho += mj * vij.dot(gw);
-          if constexpr ((Mask & kDensityDiffusion) != 0) {
-            if (Kind[j] == ParticleKind::Fluid) {
-              const double psi = ddt.psi(rhoj, c.ddt_gravity.dot(xij));
-              diff += psi * (mj / rhoj) * xij.dot(gw) / (r2 + ddt_eta2);
-            }
-          }
-          if constexpr ((Mask & kViscMorris) != 0) {
-            double beta = 1.0;
-            if constexpr ((Mask & kMorrisNoSlip) != 0) {
-              if (Kind[j] == ParticleKind::Wall) beta = no_slip_beta<D>(WallN[j], WallD[j], xij, c.beta_max);
-            }
-            const double muj = neighbour_viscosity(mui, Mu[j], Kind[j] == ParticleKind::Wall);
-            const double mu_pair = morris_pair_viscosity<(Mask & kHarmonicMean) != 0>(mui, muj);
-            acc += (beta * mj * mu_pair * xij.dot(gw) / (rhoi * rhoj * (r2 + eta2))) * (vi - VelVisc[j]);
-          }
-          if constexpr ((Mask & kArtificialViscosity) != 0) {
-            const double vx = vij.dot(xij);
-            if (vx < 0.0) {
-              const double phi = h * vx / (r2 + c.av_phi2);
-              const double pi_ij = (-c.av_alpha * 0.5 * (ci + C0[j]) * phi + c.av_beta * phi * phi) /
-                                   (0.5 * (rhoi + rhoj));
-              acc -= (mj * pi_ij) * gw;
-            }
-          }
-          if constexpr ((Mask & kXsph) != 0) {
-            if (c.xsph_over_walls || Kind[j] == ParticleKind::Fluid)
-              xs -= (mj * wn * K::shape(q) / (0.5 * (rhoi + rhoj))) * vij;
-          }
-        }
-        if constexpr ((Mask & kViscStress) != 0) {
-          const bool wall = Kind[j] == ParticleKind::Wall;
-          const double muj = neighbour_viscosity(mui, Mu[j], wall);
-          M sj = E[j] * (muj / (rhoj * rhoj));
-          if constexpr ((Mask & kMorrisNoSlip) != 0)
-            if (wall) sj = E[i] * (muj / (rhoj * rhoj));
-          acc += mj * ((si + sj) * gw);
-        }
+#pragma omp parallel
+  {
+    const int threads = omp_get_num_threads();
+    PairPartial<D>* __restrict mine = partial + N * static_cast<std::size_t>(omp_get_thread_num());
+    // per particle, once: p/rho^2 (eq. 3.22), m/rho and the hydrostatic slope of delta-SPH
+#pragma omp for schedule(static)
+    for (std::int64_t j = 0; j < n_all; ++j) {
+      Pr2[j] = Prs[j] / (Rho[j] * Rho[j]);
+      if constexpr ((Mask & kDensityDiffusion) != 0) {
+        Vol[j] = Mass[j] / Rho[j];
+        if (fourtakas && Kind[j] == ParticleKind::Fluid) Slope[j] = hydrostatic_slope(Rho[j], Rho0[j], Gam[j], C0[j]);
       }
     }
 
-    P.a[i] = acc;
-    if constexpr ((Mask & kDensityDiffusion) != 0) drho += c.ddt_2delta_h * ci * diff;
-    if constexpr ((Mask & kContinuity) != 0) P.drho[i] = drho;
-    if constexpr ((Mask & kXsph) != 0) P.xsph[i] = c.xsph_epsilon * xs;
+#pragma omp for schedule(static)
+    for (std::int64_t k = 0; k < n; ++k) {
+      const std::uint32_t i = fluid[k], ri = rank[i];
+      const V xi = X[i], vi = Vel[i];
+      const double rhoi = Rho[i], mi = Mass[i];
+      const double pr2_i = Pr2[i];
+      [[maybe_unused]] const double mui = Mu[i], ci = C0[i];
+      [[maybe_unused]] M si = M::Zero();
+      if constexpr ((Mask & kViscStress) != 0) si = E[i] * (mui / (rhoi * rhoi));
+      V acc = V::Zero();
+      [[maybe_unused]] double drho = 0.0;
+      [[maybe_unused]] V xs = V::Zero();
+      [[maybe_unused]] double diff = 0.0;  // density diffusion sum, times 2 delta h c0_i at the end
+      [[maybe_unused]] double slope_i = 0.0, g1_i = 0.0, vol_i = 0.0;
+      bool sees_wall = false;
+      if constexpr ((Mask & kDensityDiffusion) != 0) {
+        vol_i = Vol[i];
+        if (fourtakas) slope_i = Slope[i], g1_i = Gam[i] - 1.0;
+      }
+
+      Range ranges[CellGrid<D>::kMaxRanges];
+      const int nr = c.grid->neighbour_ranges(xi, ranges);
+      for (int rr = 0; rr < nr; ++rr) {
+        const V origin = xi - ranges[rr].shift;
+        for (std::uint32_t kk = ranges[rr].begin; kk < ranges[rr].end; ++kk) {
+          const std::uint32_t j = sorted[kk];
+          const bool wall = Kind[j] != ParticleKind::Fluid;
+          if (kk <= ri && !wall) continue;  // this fluid pair is j's to take (and j == i)
+          const V xij = origin - X[j];
+          const double r2 = xij.squaredNorm();
+          if (r2 >= radius2) continue;
+          sees_wall |= wall;
+          const double q = std::sqrt(r2) * inv_h;
+          const V gw = xij * (gq * K::dshape_over_q(q));
+          const double mj = Mass[j], rhoj = Rho[j];
+          PairPartial<D>& pj = mine[j];  // written only when j is fluid
+          {
+            const V f = (pr2_i + Pr2[j]) * gw;
+            acc -= mj * f;
+            if (!wall) pj.a += mi * f;
+          }
+          if constexpr ((Mask & (kContinuity | kViscMorris | kArtificialViscosity | kXsph)) != 0) {
+            const V vij = vi - Vel[j];
+            if constexpr ((Mask & kContinuity) != 0) {
+              const double vg = vij.dot(gw);
+              drho += mj * vg;
+              if (!wall) pj.drho += mi * vg;
+            }
+            if constexpr ((Mask & kDensityDiffusion) != 0) {
+              if (!wall) {
+                const double fw = xij.dot(gw) / (r2 + ddt_eta2);
+                double psi_ij, psi_ji;
+                if (fourtakas) {
+                  const double gx = c.ddt_gravity.dot(xij);
+                  psi_ij = rhoi * hydrostatic_ratio(slope_i * gx, g1_i) - rhoj;
+                  psi_ji = rhoj * hydrostatic_ratio(-Slope[j] * gx, Gam[j] - 1.0) - rhoi;
+                } else {
+                  psi_ij = rhoi - rhoj;
+                  psi_ji = -psi_ij;
+                }
+                diff += psi_ij * Vol[j] * fw;
+                pj.diff += psi_ji * vol_i * fw;
+              }
+            }
+            if constexpr ((Mask & kViscMorris) != 0) {
+              double beta = 1.0;
+              if constexpr ((Mask & kMorrisNoSlip) != 0) {
+                if (wall) beta = no_slip_beta<D>(WallN[j], WallD[j], xij, c.beta_max);
+              }
+              const double muj = neighbour_viscosity(mui, Mu[j], wall);
+              const double mu_pair = morris_pair_viscosity<(Mask & kHarmonicMean) != 0>(mui, muj);
+              // a fluid neighbour's viscous velocity is its v_eval (wall_treatment.hpp)
+              const V f = (mu_pair * xij.dot(gw) / (rhoi * rhoj * (r2 + eta2))) * (vi - VelVisc[j]);
+              acc += (beta * mj) * f;
+              if (!wall) pj.a -= mi * f;
+            }
+            if constexpr ((Mask & kArtificialViscosity) != 0) {
+              const double vx = vij.dot(xij);
+              if (vx < 0.0) {
+                // Pi_ij = (-alpha c_ij phi + beta phi^2) / rho_ij, phi = h vx / (r^2 + phi^2),
+                // eq. 3.30, with one division
+                const double d1 = r2 + c.av_phi2, rho_ij = 0.5 * (rhoi + rhoj);
+                const double inv = 1.0 / (d1 * rho_ij);
+                const double phi = h * vx * rho_ij * inv;
+                const double pi_ij = phi * (-c.av_alpha * 0.5 * (ci + C0[j]) + c.av_beta * phi) * d1 * inv;
+                const V f = pi_ij * gw;
+                acc -= mj * f;
+                if (!wall) pj.a += mi * f;
+              }
+            }
+            if constexpr ((Mask & kXsph) != 0) {
+              if (c.xsph_over_walls || !wall) {
+                const V f = (wn * K::shape(q) / (0.5 * (rhoi + rhoj))) * vij;
+                xs -= mj * f;
+                if (!wall) pj.xs += mi * f;
+              }
+            }
+          }
+          if constexpr ((Mask & kViscStress) != 0) {
+            const double muj = neighbour_viscosity(mui, Mu[j], wall);
+            M sj = E[j] * (muj / (rhoj * rhoj));
+            if constexpr ((Mask & kMorrisNoSlip) != 0)
+              if (wall) sj = E[i] * (muj / (rhoj * rhoj));
+            const V f = (si + sj) * gw;
+            acc += mj * f;
+            if (!wall) pj.a -= mi * f;
+          }
+        }
+      }
+      if (c.near_wall) c.near_wall[i] = sees_wall;
+      PairPartial<D>& pi = mine[i];
+      pi.a += acc;
+      if constexpr ((Mask & kContinuity) != 0) pi.drho += drho;
+      if constexpr ((Mask & kDensityDiffusion) != 0) pi.diff += diff;
+      if constexpr ((Mask & kXsph) != 0) pi.xs += xs;
+    }
+
+    // the partial sums of every thread, cleared as they are read
+#pragma omp for schedule(static)
+    for (std::int64_t k = 0; k < n; ++k) {
+      const std::uint32_t i = fluid[k];
+      PairPartial<D> sum;
+      for (int t = 0; t < threads; ++t) {
+        PairPartial<D>& p = partial[N * static_cast<std::size_t>(t) + i];
+        sum.a += p.a;
+        sum.drho += p.drho;
+        sum.diff += p.diff;
+        sum.xs += p.xs;
+        p = PairPartial<D>{};
+      }
+      P.a[i] = c.gravity + sum.a;
+      if constexpr ((Mask & kContinuity) != 0) {
+        if constexpr ((Mask & kDensityDiffusion) != 0) P.drho[i] = sum.drho + c.ddt_2delta_h * C0[i] * sum.diff;
+        else P.drho[i] = sum.drho;
+      }
+      if constexpr ((Mask & kXsph) != 0) P.xsph[i] = c.xsph_epsilon * sum.xs;
+    }
   }
   c.executed_mask = Mask;
 }

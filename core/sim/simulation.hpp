@@ -214,6 +214,7 @@ class Simulation {
   std::unique_ptr<WallTreatment<D>> wall_treatment_;
   WallFieldContext<D> wall_ctx_;
   std::vector<Vec<D>> viscous_velocity_;
+  std::vector<std::uint8_t> near_wall_;  // by slot, from the pair loop, for the wall pass
   std::optional<ModuleClock> shaking_;  // base shaking: sets the pair loop's body force
   bool shaking_active_ = true;
   double shaking_dt_cap_ = std::numeric_limits<double>::infinity();  // s

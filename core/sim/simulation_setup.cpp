@@ -342,6 +342,15 @@ void Simulation<D>::compile_pipeline() {
     } else {
       wall_clock_.emplace("walls.crossing_monitor");
     }
+    // The pass looks max(r0, 1.5 dx) around each fluid particle for the wall particles, which
+    // are SPH particles at the same places when the walls interact: inside the support, the
+    // pair loop knows which fluid particles have one (issue 15: the pass was a second
+    // neighbour search over all the fluid every step).
+    const double reach = std::max(lj_ ? lj_->cutoff : 0.0, kWallPassReach * dx_);
+    if (spec_.walls.sph_interaction && reach < support_ * h_) {
+      near_wall_.assign(P_.size(), 0);
+      pair_ctx_.near_wall = near_wall_.data();
+    }
   }
 
   rheo_ctx_.particles = &P_;

@@ -14,6 +14,9 @@
 // read between steps as built from the same x.
 // Everything else (kernel, walls and their grid, pair-loop contexts) is a function of the
 // case alone and is rebuilt by the constructor.
+#include <omp.h>
+
+#include <algorithm>
 #include <string>
 
 #include "core/sim/checkpoint.hpp"
@@ -151,8 +154,12 @@ std::size_t Simulation<D>::state_bytes() const {
   // for_each_array only reads here; it is non-const because reorder and restore write
   const_cast<ParticleSet<D>&>(P_).for_each_array(
       [&](const char*, const auto& f) { bytes += f.capacity() * sizeof(f[0]); });
-  // the cell grid: two offsets per cell, and a cell index and a slot per particle
-  bytes += 2 * (grid_.cell_count() + 1) * sizeof(std::uint32_t) + 2 * P_.size() * sizeof(std::uint32_t);
+  // the cell grid: two offsets per cell, and a cell index, a slot and a rank per particle
+  bytes += 2 * (grid_.cell_count() + 1) * sizeof(std::uint32_t) + 3 * P_.size() * sizeof(std::uint32_t);
+  // the pair loop's scratch (core/physics/pair_terms.hpp), as it will be once it has run:
+  // three doubles per particle and one partial sum per thread and particle
+  bytes += std::max(pair_ctx_.scratch_bytes(),
+                    P_.size() * (3 * sizeof(double) + static_cast<std::size_t>(omp_get_max_threads()) * sizeof(PairPartial<D>)));
   // the reorder's scratch: one buffer of the widest element type
   bytes += P_.size() * sizeof(Mat<D>);
   return bytes;

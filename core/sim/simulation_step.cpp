@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/parallel_loops.hpp"
 #include "core/physics/tait.hpp"
 #include "core/sim/simulation.hpp"
 
@@ -20,7 +21,7 @@ void Simulation<D>::evaluate_forces() {
   if (strain_) strain_->run([&] { strain_rate<D>(pre_ctx_); });
   eos_.run([&] {
     const std::int64_t n = static_cast<std::int64_t>(fluid_.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kLightLoopMinParallel)
     for (std::int64_t k = 0; k < n; ++k) {
       const auto i = fluid_[k];
       P_.p[i] = tait_pressure(P_.rho_eval[i], P_.rho0[i], P_.B[i], P_.gamma[i]);  // eq. 3.23
@@ -36,7 +37,7 @@ void Simulation<D>::evaluate_forces() {
   pair_.run([&] { pair_fn_(pair_ctx_); });
   if (wall_clock_) {
     wall_clock_->run([&] {
-      WallPassContext<D> wc{&P_, &fluid_, &*walls_, lj_, dx_};
+      WallPassContext<D> wc{&P_, &fluid_, &*walls_, lj_, dx_, pair_ctx_.near_wall};
       last_crossing_ = wall_pass<D>(wc);
     });
   }
@@ -127,7 +128,7 @@ std::optional<StopReason> Simulation<D>::step() {
 
   if (!implicit_) {
     kick_drift_.run([&] {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kLightLoopMinParallel)
       for (std::int64_t k = 0; k < n; ++k) {
         const auto i = fluid_[k];
         P_.v[i] += half * P_.a[i];
@@ -147,7 +148,7 @@ std::optional<StopReason> Simulation<D>::step() {
     // dt/2 a^n (which would carry the dt/2 a^n that the viscosity cancels into the strain
     // rate) nor v^{n+1/2} (continuity half a step behind the pressure: unstable acoustics).
     implicit_clock_->run([&] {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kLightLoopMinParallel)
       for (std::int64_t k = 0; k < n; ++k) {
         const auto i = fluid_[k];
         P_.v_eval[i] = P_.v[i];  // v^n, for the predictor below
@@ -156,7 +157,7 @@ std::optional<StopReason> Simulation<D>::step() {
       implicit_->solve(implicit_ctx_, half);
     });
     kick_drift_.run([&] {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kLightLoopMinParallel)
       for (std::int64_t k = 0; k < n; ++k) {
         const auto i = fluid_[k];
         drift(i);
@@ -176,7 +177,7 @@ std::optional<StopReason> Simulation<D>::step() {
   evaluate_forces();
 
   kick_.run([&] {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kLightLoopMinParallel)
     for (std::int64_t k = 0; k < n; ++k) {
       const auto i = fluid_[k];
       P_.v[i] += half * P_.a[i];
@@ -189,7 +190,7 @@ std::optional<StopReason> Simulation<D>::step() {
   if (implicit_) {  // the second viscous half step, at x^{n+1} with mu_eff of this step
     implicit_clock_->run([&] {
       implicit_->solve(implicit_ctx_, half);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kLightLoopMinParallel)
       for (std::int64_t k = 0; k < n; ++k) P_.v_eval[fluid_[k]] = P_.v[fluid_[k]];
     });
   }
@@ -198,7 +199,7 @@ std::optional<StopReason> Simulation<D>::step() {
   // forces were evaluated with.
   if (xsph_velocity_) {
     xsph_velocity_->run([&] {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kLightLoopMinParallel)
       for (std::int64_t k = 0; k < n; ++k) {
         const auto i = fluid_[k];
         P_.v[i] += P_.xsph[i];
@@ -218,7 +219,7 @@ std::optional<StopReason> Simulation<D>::step() {
   monitor_clock_.run([&] {
     double dev = 0, speed2 = 0, acc2 = 0, cmax = 0, numax = 0;
     long bad = 0, outside = 0;
-#pragma omp parallel for schedule(static) reduction(max : dev, speed2, acc2, cmax, numax) reduction(+ : bad, outside)
+#pragma omp parallel for schedule(static) if (n >= kLightLoopMinParallel) reduction(max : dev, speed2, acc2, cmax, numax) reduction(+ : bad, outside)
     for (std::int64_t k = 0; k < n; ++k) {
       const auto i = fluid_[k];
       const double r = P_.rho[i];

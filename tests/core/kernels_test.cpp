@@ -237,6 +237,27 @@ TYPED_TEST(KernelShape, DerivativeMatchesCentralDifference) {
   EXPECT_EQ(K::dw(0.0, 1.0), 0.0);  // radial symmetry: no slope at the centre
 }
 
+// dshape_over_q, which the pair loop uses instead of dshape(q) / r (issue 15), is that
+// ratio: to 1e-13 relative everywhere in the support, finite at q = 0 where it is the
+// limit of the ratio, and zero outside the support. (The quintic's inner piece is a
+// polynomial of its own, -120 + 120 q^2 - 50 q^3: near q = 0 the ratio it is checked against
+// loses digits to cancellation, three terms of order 100 summing to O(q), hence the 1/q.)
+TYPED_TEST(KernelShape, DshapeOverQIsTheRatio) {
+  using K = typename TypeParam::K;
+  int checked = 0;
+  for (double q = 1e-3; q < K::support(); q += 0.00113) {
+    const double ratio = K::dshape(q) / q;
+    ASSERT_NEAR(K::dshape_over_q(q), ratio, 1e-13 * std::max(1.0, std::abs(ratio)) / std::min(1.0, q)) << "q = " << q;
+    ++checked;
+  }
+  EXPECT_GT(checked, 1700);
+  const double tiny = 1e-7;
+  EXPECT_NEAR(K::dshape_over_q(0.0), K::dshape(tiny) / tiny, 1e-5 * std::abs(K::dshape_over_q(0.0)));
+  EXPECT_LT(K::dshape_over_q(0.0), 0.0);
+  EXPECT_EQ(K::dshape_over_q(K::support()), 0.0);
+  EXPECT_EQ(K::dshape_over_q(2.0 * K::support()), 0.0);
+}
+
 // Kernels scale as h^-D (w) and h^-(D+1) (dw) at fixed q.
 TYPED_TEST(KernelShape, ScalesWithH) {
   using K = typename TypeParam::K;

@@ -16,3 +16,8 @@ liqsph_test(sim_bounds_test LABEL unit
 liqsph_test(sim_eta_test LABEL unit
   SOURCES eta_test.cpp
   LIBS liqsph_core)
+
+# Issue 15: the symmetric pair loop against the loop over every pair it replaced.
+liqsph_test(sim_pair_symmetry_test LABEL unit
+  SOURCES pair_symmetry_test.cpp
+  LIBS liqsph_core liqsph_api)

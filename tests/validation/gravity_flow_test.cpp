@@ -112,6 +112,8 @@ TEST(GravityFlow, BinghamFreezesSlopedAtAboutHalfTheViscousSpeed) {
               bingham.summary.viscosity.min, bingham.summary.viscosity.max);
   ASSERT_EQ(viscous.summary.outcome, RunOutcome::Completed);
   ASSERT_EQ(bingham.summary.outcome, RunOutcome::Completed);
+  // the wall impacts compress single particles by about v/c (the case's description)
+  EXPECT_LT(bingham.summary.peak_density_deviation, 0.15);
   EXPECT_LT(viscous.surface_range, 0.006);  // level: within about one particle
   // Bingham: sloped, and no steeper than the yield stress can hold
   const double tau_over_rho_g = 15.0 / (1452.0 * 9.81);

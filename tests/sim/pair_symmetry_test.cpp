@@ -1,0 +1,188 @@
+// The symmetric pair loop (core/physics/pair_terms.hpp: each pair once, Newton's third law,
+// per-thread partial sums) against the loop over every (i, j) it replaced
+// (pair_reference.hpp), on states from real runs: shipped cases stepped a while, then their
+// velocities, densities, pressures, viscosities and strain rates stirred so that every term
+// is far from zero. Every valid combination of terms that the cases compile, in 2D and 3D,
+// with walls, with periodic images, with every kernel whose support the grid covers, and
+// with 1 and 2 threads, must agree to 1e-10 of each field's largest value: the two loops
+// add the same terms in another order, so they differ by round-off only, where a lost or
+// doubled pair would show at 1e-3 or more.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <utility>
+
+#include "core/kernels/kernels.hpp"
+#include "core/sim/simulation.hpp"
+#include "tests/sim/pair_reference.hpp"
+#include "tests/validation/case_files.hpp"
+
+namespace liqsph {
+namespace {
+
+// Deterministic stirring: values that vary from particle to particle.
+double wobble(std::uint32_t i, int salt) { return std::sin(0.7 * i + 1.3 * salt); }
+
+template <int D>
+ParticleSet<D> stirred(const Simulation<D>& sim, double speed, double rho_spread) {
+  ParticleSet<D> P = sim.particles();
+  const std::size_t n = P.size();
+  P.strain_rate.assign(n, Mat<D>::Zero());
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (P.kind[i] == ParticleKind::Fluid) {
+      for (int d = 0; d < D; ++d) P.v_eval[i][d] += speed * wobble(i, d);
+      P.rho_eval[i] *= 1.0 + rho_spread * wobble(i, 5);
+      P.p[i] += 0.5 * P.B[i] * rho_spread * wobble(i, 6);
+    }
+    P.mu[i] = 1e-3 * (1.5 + wobble(i, 7));  // walls too: the loops must both ignore it
+    for (int a = 0; a < D; ++a)
+      for (int b = 0; b <= a; ++b) P.strain_rate[i](a, b) = P.strain_rate[i](b, a) = wobble(i, 10 + 3 * a + b);
+  }
+  return P;
+}
+
+template <int D>
+PairContext<D> context_for(const Simulation<D>& sim, ParticleSet<D>& P, double support, bool fourtakas,
+                           bool xsph_over_walls) {
+  PairContext<D> c;
+  c.particles = &P;
+  c.grid = &sim.grid();
+  c.fluid = &sim.fluid_slots();
+  c.h = sim.smoothing_length();
+  c.support = support;
+  c.gravity = Vec<D>::Zero();
+  c.gravity[D - 1] = -9.81;
+  c.av_alpha = 0.05, c.av_beta = 0.5, c.av_phi2 = std::pow(0.1 * c.h, 2);
+  c.xsph_epsilon = 0.3, c.xsph_over_walls = xsph_over_walls;
+  c.beta_max = 1.5, c.eta2 = std::pow(0.1 * c.h, 2);
+  c.ddt_2delta_h = 0.2 * c.h, c.ddt_fourtakas = fourtakas, c.ddt_gravity = c.gravity;
+  return c;
+}
+
+template <int D>
+double max_norm(const std::vector<Vec<D>>& f, const std::vector<std::uint32_t>& slots) {
+  double m = 0;
+  for (auto i : slots) m = std::max(m, f[i].norm());
+  return m;
+}
+double max_abs(const std::vector<double>& f, const std::vector<std::uint32_t>& slots) {
+  double m = 0;
+  for (auto i : slots) m = std::max(m, std::abs(f[i]));
+  return m;
+}
+
+struct Agreement {
+  double a = 0, drho = 0, xsph = 0;  // largest difference / largest reference value
+};
+
+template <int D, class K, unsigned Mask>
+Agreement compare(const Simulation<D>& sim, const ParticleSet<D>& state, bool fourtakas, bool over_walls, int threads) {
+  ParticleSet<D> fast = state, slow = state;
+  PairContext<D> cf = context_for(sim, fast, K::support(), fourtakas, over_walls);
+  PairContext<D> cs = context_for(sim, slow, K::support(), fourtakas, over_walls);
+  omp_set_num_threads(threads);
+  pair_forces<D, K, Mask>(cf);
+  testing::reference_pair_forces<D, K, Mask>(cs);
+  const auto& fluid = sim.fluid_slots();
+  Agreement g;
+  auto worst = [&](auto diff, double scale) { return scale > 0 ? diff / scale : diff; };
+  double da = 0, dr = 0, dx = 0;
+  for (auto i : fluid) {
+    da = std::max(da, (fast.a[i] - slow.a[i]).norm());
+    dr = std::max(dr, std::abs(fast.drho[i] - slow.drho[i]));
+    dx = std::max(dx, (fast.xsph[i] - slow.xsph[i]).norm());
+  }
+  g.a = worst(da, max_norm<D>(slow.a, fluid));
+  g.drho = worst(dr, max_abs(slow.drho, fluid));
+  g.xsph = worst(dx, max_norm<D>(slow.xsph, fluid));
+  // A second call on the same state gives the same bits: the loop leaves its partial sums
+  // cleared for the next step.
+  ParticleSet<D> again = state;
+  cf.particles = &again;
+  pair_forces<D, K, Mask>(cf);
+  for (auto i : fluid) {
+    EXPECT_EQ(again.a[i], fast.a[i]) << "slot " << i;
+    EXPECT_EQ(again.drho[i], fast.drho[i]) << "slot " << i;
+  }
+  omp_set_num_threads(1);
+  return g;
+}
+
+constexpr unsigned kMasks[] = {
+    0u,
+    kContinuity,
+    kContinuity | kArtificialViscosity | kDensityDiffusion,
+    kContinuity | kViscMorris | kMorrisNoSlip | kHarmonicMean | kXsph,
+    kContinuity | kViscMorris | kArtificialViscosity | kXsph | kDensityDiffusion,
+    kContinuity | kViscStress | kMorrisNoSlip,
+    kViscStress | kXsph,
+};
+
+template <int D, class K, std::size_t... I>
+void compare_all(const Simulation<D>& sim, const ParticleSet<D>& state, const std::string& label,
+                 std::index_sequence<I...>) {
+  auto one = [&](auto mask_constant) {
+    constexpr unsigned mask = decltype(mask_constant)::value;
+    static_assert(valid_pair_mask(mask));
+    for (int threads : {1, 2})
+      for (bool fourtakas : {false, true}) {
+        if (fourtakas && !(mask & kDensityDiffusion)) continue;
+        const bool over_walls = threads == 2;
+        const Agreement g = compare<D, K, mask>(sim, state, fourtakas, over_walls, threads);
+        const std::string where = label + " mask " + std::to_string(mask) + " threads " + std::to_string(threads) +
+                                  (fourtakas ? " fourtakas" : "");
+        EXPECT_LT(g.a, 1e-10) << where;
+        EXPECT_LT(g.drho, 1e-10) << where;
+        EXPECT_LT(g.xsph, 1e-10) << where;
+      }
+  };
+  (one(std::integral_constant<unsigned, kMasks[I]>{}), ...);
+}
+
+template <int D>
+void check_case(const std::string& file, int steps, double speed) {
+  CaseSpec spec = testing::load_case(file);
+  spec.output.snapshot_times.clear();
+  spec.initial_settling.reset();  // the stirring below replaces the settled state anyway
+  Simulation<D> sim(spec);
+  for (int k = 0; k < steps; ++k) ASSERT_FALSE(sim.step().has_value()) << file << " step " << k;
+  const ParticleSet<D> state = stirred(sim, speed, 0.01);
+  constexpr auto masks = std::make_index_sequence<std::size(kMasks)>{};
+  // every kernel whose support fits in the grid the case was built for
+  compare_all<D, kernels::WendlandC2<D>>(sim, state, file + " wendland_c2", masks);
+  compare_all<D, kernels::CubicSpline<D>>(sim, state, file + " cubic_spline", masks);
+  if (kernels::kernel_support(spec.kernel) >= 3.0) {
+    compare_all<D, kernels::Quintic<D>>(sim, state, file + " quintic", masks);
+    compare_all<D, kernels::Gaussian<D>>(sim, state, file + " gaussian", masks);
+  }
+}
+
+// Walls (adami, Morris no-slip) with a free surface, moving.
+TEST(PairSymmetry, MatchesEveryPairLoopOnTheDamBreak) { check_case<2>("gravity-flow-bingham.json", 60, 0.2); }
+
+// Periodic along x, walls top and bottom: pairs across the periodic seam are taken once.
+TEST(PairSymmetry, MatchesEveryPairLoopAcrossPeriodicImages) { check_case<2>("poiseuille.json", 40, 0.01); }
+
+// Periodic in both directions, no walls.
+TEST(PairSymmetry, MatchesEveryPairLoopOnTheDoublyPeriodicVortex) { check_case<2>("taylor-green.json", 20, 0.05); }
+
+// 3D: a tank, stirred.
+TEST(PairSymmetry, MatchesEveryPairLoopIn3D) { check_case<3>("still-water-tank-3d.json", 20, 0.05); }
+
+// The Fourtakas hydrostatic ratio's series (density_diffusion.hpp) is its closed form to
+// round-off where it is used, and the closed form beyond.
+TEST(PairSymmetry, HydrostaticRatioSeriesIsTheClosedForm) {
+  for (double g1 : {0.0, 0.4, 1.0, 6.0, 9.0})
+    for (double y = -5e-3; y <= 5e-3; y += 1.7e-5) {
+      const double exact = g1 == 0.0 ? std::exp(y) : std::pow(1.0 + g1 * y, 1.0 / g1);
+      ASSERT_NEAR(hydrostatic_ratio(y, g1), exact, 1e-15) << "g1 " << g1 << " y " << y;
+    }
+  // where 1 + g1 y <= 0 the profile has no density: zero, as the closed form clamps
+  EXPECT_EQ(hydrostatic_ratio(-0.2, 6.0), 0.0);
+}
+
+}  // namespace
+}  // namespace liqsph
