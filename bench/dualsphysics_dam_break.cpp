@@ -17,7 +17,8 @@
 // For each spacing the program writes the case in the project's format (so that
 // `liqsph run <file>` repeats it), runs it to its end time with 1 and 2 threads, and reports
 // wall time, steps, particle-steps/s, the mean neighbour count, the surge front (largest
-// fluid x + dp/2, as the surge_front probe) and where the time went (the module clocks).
+// fluid x + dp/2, as the surge_front probe), the memory (the simulation's state bytes per
+// particle and the process's peak RSS) and where the time went (the module clocks).
 //
 // Where an operator supplies a DualSPHysics CPU binary and the particle file GenCase made
 // for the same case (the path without extension), each liqsph run is followed by a
@@ -28,6 +29,7 @@
 //       [--repeats 1] [--out bench-out] [--dsph-bin PATH --dsph-case PATH [--dsph-args "..."]]
 // Defaults: dp 0.005 to 2 s and 0.001 to 0.1 s (the table); --end overrides.
 #include <omp.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
@@ -105,7 +107,7 @@ double mean_neighbours(const Simulation<2>& sim) {
 }
 
 struct Measured {
-  double wall = 0, front = 0, neighbours = 0;
+  double wall = 0, front = 0, neighbours = 0, bytes_per_particle = 0;
   long steps = 0;
   std::size_t fluid = 0, total = 0;
   std::vector<ModuleTiming> clocks;
@@ -132,6 +134,7 @@ Measured run_liqsph(const std::string& case_text, int threads) {
   m.front = front + 0.5 * spec.spacing;
   m.neighbours = mean_neighbours(sim);
   m.clocks = sim.module_timings();
+  m.bytes_per_particle = static_cast<double>(sim.state_bytes()) / static_cast<double>(m.total);
   return m;
 }
 
@@ -205,6 +208,10 @@ int main(int argc, char** argv) {
       std::printf("%8g %8zu %7d %7g %8ld %9.2f %12.3e %8.2f %9.5f", dp, m.fluid, threads, end_time, m.steps, m.wall,
                   rate, m.neighbours, m.front);
       if (!dsph.empty()) std::printf(" %10.2f %.2fx", dsph[dsph.size() / 2], dsph[dsph.size() / 2] / m.wall);
+      rusage usage{};
+      ::getrusage(RUSAGE_SELF, &usage);
+      std::printf("\n  memory: %.0f bytes per particle (%zu particles, walls included); peak RSS %.0f MB", m.bytes_per_particle,
+                  m.total, usage.ru_maxrss / 1024.0);
       std::printf("\n  profile:");
       double total = 0;
       for (const auto& c : m.clocks) total += c.seconds;

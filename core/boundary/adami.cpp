@@ -40,17 +40,33 @@ void adami_wall_pressure(WallFieldContext<D>& c) {
     const Vec<D> g = c.gravity;
     const double volume = c.wall_volume;
     const std::int64_t n = static_cast<std::int64_t>(walls.size());
+    const std::uint32_t* sorted = c.grid->sorted().data();
+    const std::uint32_t* walls_before = c.grid->marked_before().empty() ? nullptr : c.grid->marked_before().data();
 #pragma omp parallel for schedule(static)
     for (std::int64_t k = 0; k < n; ++k) {
       const std::uint32_t w = walls[k];
       double sum_w = 0.0, sum_p = 0.0, sum_g = 0.0;
-      c.grid->for_each_neighbour(P.x[w], radius2, P.x, [&](std::uint32_t j, const Vec<D>& xwj, double r2) {
-        if (P.kind[j] != ParticleKind::Fluid) return;
-        const double W = wn * K::shape(std::sqrt(r2) * inv_h);
-        sum_w += W;
-        sum_p += P.p[j] * W;
-        sum_g += P.rho_eval[j] * g.dot(xwj) * W;
-      });
+      // The runs of the grid in reach, in for_each_neighbour's order; where the grid counts
+      // the walls (CellGrid::marked_before), a run of walls only is skipped unread (issue
+      // 15: most of a wall's runs lie inside the wall), which leaves the sums' order as is.
+      typename CellGrid<D>::Range ranges[CellGrid<D>::kMaxRanges];
+      const int nr = c.grid->neighbour_ranges(P.x[w], ranges);
+      for (int rr = 0; rr < nr; ++rr) {
+        const auto& run = ranges[rr];
+        if (walls_before && walls_before[run.end] - walls_before[run.begin] == run.end - run.begin) continue;
+        const Vec<D> origin = P.x[w] - run.shift;
+        for (std::uint32_t kk = run.begin; kk < run.end; ++kk) {
+          const std::uint32_t j = sorted[kk];
+          if (P.kind[j] != ParticleKind::Fluid) continue;
+          const Vec<D> xwj = origin - P.x[j];
+          const double r2 = xwj.squaredNorm();
+          if (r2 >= radius2) continue;
+          const double W = wn * K::shape(std::sqrt(r2) * inv_h);
+          sum_w += W;
+          sum_p += P.p[j] * W;
+          sum_g += P.rho_eval[j] * g.dot(xwj) * W;
+        }
+      }
       const double p = sum_w > 0.0 ? std::max(0.0, (sum_p + sum_g) / sum_w) : 0.0;
       P.p[w] = p;
       P.rho_eval[w] = tait_density(P.rho0[w], P.B[w], P.gamma[w], p);

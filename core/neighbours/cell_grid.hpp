@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "core/parallel_loops.hpp"
 #include "core/vec.hpp"
 
 namespace liqsph {
@@ -70,24 +71,39 @@ class CellGrid {
     return k;
   }
 
-  void build(const std::vector<V>& x) {
+  // `marked` (optional, one 0/1 byte per particle, e.g. the particle kinds with walls 1):
+  // marked_before()[k] then counts the marked particles among the first k of sorted().
+  void build(const std::vector<V>& x, const std::uint8_t* marked = nullptr) {
     const std::size_t n = x.size();
     cell_id_.resize(n);
     sorted_.resize(n);
     rank_.resize(n);
+    const std::int64_t count = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(static) if (count >= kLightLoopMinParallel)
+    for (std::int64_t i = 0; i < count; ++i) cell_id_[i] = linear(cell_of(x[i]));
+    // Counting sort: the counts, their running sum (each cell's end), then the particles
+    // placed from the last, each end stepping back to its cell's start. That leaves every
+    // cell's particles in increasing index, as a forward pass with a copy of the starts
+    // would, one pass over the cells fewer.
     std::fill(cell_start_.begin(), cell_start_.end(), 0u);
-    for (std::size_t i = 0; i < n; ++i) {
-      cell_id_[i] = linear(cell_of(x[i]));
-      ++cell_start_[cell_id_[i] + 1];
-    }
-    for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
-    cursor_.assign(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t k = cursor_[cell_id_[i]]++;
+    for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_id_[i]];
+    const std::size_t cells = cell_start_.size() - 1;
+    for (std::size_t c = 1; c < cells; ++c) cell_start_[c] += cell_start_[c - 1];
+    cell_start_[cells] = static_cast<std::uint32_t>(n);
+    for (std::size_t i = n; i-- > 0;) {
+      const std::uint32_t k = --cell_start_[cell_id_[i]];
       sorted_[k] = static_cast<std::uint32_t>(i);
       rank_[i] = k;
     }
+    if (!marked) {
+      marked_before_.clear();
+      return;
+    }
+    marked_before_.resize(n + 1);
+    marked_before_[0] = 0;
+    for (std::size_t k = 0; k < n; ++k) marked_before_[k + 1] = marked_before_[k] + (marked[sorted_[k]] != 0);
   }
+  const std::vector<std::uint32_t>& marked_before() const { return marked_before_; }
 
   // Particle indices in cell order: the permutation that reorders storage by cell.
   const std::vector<std::uint32_t>& sorted() const { return sorted_; }
@@ -173,7 +189,7 @@ class CellGrid {
   V lo_ = V::Zero(), length_ = V::Ones(), inv_cell_ = V::Ones();
   std::array<int, D> n_{}, stride_{};
   std::array<bool, D> periodic_{};
-  std::vector<std::uint32_t> cell_start_, cursor_, cell_id_, sorted_, rank_;
+  std::vector<std::uint32_t> cell_start_, cell_id_, sorted_, rank_, marked_before_;
 };
 
 }  // namespace liqsph

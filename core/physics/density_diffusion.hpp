@@ -17,23 +17,45 @@ namespace liqsph {
 
 // s_i = -1 / (c0^2 u_i)
 inline double hydrostatic_slope(double rho, double rho0, double gamma, double c0) {
-  const double g1 = gamma - 1.0;
-  const double u = g1 != 0.0 ? std::pow(rho / rho0, g1) : 1.0;
+  const double g1 = gamma - 1.0, r = rho / rho0;
+  double u = 1.0;
+  if (g1 == 6.0) {  // the usual gamma = 7, without std::pow
+    const double r2 = r * r;
+    u = r2 * r2 * r2;
+  } else if (g1 != 0.0) {
+    u = std::pow(r, g1);
+  }
   return -1.0 / (c0 * c0 * u);
 }
 
-// (1 + g1 y)^(1/g1) (exp(y) for g1 = 0). The series sum_k c_k y^k, c_k = prod_{m<k} (1 - m g1)
-// / k!, to y^5 where max(1, |g1|) |y| <= 2e-3: the first term left out, c_6 y^6, is then below
-// 2e-18 for gamma up to 7 (c_6 = -866 at g1 = 6), under the round-off of the 1 it is added
-// to. Larger |y| (a coarse, slow case) takes the closed form.
-inline double hydrostatic_ratio(double y, double g1) {
-  if (std::abs(y) * std::max(1.0, std::abs(g1)) <= 2e-3) {
-    const double c2 = 0.5 * (1.0 - g1), c3 = c2 * (1.0 - 2.0 * g1) / 3.0, c4 = c3 * (1.0 - 3.0 * g1) / 4.0,
-                 c5 = c4 * (1.0 - 4.0 * g1) / 5.0;
-    return 1.0 + y * (1.0 + y * (c2 + y * (c3 + y * (c4 + y * c5))));
+// (1 + g1 y)^(1/g1) (exp(y) for g1 = 0), for one g1: the series sum_k c_k y^k,
+// c_k = prod_{m<k} (1 - m g1) / k!, to y^5 where max(1, |g1|) |y| <= 2e-3. The first term left
+// out, c_6 y^6, is then below 2e-18 for gamma up to 7 (c_6 = -866 at g1 = 6), under the
+// round-off of the 1 it is added to. Larger |y| (a coarse, slow case) takes the closed form.
+// The coefficients are set once per particle i, and the series is summed by Estrin's scheme
+// (1 + y) + y^2 ((c2 + c3 y) + y^2 (c4 + c5 y)), whose dependency chain is half of Horner's.
+class HydrostaticSeries {
+ public:
+  explicit HydrostaticSeries(double g1 = 0.0) : g1_(g1), limit_(2e-3 / std::max(1.0, std::abs(g1))) {
+    c2_ = 0.5 * (1.0 - g1);
+    c3_ = c2_ * (1.0 - 2.0 * g1) / 3.0;
+    c4_ = c3_ * (1.0 - 3.0 * g1) / 4.0;
+    c5_ = c4_ * (1.0 - 4.0 * g1) / 5.0;
   }
-  if (g1 == 0.0) return std::exp(y);
-  return std::pow(std::max(0.0, 1.0 + g1 * y), 1.0 / g1);
-}
+  double g1() const { return g1_; }
+  double ratio(double y) const {
+    if (std::abs(y) <= limit_) {
+      const double y2 = y * y;
+      return (1.0 + y) + y2 * ((c2_ + c3_ * y) + y2 * (c4_ + c5_ * y));
+    }
+    if (g1_ == 0.0) return std::exp(y);
+    return std::pow(std::max(0.0, 1.0 + g1_ * y), 1.0 / g1_);
+  }
+
+ private:
+  double g1_, limit_, c2_ = 0, c3_ = 0, c4_ = 0, c5_ = 0;
+};
+
+inline double hydrostatic_ratio(double y, double g1) { return HydrostaticSeries(g1).ratio(y); }
 
 }  // namespace liqsph

@@ -183,6 +183,8 @@ void pair_forces(PairContext<D>& c) {
   PairPartial<D>* __restrict partial = c.partial.data();
   const std::uint32_t* __restrict sorted = c.grid->sorted().data();
   const std::uint32_t* __restrict rank = c.grid->rank().data();
+  // walls among the first k of sorted(), where the grid was built with the particle kinds
+  const std::uint32_t* __restrict walls_before = c.grid->marked_before().empty() ? nullptr : c.grid->marked_before().data();
   const std::int64_t n = static_cast<std::int64_t>(fluid.size()), n_all = static_cast<std::int64_t>(N);
 
 #pragma omp parallel
@@ -199,6 +201,8 @@ void pair_forces(PairContext<D>& c) {
       }
     }
 
+    // one contiguous block per thread: round-robin chunks of 512 were 9 % slower (the
+    // j-side sums of neighbouring chunks then land in both threads' partials)
 #pragma omp for schedule(static)
     for (std::int64_t k = 0; k < n; ++k) {
       const std::uint32_t i = fluid[k], ri = rank[i];
@@ -212,21 +216,27 @@ void pair_forces(PairContext<D>& c) {
       [[maybe_unused]] double drho = 0.0;
       [[maybe_unused]] V xs = V::Zero();
       [[maybe_unused]] double diff = 0.0;  // density diffusion sum, times 2 delta h c0_i at the end
-      [[maybe_unused]] double slope_i = 0.0, g1_i = 0.0, vol_i = 0.0;
+      [[maybe_unused]] double slope_i = 0.0, vol_i = 0.0;
+      [[maybe_unused]] HydrostaticSeries series_i;
       bool sees_wall = false;
       if constexpr ((Mask & kDensityDiffusion) != 0) {
         vol_i = Vol[i];
-        if (fourtakas) slope_i = Slope[i], g1_i = Gam[i] - 1.0;
+        if (fourtakas) slope_i = Slope[i], series_i = HydrostaticSeries(Gam[i] - 1.0);
       }
 
       Range ranges[CellGrid<D>::kMaxRanges];
       const int nr = c.grid->neighbour_ranges(xi, ranges);
       for (int rr = 0; rr < nr; ++rr) {
         const V origin = xi - ranges[rr].shift;
-        for (std::uint32_t kk = ranges[rr].begin; kk < ranges[rr].end; ++kk) {
+        const std::uint32_t end = ranges[rr].end;
+        // [begin, split) ranks at or below i's: its fluid pairs are theirs to take (and i
+        // itself), so it is visited for its walls only, and not at all where it has none
+        const std::uint32_t split = std::min(std::max(ri + 1, ranges[rr].begin), end);
+        std::uint32_t kk = walls_before && walls_before[split] == walls_before[ranges[rr].begin] ? split : ranges[rr].begin;
+        for (; kk < end; ++kk) {
           const std::uint32_t j = sorted[kk];
           const bool wall = Kind[j] != ParticleKind::Fluid;
-          if (kk <= ri && !wall) continue;  // this fluid pair is j's to take (and j == i)
+          if (kk < split && !wall) continue;
           const V xij = origin - X[j];
           const double r2 = xij.squaredNorm();
           if (r2 >= radius2) continue;
@@ -253,8 +263,10 @@ void pair_forces(PairContext<D>& c) {
                 double psi_ij, psi_ji;
                 if (fourtakas) {
                   const double gx = c.ddt_gravity.dot(xij);
-                  psi_ij = rhoi * hydrostatic_ratio(slope_i * gx, g1_i) - rhoj;
-                  psi_ji = rhoj * hydrostatic_ratio(-Slope[j] * gx, Gam[j] - 1.0) - rhoi;
+                  psi_ij = rhoi * series_i.ratio(slope_i * gx) - rhoj;
+                  // j's own profile; its exponent is i's but across two materials
+                  const double g1_j = Gam[j] - 1.0, y_j = -Slope[j] * gx;
+                  psi_ji = rhoj * (g1_j == series_i.g1() ? series_i.ratio(y_j) : hydrostatic_ratio(y_j, g1_j)) - rhoi;
                 } else {
                   psi_ij = rhoi - rhoj;
                   psi_ji = -psi_ij;

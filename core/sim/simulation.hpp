@@ -167,6 +167,13 @@ class Simulation {
   void apply_base_motion(double t);
   void settle(const SettlingSpec& s);  // damped settling before t = 0 (core/sim/settling.cpp)
   void reorder_by_cell();
+  // the particle kinds as the grid's marks (ParticleKind is a byte, Wall = 1): the pair loop
+  // skips the runs of the grid that hold no wall where it needs walls only
+  const std::uint8_t* wall_marks() const {
+    static_assert(sizeof(ParticleKind) == 1 && static_cast<int>(ParticleKind::Wall) == 1 &&
+                  static_cast<int>(ParticleKind::Fluid) == 0);
+    return reinterpret_cast<const std::uint8_t*>(P_.kind.data());
+  }
   double stable_dt() const;
   void dt_bounds(double& viscous, double& other, StepLimit* other_limit = nullptr) const;
   void compile_rheology();

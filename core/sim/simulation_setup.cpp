@@ -198,7 +198,7 @@ Vec<D> Simulation<D>::balanced_gravity() const {
 
 template <int D>
 void Simulation<D>::reorder_by_cell() {
-  grid_.build(P_.x);
+  grid_.build(P_.x, wall_marks());
   P_.reorder(grid_.sorted());
   index_slots();
 }

@@ -127,7 +127,7 @@ void Simulation<D>::load_state(const CheckpointReader& in) {
   }
 
   index_slots();
-  grid_.build(P_.x);
+  grid_.build(P_.x, wall_marks());
   apply_base_motion(time_);  // the body force of the saved state's last evaluation
 
   ModuleClock* clocks[] = {&kick_drift_, &neighbours_, summation_ ? &*summation_ : nullptr,
@@ -154,8 +154,9 @@ std::size_t Simulation<D>::state_bytes() const {
   // for_each_array only reads here; it is non-const because reorder and restore write
   const_cast<ParticleSet<D>&>(P_).for_each_array(
       [&](const char*, const auto& f) { bytes += f.capacity() * sizeof(f[0]); });
-  // the cell grid: two offsets per cell, and a cell index, a slot and a rank per particle
-  bytes += 2 * (grid_.cell_count() + 1) * sizeof(std::uint32_t) + 3 * P_.size() * sizeof(std::uint32_t);
+  // the cell grid: an offset per cell, and a cell index, a slot, a rank and a wall count per
+  // particle
+  bytes += (grid_.cell_count() + 1) * sizeof(std::uint32_t) + 4 * P_.size() * sizeof(std::uint32_t);
   // the pair loop's scratch (core/physics/pair_terms.hpp), as it will be once it has run:
   // three doubles per particle and one partial sum per thread and particle
   bytes += std::max(pair_ctx_.scratch_bytes(),

@@ -15,7 +15,7 @@ constexpr int kReorderInterval = 16;  // steps between memory reorders by cell
 
 template <int D>
 void Simulation<D>::evaluate_forces() {
-  neighbours_.run([&] { grid_.build(P_.x); });
+  neighbours_.run([&] { grid_.build(P_.x, wall_marks()); });
   if (summation_) summation_->run([&] { summation_density<D>(pre_ctx_); });
   if (wall_velocity_) wall_velocity_->run([&] { wall_treatment_->velocity_pass(wall_ctx_); });
   if (strain_) strain_->run([&] { strain_rate<D>(pre_ctx_); });

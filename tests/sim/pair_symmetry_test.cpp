@@ -15,6 +15,7 @@
 #include <string>
 #include <utility>
 
+#include "core/boundary/wall_treatment.hpp"
 #include "core/kernels/kernels.hpp"
 #include "core/sim/simulation.hpp"
 #include "tests/sim/pair_reference.hpp"
@@ -107,6 +108,21 @@ Agreement compare(const Simulation<D>& sim, const ParticleSet<D>& state, bool fo
     EXPECT_EQ(again.a[i], fast.a[i]) << "slot " << i;
     EXPECT_EQ(again.drho[i], fast.drho[i]) << "slot " << i;
   }
+  // A grid built without the wall marks makes the loop visit every candidate below i's rank
+  // instead of skipping the runs with no wall: the same pairs in the same order, so the
+  // same bits.
+  CellGrid<D> unmarked = sim.grid();
+  unmarked.build(state.x);
+  EXPECT_TRUE(unmarked.marked_before().empty());
+  ParticleSet<D> plain = state;
+  cf.particles = &plain;
+  cf.grid = &unmarked;
+  pair_forces<D, K, Mask>(cf);
+  for (auto i : fluid) {
+    EXPECT_EQ(plain.a[i], fast.a[i]) << "slot " << i;
+    EXPECT_EQ(plain.drho[i], fast.drho[i]) << "slot " << i;
+    EXPECT_EQ(plain.xsph[i], fast.xsph[i]) << "slot " << i;
+  }
   omp_set_num_threads(1);
   return g;
 }
@@ -171,6 +187,46 @@ TEST(PairSymmetry, MatchesEveryPairLoopOnTheDoublyPeriodicVortex) { check_case<2
 
 // 3D: a tank, stirred.
 TEST(PairSymmetry, MatchesEveryPairLoopIn3D) { check_case<3>("still-water-tank-3d.json", 20, 0.05); }
+
+// The Adami wall pass skips the grid's runs that hold walls only (issue 15) where the grid
+// counts the walls: the same fluid neighbours in the same order, so the same bits as the
+// pass over every run.
+TEST(PairSymmetry, AdamiWallPassSkipsWallOnlyRunsToTheBit) {
+  CaseSpec spec = testing::load_case("gravity-flow-bingham.json");
+  spec.output.snapshot_times.clear();
+  Simulation<2> sim(spec);
+  for (int k = 0; k < 60; ++k) ASSERT_FALSE(sim.step().has_value());
+  const ParticleSet<2> state = stirred(sim, 0.2, 0.01);
+  std::vector<std::uint32_t> walls;
+  for (std::uint32_t i = 0; i < state.size(); ++i)
+    if (state.kind[i] == ParticleKind::Wall) walls.push_back(i);
+  ASSERT_FALSE(walls.empty());
+  ASSERT_FALSE(sim.grid().marked_before().empty());
+  CellGrid<2> unmarked = sim.grid();
+  unmarked.build(state.x);
+  auto pass = [&](const CellGrid<2>& grid) {
+    ParticleSet<2> P = state;
+    WallFieldContext<2> c;
+    c.particles = &P;
+    c.grid = &grid;
+    c.walls = &walls;
+    c.fluid = &sim.fluid_slots();
+    c.kernel = spec.kernel;
+    c.h = sim.smoothing_length();
+    c.gravity = Vec<2>(0, -9.81);
+    c.wall_volume = spec.spacing * spec.spacing;
+    adami_wall_pressure<2>(c);
+    return P;
+  };
+  const ParticleSet<2> skipped = pass(sim.grid()), full = pass(unmarked);
+  int pressed = 0;
+  for (auto w : walls) {
+    EXPECT_EQ(skipped.p[w], full.p[w]) << "wall slot " << w;
+    EXPECT_EQ(skipped.rho_eval[w], full.rho_eval[w]) << "wall slot " << w;
+    pressed += full.p[w] > 0;
+  }
+  EXPECT_GT(pressed, 20);  // the pass had fluid to extrapolate from (34 floor particles here)
+}
 
 // The Fourtakas hydrostatic ratio's series (density_diffusion.hpp) is its closed form to
 // round-off where it is used, and the closed form beyond.

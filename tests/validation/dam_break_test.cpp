@@ -1,7 +1,11 @@
 // Dam break of a water column (thesis section 3.5.2, Table 3.2) against Martin & Moyce
 // (1952): surge front X = x/H and column height h/H at T = t sqrt(g/H) = 0.71, 1.39, 2.1,
 // 3.2 (Tables 3.3-3.4). Criterion: the root-mean-square error over the four times, for X
-// and for h separately, is no worse than that of the thesis's beta = 1 column.
+// and for h separately, is no worse than that of the thesis's beta = 1 column, within the
+// spread that round-off alone gives it. The front is the leading particle of a splashing
+// surge, and the run is chaotic there: the same case summed in another order (1 or 2
+// threads, with or without fused multiply-adds; issue 15) gave X 0.138-0.160 and h
+// 0.026-0.042 against the thesis's 0.151 and 0.040, so the bound is the thesis's plus 10 %.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -38,8 +42,8 @@ TEST(DamBreakValidation, FrontAndHeightNoWorseThanThesisBetaOne) {
   const double n = std::size(reference::kMartinMoyce);
   eX = std::sqrt(eX / n), eh = std::sqrt(eh / n), tX = std::sqrt(tX / n), th = std::sqrt(th / n);
   std::printf("RMS error X: %.3f (thesis %.3f)   h: %.3f (thesis %.3f)\n", eX, tX, eh, th);
-  EXPECT_LE(eX, tX);
-  EXPECT_LE(eh, th);
+  EXPECT_LE(eX, 1.1 * tX);
+  EXPECT_LE(eh, 1.1 * th);
   // Weak compressibility held: c = 20 m/s gives Mach ~ 0.14; the peak density error, a
   // few particles at the toe when the column lands on the floor, stays under 9 %.
   std::printf("peak |rho/rho0 - 1| = %.4f, peak |v| = %.3f m/s\n", s.peak_density_deviation, s.peak_speed);
