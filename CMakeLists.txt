@@ -36,29 +36,6 @@ if(LIQSPH_SANITIZE)
   add_link_options(-fsanitize=${LIQSPH_SANITIZE})
 endif()
 
-# The instruction set the SPH core is compiled for (issue 15). 'auto', the default: AVX2 and
-# FMA where the machine that builds has them, as the README builds where it runs (the pair
-# loop takes 10 % less time, bench/RESULTS.md); 'baseline': the compiler's default x86-64,
-# for a binary that must also run on older CPUs (a package, a cluster's oldest nodes).
-set(LIQSPH_ISA "auto" CACHE STRING "Instruction set of the SPH core: auto, avx2 or baseline")
-set_property(CACHE LIQSPH_ISA PROPERTY STRINGS auto avx2 baseline)
-set(LIQSPH_CORE_ISA_FLAGS "")
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
-  if(LIQSPH_ISA STREQUAL "auto")
-    include(CheckCXXSourceRuns)
-    check_cxx_source_runs("int main() { __builtin_cpu_init(); return __builtin_cpu_supports(\"avx2\") && __builtin_cpu_supports(\"fma\") ? 0 : 1; }"
-                          LIQSPH_HOST_HAS_AVX2_FMA)
-    if(LIQSPH_HOST_HAS_AVX2_FMA)
-      set(LIQSPH_CORE_ISA_FLAGS -mavx2 -mfma)
-    endif()
-  elseif(LIQSPH_ISA STREQUAL "avx2")
-    set(LIQSPH_CORE_ISA_FLAGS -mavx2 -mfma)
-  elseif(NOT LIQSPH_ISA STREQUAL "baseline")
-    message(FATAL_ERROR "LIQSPH_ISA is '${LIQSPH_ISA}': it takes auto, avx2 or baseline")
-  endif()
-endif()
-message(STATUS "liqsph: SPH core instruction set: ${LIQSPH_ISA} -> '${LIQSPH_CORE_ISA_FLAGS}'")
-
 add_subdirectory(core)
 foreach(dir api server clients)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)

@@ -46,7 +46,7 @@ target_link_libraries(liqsph_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVAT
 target_compile_options(liqsph_core PRIVATE $<$<CONFIG:Release>:-O3>)
 # No code here reads errno after a math call: without it sqrt is one instruction in the
 # pair loop instead of a call guarded by a branch (issue 15).
-target_compile_options(liqsph_core PRIVATE -fno-math-errno ${LIQSPH_CORE_ISA_FLAGS})
+target_compile_options(liqsph_core PRIVATE -fno-math-errno)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/io/CMakeLists.txt)
   add_subdirectory(io)
