@@ -41,7 +41,6 @@ void adami_wall_pressure(WallFieldContext<D>& c) {
     const double volume = c.wall_volume;
     const std::int64_t n = static_cast<std::int64_t>(walls.size());
     const std::uint32_t* sorted = c.grid->sorted().data();
-    const std::uint32_t* walls_before = c.grid->marked_before().empty() ? nullptr : c.grid->marked_before().data();
 #pragma omp parallel for schedule(static)
     for (std::int64_t k = 0; k < n; ++k) {
       const std::uint32_t w = walls[k];
@@ -53,7 +52,7 @@ void adami_wall_pressure(WallFieldContext<D>& c) {
       const int nr = c.grid->neighbour_ranges(P.x[w], ranges);
       for (int rr = 0; rr < nr; ++rr) {
         const auto& run = ranges[rr];
-        if (walls_before && walls_before[run.end] - walls_before[run.begin] == run.end - run.begin) continue;
+        if (!c.grid->may_hold_unmarked(run.begin, run.end)) continue;
         const Vec<D> origin = P.x[w] - run.shift;
         for (std::uint32_t kk = run.begin; kk < run.end; ++kk) {
           const std::uint32_t j = sorted[kk];

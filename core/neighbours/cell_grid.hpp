@@ -104,6 +104,15 @@ class CellGrid {
     for (std::size_t k = 0; k < n; ++k) marked_before_[k + 1] = marked_before_[k] + (marked[sorted_[k]] != 0);
   }
   const std::vector<std::uint32_t>& marked_before() const { return marked_before_; }
+  // Whether sorted()[begin, end) may hold a marked (wall) particle, or may hold an unmarked
+  // one: loops that need only one kind skip a run the grid knows holds none of it. Without
+  // marks every run may hold both.
+  bool may_hold_marked(std::uint32_t begin, std::uint32_t end) const {
+    return marked_before_.empty() || marked_before_[end] != marked_before_[begin];
+  }
+  bool may_hold_unmarked(std::uint32_t begin, std::uint32_t end) const {
+    return marked_before_.empty() || marked_before_[end] - marked_before_[begin] != end - begin;
+  }
 
   // Particle indices in cell order: the permutation that reorders storage by cell.
   const std::vector<std::uint32_t>& sorted() const { return sorted_; }

@@ -56,6 +56,9 @@ class HydrostaticSeries {
   double g1_, limit_, c2_ = 0, c3_ = 0, c4_ = 0, c5_ = 0;
 };
 
+// One ratio for an exponent met once: the series' coefficients are set up on every call,
+// which is fine off the hot path (the pair loop keeps one series per particle, and calls
+// this only where two materials of different gamma meet) and in the tests.
 inline double hydrostatic_ratio(double y, double g1) { return HydrostaticSeries(g1).ratio(y); }
 
 }  // namespace liqsph

@@ -124,10 +124,6 @@ struct PairContext {
   // between calls (the loop clears what it reads).
   std::vector<double> p_over_rho2, volume, ddt_slope;
   std::vector<PairPartial<D>> partial;
-  std::size_t scratch_bytes() const {
-    return (p_over_rho2.capacity() + volume.capacity() + ddt_slope.capacity()) * sizeof(double) +
-           partial.capacity() * sizeof(PairPartial<D>);
-  }
 };
 
 // The pair loop takes each pair once (Newton's third law; issue 15): a fluid particle i
@@ -147,8 +143,8 @@ void pair_forces(PairContext<D>& c) {
   using Range = typename CellGrid<D>::Range;
   ParticleSet<D>& P = *c.particles;
   const auto& fluid = *c.fluid;
-  constexpr bool kFourtakas_possible = (Mask & kDensityDiffusion) != 0;
-  const bool fourtakas = kFourtakas_possible && c.ddt_fourtakas;
+  // the Fourtakas form of delta-SPH; false at compile time in a loop built without diffusion
+  const bool fourtakas = (Mask & kDensityDiffusion) != 0 && c.ddt_fourtakas;
   const double h = c.h, radius2 = (c.support * h) * (c.support * h);
   const double eta2 = c.eta2;
   const double inv_h = 1.0 / h;
@@ -183,8 +179,6 @@ void pair_forces(PairContext<D>& c) {
   PairPartial<D>* __restrict partial = c.partial.data();
   const std::uint32_t* __restrict sorted = c.grid->sorted().data();
   const std::uint32_t* __restrict rank = c.grid->rank().data();
-  // walls among the first k of sorted(), where the grid was built with the particle kinds
-  const std::uint32_t* __restrict walls_before = c.grid->marked_before().empty() ? nullptr : c.grid->marked_before().data();
   const std::int64_t n = static_cast<std::int64_t>(fluid.size()), n_all = static_cast<std::int64_t>(N);
 
 #pragma omp parallel
@@ -232,7 +226,7 @@ void pair_forces(PairContext<D>& c) {
         // [begin, split) ranks at or below i's: its fluid pairs are theirs to take (and i
         // itself), so it is visited for its walls only, and not at all where it has none
         const std::uint32_t split = std::min(std::max(ri + 1, ranges[rr].begin), end);
-        std::uint32_t kk = walls_before && walls_before[split] == walls_before[ranges[rr].begin] ? split : ranges[rr].begin;
+        std::uint32_t kk = c.grid->may_hold_marked(ranges[rr].begin, split) ? ranges[rr].begin : split;
         for (; kk < end; ++kk) {
           const std::uint32_t j = sorted[kk];
           const bool wall = Kind[j] != ParticleKind::Fluid;

@@ -26,6 +26,13 @@ struct PrePassContext {
   // the velocity the viscous terms see, by slot: a wall treatment's no-slip velocity
   // (core/boundary/wall_treatment.hpp); null: v_eval
   const Vec<D>* viscous_velocity = nullptr;
+  // Whether `strained` holds the walls too (walls need their own e only where they do not
+  // borrow the fluid's; core/sim/simulation_setup.cpp): it lists every fluid slot, and every
+  // wall slot where this is set.
+  bool walls_strained = true;
+  // scratch of the strain-rate pass, zero between calls: one velocity-gradient sum per
+  // thread and slot
+  std::vector<Mat<D>> grad_partial;
 };
 
 // rho_eval_i = sum_j m_j W_ij over all neighbours, self included (eq. 3.7).
@@ -33,7 +40,10 @@ template <int D>
 void summation_density(PrePassContext<D>& c);
 
 // grad v_i = (1/rho_i) sum_j m_j (v_j - v_i) (x) grad_i W_ij  (eq. 3.18), then
-// e = grad v + grad v^T - (2/3) (div v) I  (eq. 3.16).
+// e = grad v + grad v^T - (2/3) (div v) I  (eq. 3.16). Each pair of targets is taken once
+// (issue 15): the dyad (v_j - v_i) (x) grad_i W_ij is the same seen from j, since both of
+// its factors change sign, so j gets m_i times it. Per-thread partial sums, as in the pair
+// loop, make a run reproducible for a given thread count.
 template <int D>
 void strain_rate(PrePassContext<D>& c);
 

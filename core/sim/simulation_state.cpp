@@ -158,9 +158,11 @@ std::size_t Simulation<D>::state_bytes() const {
   // particle
   bytes += (grid_.cell_count() + 1) * sizeof(std::uint32_t) + 4 * P_.size() * sizeof(std::uint32_t);
   // the pair loop's scratch (core/physics/pair_terms.hpp), as it will be once it has run:
-  // three doubles per particle and one partial sum per thread and particle
-  bytes += std::max(pair_ctx_.scratch_bytes(),
-                    P_.size() * (3 * sizeof(double) + static_cast<std::size_t>(omp_get_max_threads()) * sizeof(PairPartial<D>)));
+  // three doubles per particle and one partial sum per thread and particle; the strain-rate
+  // pass's (core/physics/pre_pass.hpp): one velocity gradient per thread and particle
+  const std::size_t threads = static_cast<std::size_t>(omp_get_max_threads());
+  bytes += P_.size() * (3 * sizeof(double) + threads * sizeof(PairPartial<D>));
+  if (strain_) bytes += P_.size() * threads * sizeof(Mat<D>);
   // the reorder's scratch: one buffer of the widest element type
   bytes += P_.size() * sizeof(Mat<D>);
   return bytes;

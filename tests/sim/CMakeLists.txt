@@ -21,3 +21,8 @@ liqsph_test(sim_eta_test LABEL unit
 liqsph_test(sim_pair_symmetry_test LABEL unit
   SOURCES pair_symmetry_test.cpp
   LIBS liqsph_core liqsph_api)
+
+# Issue 15: the strain-rate pass that takes each pair once against the gather it replaced.
+liqsph_test(sim_strain_symmetry_test LABEL unit
+  SOURCES strain_symmetry_test.cpp
+  LIBS liqsph_core liqsph_api)

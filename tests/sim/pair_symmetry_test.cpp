@@ -19,31 +19,11 @@
 #include "core/kernels/kernels.hpp"
 #include "core/sim/simulation.hpp"
 #include "tests/sim/pair_reference.hpp"
+#include "tests/sim/stirred_state.hpp"
 #include "tests/validation/case_files.hpp"
 
 namespace liqsph {
 namespace {
-
-// Deterministic stirring: values that vary from particle to particle.
-double wobble(std::uint32_t i, int salt) { return std::sin(0.7 * i + 1.3 * salt); }
-
-template <int D>
-ParticleSet<D> stirred(const Simulation<D>& sim, double speed, double rho_spread) {
-  ParticleSet<D> P = sim.particles();
-  const std::size_t n = P.size();
-  P.strain_rate.assign(n, Mat<D>::Zero());
-  for (std::uint32_t i = 0; i < n; ++i) {
-    if (P.kind[i] == ParticleKind::Fluid) {
-      for (int d = 0; d < D; ++d) P.v_eval[i][d] += speed * wobble(i, d);
-      P.rho_eval[i] *= 1.0 + rho_spread * wobble(i, 5);
-      P.p[i] += 0.5 * P.B[i] * rho_spread * wobble(i, 6);
-    }
-    P.mu[i] = 1e-3 * (1.5 + wobble(i, 7));  // walls too: the loops must both ignore it
-    for (int a = 0; a < D; ++a)
-      for (int b = 0; b <= a; ++b) P.strain_rate[i](a, b) = P.strain_rate[i](b, a) = wobble(i, 10 + 3 * a + b);
-  }
-  return P;
-}
 
 template <int D>
 PairContext<D> context_for(const Simulation<D>& sim, ParticleSet<D>& P, double support, bool fourtakas,
@@ -165,7 +145,7 @@ void check_case(const std::string& file, int steps, double speed) {
   spec.initial_settling.reset();  // the stirring below replaces the settled state anyway
   Simulation<D> sim(spec);
   for (int k = 0; k < steps; ++k) ASSERT_FALSE(sim.step().has_value()) << file << " step " << k;
-  const ParticleSet<D> state = stirred(sim, speed, 0.01);
+  const ParticleSet<D> state = testing::stirred(sim, speed, 0.01);
   constexpr auto masks = std::make_index_sequence<std::size(kMasks)>{};
   // every kernel whose support fits in the grid the case was built for
   compare_all<D, kernels::WendlandC2<D>>(sim, state, file + " wendland_c2", masks);
@@ -196,7 +176,7 @@ TEST(PairSymmetry, AdamiWallPassSkipsWallOnlyRunsToTheBit) {
   spec.output.snapshot_times.clear();
   Simulation<2> sim(spec);
   for (int k = 0; k < 60; ++k) ASSERT_FALSE(sim.step().has_value());
-  const ParticleSet<2> state = stirred(sim, 0.2, 0.01);
+  const ParticleSet<2> state = testing::stirred(sim, 0.2, 0.01);
   std::vector<std::uint32_t> walls;
   for (std::uint32_t i = 0; i < state.size(); ++i)
     if (state.kind[i] == ParticleKind::Wall) walls.push_back(i);
