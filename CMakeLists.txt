@@ -36,6 +36,34 @@ if(LIQSPH_SANITIZE)
   add_link_options(-fsanitize=${LIQSPH_SANITIZE})
 endif()
 
+# The instruction set of every target (issue 15). 'auto', the default: AVX2 and FMA where
+# the machine that builds has them, since the README builds where it runs (the pair loop
+# takes about 10 % less time, bench/RESULTS.md); 'avx2' forces them; 'baseline' is the
+# compiler's default x86-64, for a binary that must run on older CPUs too (a package, a
+# cluster's oldest nodes). Every target alike, never the core alone: Eigen aligns its
+# fixed-size types to 32 bytes under AVX and to 16 without, and an Eigen object passed
+# across two libraries built apart is then misaligned on one side (UBSan reports it).
+set(LIQSPH_ISA "auto" CACHE STRING "Instruction set of every target: auto, avx2 or baseline")
+set_property(CACHE LIQSPH_ISA PROPERTY STRINGS auto avx2 baseline)
+set(LIQSPH_ISA_FLAGS "")
+if(NOT LIQSPH_ISA MATCHES "^(auto|avx2|baseline)$")
+  message(FATAL_ERROR "LIQSPH_ISA is '${LIQSPH_ISA}': it takes auto, avx2 or baseline")
+endif()
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
+  if(LIQSPH_ISA STREQUAL "auto")
+    include(CheckCXXSourceRuns)
+    check_cxx_source_runs("int main() { __builtin_cpu_init(); return __builtin_cpu_supports(\"avx2\") && __builtin_cpu_supports(\"fma\") ? 0 : 1; }"
+                          LIQSPH_HOST_HAS_AVX2_FMA)
+    if(LIQSPH_HOST_HAS_AVX2_FMA)
+      set(LIQSPH_ISA_FLAGS -mavx2 -mfma)
+    endif()
+  elseif(LIQSPH_ISA STREQUAL "avx2")
+    set(LIQSPH_ISA_FLAGS -mavx2 -mfma)
+  endif()
+endif()
+add_compile_options(${LIQSPH_ISA_FLAGS})
+message(STATUS "liqsph: instruction set ${LIQSPH_ISA}: '${LIQSPH_ISA_FLAGS}'")
+
 add_subdirectory(core)
 foreach(dir api server clients)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
