@@ -44,6 +44,7 @@
 #include <vector>
 
 #include "api/case_parser.hpp"
+#include "core/sim/openmp_runtime.hpp"
 #include "core/sim/simulation.hpp"
 
 using namespace liqsph;
@@ -157,6 +158,9 @@ double run_dualsphysics(const std::string& bin, const std::string& casepath, con
 }  // namespace
 
 int main(int argc, char** argv) {
+  // liqsph's own OpenMP wait (a bounded spin) unless the environment chose one: the
+  // issue's comparison ran both codes with OMP_WAIT_POLICY=passive (compare_dam_break.sh)
+  adopt_bounded_openmp_wait(argv);
   std::vector<double> spacings{0.005, 0.001}, thread_counts{1, 2};
   double end_override = 0;
   int repeats = 1;

@@ -2,10 +2,12 @@
 // Runs the dam break (cases/dam-break.json refined to n x n particles) for `steps` steps
 // with one OpenMP thread per core, under libgomp's default policy (OMP_WAIT_POLICY unset:
 // a waiting thread spins some 300000 times before it sleeps), OMP_WAIT_POLICY=active and
-// passive (what liqsph and liqsphd now set), each on its own and beside a load of one busy
-// process per core (a build, another user's job). libgomp reads the policy when it is
-// loaded, so each measurement is a fresh process: this program runs itself as a child.
+// passive, and bounded spins (GOMP_SPINCOUNT=N, OMP_WAIT_POLICY unset: a waiting thread
+// spins N times, then sleeps), each on its own and beside a load of one busy process per
+// core (a build, another user's job). libgomp reads the policy when it is loaded, so each
+// measurement is a fresh process: this program runs itself as a child.
 //   bench_omp_wait_policy [steps=400] [n=40] [repeats=3] [busy processes per core=1]
+//                         [policies=default,active,passive,spin3000,spin30000]
 #include <omp.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -59,7 +61,8 @@ void stop_load(const std::vector<pid_t>& pids) {
   for (pid_t p : pids) ::waitpid(p, nullptr, 0);
 }
 
-// Runs the child with `policy` ("" = unset) and returns its seconds (-1 on failure).
+// Runs the child with `policy` ("default": libgomp's, nothing set; "spinN": GOMP_SPINCOUNT=N;
+// else OMP_WAIT_POLICY=policy) and returns its seconds (-1 on failure).
 double measure(const char* self, const std::string& policy, int steps, int n, std::size_t& particles) {
   int fd[2];
   if (::pipe(fd) != 0) return -1;
@@ -68,8 +71,9 @@ double measure(const char* self, const std::string& policy, int steps, int n, st
     ::dup2(fd[1], 1);
     ::close(fd[0]);
     ::unsetenv("GOMP_SPINCOUNT");
-    if (policy.empty()) ::unsetenv("OMP_WAIT_POLICY");
-    else ::setenv("OMP_WAIT_POLICY", policy.c_str(), 1);
+    ::unsetenv("OMP_WAIT_POLICY");
+    if (policy.rfind("spin", 0) == 0) ::setenv("GOMP_SPINCOUNT", policy.c_str() + 4, 1);
+    else if (policy != "default") ::setenv("OMP_WAIT_POLICY", policy.c_str(), 1);
     const std::string s = std::to_string(steps), m = std::to_string(n);
     ::execl(self, self, "--child", s.c_str(), m.c_str(), static_cast<char*>(nullptr));
     _exit(127);
@@ -93,15 +97,25 @@ int main(int argc, char** argv) {
   const int n = argc > 2 ? std::atoi(argv[2]) : 40;
   const int repeats = argc > 3 ? std::atoi(argv[3]) : 3;
   const int load_per_core = argc > 4 ? std::atoi(argv[4]) : 1;
+  std::vector<std::string> policies;
+  {
+    std::string list = argc > 5 ? argv[5] : "default,active,passive,spin3000,spin30000";
+    for (std::size_t at = 0; at <= list.size();) {
+      const std::size_t comma = std::min(list.find(',', at), list.size());
+      if (comma > at) policies.push_back(list.substr(at, comma - at));
+      at = comma + 1;
+    }
+  }
+  if (std::find(policies.begin(), policies.end(), "passive") == policies.end())
+    policies.push_back("passive");  // the reference column
   const int cores = available_cores();
   std::printf("dam break %d x %d, %d steps, %d threads (one per core), median of %d, load %d busy process(es) a core\n",
               n, n, steps, cores, repeats, load_per_core);
   std::printf("%-22s %-8s %12s %10s\n", "policy", "load", "seconds", "vs passive");
-  const std::vector<std::pair<std::string, std::string>> policies{
-      {"", "default (unset)"}, {"active", "active"}, {"passive", "passive"}};
+  const std::size_t passive = static_cast<std::size_t>(std::find(policies.begin(), policies.end(), "passive") - policies.begin());
   for (const bool loaded : {false, true}) {
     std::vector<double> medians;
-    for (const auto& [policy, label] : policies) {
+    for (const auto& policy : policies) {
       std::vector<double> t;
       std::size_t particles = 0;
       for (int r = 0; r < repeats; ++r) {
@@ -113,8 +127,8 @@ int main(int argc, char** argv) {
       medians.push_back(t[t.size() / 2]);
     }
     for (std::size_t i = 0; i < policies.size(); ++i)
-      std::printf("%-22s %-8s %12.3f %9.1fx\n", policies[i].second.c_str(), loaded ? "busy" : "none", medians[i],
-                  medians[i] / medians.back());
+      std::printf("%-22s %-8s %12.3f %9.2fx\n", policies[i].c_str(), loaded ? "busy" : "none", medians[i],
+                  medians[i] / medians[passive]);
     std::fflush(stdout);
   }
 }

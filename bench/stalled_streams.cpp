@@ -41,7 +41,7 @@ pid_t start_daemon(const std::string& bin, const fs::path& dir, int threads, int
   const pid_t pid = fork();
   if (pid == 0) {
     setenv("OMP_NUM_THREADS", t.c_str(), 1);
-    setenv("OMP_WAIT_POLICY", "passive", 1);  // as deploy/liqsphd.service sets it
+    setenv("GOMP_SPINCOUNT", "1000", 1);  // as deploy/liqsphd.service sets it
     freopen((dir / "log").c_str(), "w", stderr);
     execl(bin.c_str(), bin.c_str(), "--port", "0", "--port-file", port_file.c_str(), "--data-dir",
           (dir / "var").c_str(), "--workers", "1", "--threads-per-worker", t.c_str(), "--cores", "2",

@@ -202,8 +202,8 @@ const char* usage_text() {
          "  --token NAME:SECRET[:admin]  require bearer tokens (repeatable)\n"
          "  --recovery requeue|resume after a crash, start interrupted jobs again or resume\n"
          "deploy/liqsphd.conf lists every key with its default and meaning.\n"
-         "Idle OpenMP threads sleep (OMP_WAIT_POLICY=passive) unless the environment sets\n"
-         "OMP_WAIT_POLICY or GOMP_SPINCOUNT.\n"
+         "Idle OpenMP threads spin 1000 times, then sleep (GOMP_SPINCOUNT=1000), unless the\n"
+         "environment sets OMP_WAIT_POLICY or GOMP_SPINCOUNT.\n"
          "exit codes: 0 clean drain (SIGTERM/SIGINT) or --help/--version, 2 bad configuration,\n"
          "            3 data directory in use by another liqsphd, 4 data directory or database\n"
          "            unusable, 1 anything else\n";

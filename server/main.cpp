@@ -61,7 +61,7 @@ void serve(boost::asio::io_context& ioc, double db_patience_s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  liqsph::adopt_passive_openmp_wait(argv);  // first: it may restart the program
+  liqsph::adopt_bounded_openmp_wait(argv);  // first: it may restart the program
   std::signal(SIGPIPE, SIG_IGN);
   std::signal(SIGXFSZ, SIG_IGN);  // a file-size limit makes write() fail (EFBIG), not kill us
   liqsph::io::skip_hdf5_teardown_at_exit();

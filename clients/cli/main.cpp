@@ -72,7 +72,8 @@ int usage(bool asked = false) {
                "     (a JSON value, else text; repeatable: a JSON Merge Patch of the case)\n"
                "run: --out DIR (default out/<case name>), --threads N (default: the case's, else\n"
                "     $OMP_NUM_THREADS, else one per core this process may use); idle OpenMP threads\n"
-               "     sleep (OMP_WAIT_POLICY=passive) unless OMP_WAIT_POLICY or GOMP_SPINCOUNT is set\n"
+               "     spin 1000 times, then sleep (GOMP_SPINCOUNT=1000), unless OMP_WAIT_POLICY or\n"
+               "     GOMP_SPINCOUNT is set\n"
                "exit codes: 0 ok, 1 usage/io error, 2 invalid case, 3 unstable run, 4 cancelled,\n"
                "            5 suspended (SIGINT/SIGTERM with --checkpoint; go on with --resume)\n");
   return asked ? kExitOk : kExitUsage;
@@ -94,7 +95,7 @@ int report_invalid(const std::string& path, const liqsph::api::ValidationError& 
 }  // namespace
 
 int main(int argc, char** argv) {
-  liqsph::adopt_passive_openmp_wait(argv);  // first: it may restart the program
+  liqsph::adopt_bounded_openmp_wait(argv);  // first: it may restart the program
   liqsph::io::skip_hdf5_teardown_at_exit();  // a failed write must not turn into a crash at exit
   if (argc >= 2 && !std::strcmp(argv[1], "--version")) {
     std::printf("liqsph %s\n", LIQSPH_VERSION);

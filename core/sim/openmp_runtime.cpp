@@ -13,16 +13,16 @@
 
 namespace liqsph {
 
-void adopt_passive_openmp_wait(char** argv) {
+void adopt_bounded_openmp_wait(char** argv) {
   if (std::getenv("OMP_WAIT_POLICY") || std::getenv("GOMP_SPINCOUNT")) return;  // the user's choice
-  ::setenv("OMP_WAIT_POLICY", "passive", 1);
-  // The new image loads libgomp afresh, which then reads OMP_WAIT_POLICY; the variable is
+  ::setenv("GOMP_SPINCOUNT", kBoundedSpinCount, 1);
+  // The new image loads libgomp afresh, which then reads GOMP_SPINCOUNT; the variable is
   // set now, so that image returns above and does not exec again.
   ::execv("/proc/self/exe", argv);
   std::fprintf(stderr,
-               "warning: cannot restart with OMP_WAIT_POLICY=passive (%s); idle OpenMP threads will spin. "
-               "Set OMP_WAIT_POLICY=passive in the environment.\n",
-               std::strerror(errno));
+               "warning: cannot restart with GOMP_SPINCOUNT=%s (%s); idle OpenMP threads will spin 300000 times. "
+               "Set GOMP_SPINCOUNT=%s (or OMP_WAIT_POLICY=passive) in the environment.\n",
+               kBoundedSpinCount, std::strerror(errno), kBoundedSpinCount);
 }
 
 int available_cores() {

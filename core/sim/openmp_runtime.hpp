@@ -6,16 +6,24 @@
 // 300000 iterations before it sleeps. With as many threads as cores and anything else
 // running, those spinning threads take the cores from the threads that have work: the demo
 // dam break took 200 s instead of 17 s. OMP_WAIT_POLICY=passive makes waiting threads sleep
-// at once. libgomp reads its environment in a constructor, when it is loaded, before
-// main() runs: a setenv() in main() comes too late, so the program starts itself again
-// (execv of /proc/self/exe) with the variable set.
+// at once, but then every parallel region wakes its team from sleep: on 1,600 particles a
+// step of some 370 us on 2 threads spent 10 % of it so (issue 15). A bounded spin,
+// GOMP_SPINCOUNT=1000 (a waiting thread spins 1000 times, some tens of microseconds, then
+// sleeps), keeps a team awake between the regions of one step and still yields a loaded
+// core: against passive, 0.95x the time on an idle machine, 0.89x beside one busy process
+// per core and 1.10x beside two, where libgomp's default took 34x (bench/RESULTS.md,
+// bench_omp_wait_policy). libgomp reads its environment in a constructor, when it is loaded,
+// before main() runs: a setenv() in main() comes too late, so the program starts itself
+// again (execv of /proc/self/exe) with the variable set.
 namespace liqsph {
 
 // Call first thing in main(), before any thread, file or signal handler exists. Unless the
-// user chose a policy (OMP_WAIT_POLICY or GOMP_SPINCOUNT set), sets OMP_WAIT_POLICY=passive
-// and re-executes the program with the same arguments; returns only when nothing needs to
-// change, or when the re-exec failed (then with a warning on stderr, running as it is).
-void adopt_passive_openmp_wait(char** argv);
+// user chose a policy (OMP_WAIT_POLICY or GOMP_SPINCOUNT set), sets GOMP_SPINCOUNT to
+// kBoundedSpinCount and re-executes the program with the same arguments; returns only when
+// nothing needs to change, or when the re-exec failed (then with a warning on stderr,
+// running as it is).
+inline constexpr const char* kBoundedSpinCount = "1000";
+void adopt_bounded_openmp_wait(char** argv);
 
 // The cores this process may run on (its CPU affinity mask, which taskset, cgroups' cpusets
 // and container runtimes narrow), at least 1; std::thread::hardware_concurrency() counts

@@ -1,5 +1,6 @@
-// Full speed whatever the environment (issue 11 §1): liqsph and liqsphd make idle OpenMP
-// threads sleep (OMP_WAIT_POLICY=passive) unless the user chose otherwise, and the daemon
+// Full speed whatever the environment (issue 11 §1, issue 15): liqsph and liqsphd make idle
+// OpenMP threads spin a bounded 1000 times, then sleep (GOMP_SPINCOUNT=1000, where libgomp's
+// own default spins 300000 times), unless the user chose otherwise, and the daemon
 // sizes its workers by the cores it may run on. libgomp reads its environment when it is
 // loaded, so the check is what libgomp itself reports (OMP_DISPLAY_ENV=verbose prints its
 // settings at load; after the programs' restart, the last block is the one that runs).
@@ -29,12 +30,13 @@ const char* kClean = "env -u OMP_WAIT_POLICY -u GOMP_SPINCOUNT OMP_DISPLAY_ENV=v
 
 }  // namespace
 
-TEST(OpenMpEnv, BothProgramsMakeIdleThreadsSleepByDefault) {
+TEST(OpenMpEnv, BothProgramsBoundTheSpinOfIdleThreadsByDefault) {
   for (const std::string bin : {LIQSPH_CLI, LIQSPHD_BIN}) {
     const auto o = run(kClean + ("'" + bin + "' --version"));
     ASSERT_EQ(o.exit_code, 0) << o.out;
-    // libgomp's own default spins 300000 times before it sleeps; passive spins 0 times.
-    EXPECT_EQ(last_setting(o.out, "GOMP_SPINCOUNT"), "0") << bin << "\n" << o.out;
+    // libgomp's own default spins 300000 times before it sleeps; liqsph's 1000 (libgomp
+    // then reports the policy as passive: it sleeps once the spin is over)
+    EXPECT_EQ(last_setting(o.out, "GOMP_SPINCOUNT"), "1000") << bin << "\n" << o.out;
     EXPECT_EQ(last_setting(o.out, "OMP_WAIT_POLICY"), "PASSIVE") << bin;
   }
 }
@@ -54,7 +56,7 @@ TEST(OpenMpEnv, TheRestartKeepsTheArguments) {
                      "/cases/poiseuille.json'");
   EXPECT_EQ(o.exit_code, 0) << o.out;
   EXPECT_NE(o.out.find("valid case"), std::string::npos) << o.out;
-  EXPECT_EQ(last_setting(o.out, "GOMP_SPINCOUNT"), "0") << o.out;
+  EXPECT_EQ(last_setting(o.out, "GOMP_SPINCOUNT"), "1000") << o.out;
 }
 
 TEST(OpenMpEnv, TheDaemonCountsTheCoresItMayRunOn) {

@@ -125,7 +125,9 @@ void check_case(const std::string& file, int steps, double speed) {
             omp_set_num_threads(1);
           }
   }
-  if (file != "taylor-green.json") EXPECT_GT(walls, 0) << file;
+  if (file != "taylor-green.json") {
+    EXPECT_GT(walls, 0) << file;
+  }
 }
 
 // Walls with a free surface, moving.
