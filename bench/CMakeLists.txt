@@ -27,6 +27,10 @@ if(TARGET liqsphd)
   target_include_directories(bench_service_load PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(bench_service_load PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 
+  # issue 14: the queue of record's event insert rate (deploy/SCALING.md)
+  add_executable(bench_event_insert_rate event_insert_rate.cpp)
+  target_link_libraries(bench_event_insert_rate PRIVATE liqsphd_lib Threads::Threads)
+
   add_executable(bench_stalled_streams stalled_streams.cpp)
   target_include_directories(bench_stalled_streams PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(bench_stalled_streams PRIVATE nlohmann_json::nlohmann_json)
