@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "core/boundary/morris_no_slip.hpp"
 #include "core/kernels/kernels.hpp"
@@ -50,6 +51,11 @@ void strain_rate_pass(PrePassContext<D>& c) {
   if (c.grad_partial.size() < N * static_cast<std::size_t>(max_threads))
     c.grad_partial.resize(N * max_threads, M::Zero());
   const bool walls_too = c.walls_strained;
+  // The rank rule leaves a pair to the target of lower rank: it must know which neighbours
+  // are targets, or pairs are lost (a wall taken for a target) or doubled.
+  // (the targets are the fluid, and every wall where walls_strained is set)
+  if (c.fluid && targets.size() != (walls_too ? P.size() : c.fluid->size()))
+    throw std::logic_error("strain_rate: walls_strained does not match the target list");
   const V* __restrict X = P.x.data();
   const V* __restrict vel = c.viscous_velocity ? c.viscous_velocity : P.v_eval.data();
   const double* __restrict Mass = P.m.data();
