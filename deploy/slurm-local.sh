@@ -132,6 +132,10 @@ case "$cmd" in
   stop) stop_all ;;
   status)
     [ -f "$conf" ] || { echo "no local Slurm configured ($conf)"; exit 1; }
+    if ! { [ -f "$dir/slurmctld.pid" ] && kill -0 "$(cat "$dir/slurmctld.pid")" 2>/dev/null; }; then
+      echo "a local Slurm is configured ($conf) but its controller is not running: bash deploy/slurm-local.sh start"
+      exit 1
+    fi
     SLURM_CONF=$conf sinfo -N -l
     ;;
   env) echo "export SLURM_CONF=$conf" ;;
