@@ -15,7 +15,8 @@ add_library(liqsph_cli_lib STATIC
   study_command.cpp
   estimate_command.cpp
   case_input.cpp
-  plot_command.cpp)
+  plot_command.cpp
+  event_log.cpp)
 target_include_directories(liqsph_cli_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(liqsph_cli_lib PUBLIC liqsph_api liqsph_core liqsph_io nlohmann_json::nlohmann_json Boost::boost
   Threads::Threads)

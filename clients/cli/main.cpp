@@ -1,6 +1,6 @@
 // liqsph: command-line front end.
 //   liqsph run CASE.json [--out DIR] [--threads N] [--quiet]
-//              [--checkpoint FILE [--checkpoint-every SECONDS] [--resume]]
+//              [--checkpoint FILE [--checkpoint-every SECONDS] [--resume]] [--events FILE]
 //   liqsph validate CASE.json
 //   liqsph schema                                   the case schema, as GET /schemas/case serves it
 //   liqsph study STUDY.json [--out DIR] [--threads N] [--dry-run]   (study_command.hpp)
@@ -26,6 +26,7 @@
 #include "clients/cli/progress_printer.hpp"
 #include "clients/cli/remote_commands.hpp"
 #include "clients/cli/case_input.hpp"
+#include "clients/cli/event_log.hpp"
 #include "clients/cli/estimate_command.hpp"
 #include "clients/cli/plot_command.hpp"
 #include "clients/cli/study_command.hpp"
@@ -53,7 +54,7 @@ extern "C" void request_suspend(int) { g_suspend = 1; }
 int usage(bool asked = false) {
   std::fprintf(asked ? stdout : stderr,
                "usage: liqsph run CASE [--out DIR] [--threads N] [--quiet] [--set NAME=VALUE ...]\n"
-               "                  [--checkpoint FILE [--checkpoint-every SECONDS] [--resume]]\n"
+               "                  [--checkpoint FILE [--checkpoint-every SECONDS] [--resume]] [--events FILE]\n"
                "       liqsph validate CASE [--set NAME=VALUE ...]\n"
                "       liqsph cases                    the shipped cases by name\n"
                "       liqsph schema                   the case schema, completed with every rheology model's\n"
@@ -129,7 +130,7 @@ int main(int argc, char** argv) {
                     .c_str());
     return kExitOk;
   }
-  std::string out_dir, text, cases_dir;
+  std::string out_dir, text, cases_dir, events_path;
   std::optional<liqsph::cli::CaseInput> input;
   std::vector<std::string> settings;  // --set NAME=VALUE: a merge patch of the case
   int threads = -1;
@@ -144,6 +145,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--resume")) resume = true;
     else if (!std::strcmp(argv[i], "--set") && i + 1 < argc) settings.push_back(argv[++i]);
     else if (!std::strcmp(argv[i], "--cases-dir") && i + 1 < argc) cases_dir = argv[++i];
+    else if (!std::strcmp(argv[i], "--events") && i + 1 < argc) events_path = argv[++i];
     else return usage();
   }
   if ((resume || control.checkpoint_every_s > 0) && control.checkpoint_path.empty()) return usage();
@@ -182,11 +184,32 @@ int main(int argc, char** argv) {
       control.suspend_requested = [] { return g_suspend != 0; };
       if (resume) control.resume_from = control.checkpoint_path;
     }
+    // --events: the run's NDJSON event log beside its results (clients/cli/event_log.hpp)
+    std::optional<liqsph::cli::EventLogSink> events;
+    if (!events_path.empty()) events.emplace(writer, events_path);
+    liqsph::ResultSink& sink = events ? static_cast<liqsph::ResultSink&>(*events) : writer;
+    // the log's progress every 0.5 s of wall time, as the daemon's; the terminal's every 2 s
+    double printed_at = -1e300;
     auto progress = [&](const liqsph::Progress& p) {
-      if (!quiet) liqsph::cli::print_progress(stdout, p);
+      if (!quiet && p.elapsed_s - printed_at >= 2.0 - 1e-9) {
+        liqsph::cli::print_progress(stdout, p);
+        printed_at = p.elapsed_s;
+      }
+      if (events) events->progress(p);
       return true;
     };
-    const auto summary = liqsph::run_case(spec, writer, progress, 2.0, control);
+    liqsph::RunSummary summary;
+    try {
+      summary = liqsph::run_case(spec, sink, progress, events ? 0.5 : 2.0, control);
+    } catch (const std::exception& e) {
+      if (events) events->end("failed", e.what(), nullptr);
+      throw;
+    }
+    if (events) {
+      std::string message = summary.reason;
+      if (summary.outcome == liqsph::RunOutcome::Unstable) message = "unstable: " + summary.reason;
+      events->end(liqsph::cli::end_status(summary.outcome), message, &summary);
+    }
     liqsph::cli::print_summary(stdout, summary);
     if (summary.outcome == liqsph::RunOutcome::Suspended) {
       std::printf("checkpoint: %s (go on with --resume)\n", control.checkpoint_path.string().c_str());

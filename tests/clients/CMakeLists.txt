@@ -29,3 +29,8 @@ if(EXISTS ${LIQSPH_CLIENT_PYTHON})
     LABELS unit TIMEOUT 120 FIXTURES_REQUIRED io_h5py_sample
     ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/clients/python;PYTHONDONTWRITEBYTECODE=1;LIQSPH_SAMPLE_H5=${CMAKE_BINARY_DIR}/tests/io/h5py_sample/results.h5;LIQSPH_CLI=$<TARGET_FILE:liqsph>;LIQSPH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
+
+# Issue 14 §1: the run's own NDJSON event log (liqsph run --events).
+liqsph_test(cli_event_log_test LABEL unit
+  SOURCES event_log_test.cpp
+  LIBS liqsph_cli_lib liqsph_api liqsph_core)
