@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
     // Crash recovery: whatever was running when the last process died goes back to the
     // queue, or fails as a poison job. On a full disk this may have to wait: the workers
     // retry it before they claim anything, and reads are served meanwhile.
-    svc.workers.recover_interrupted();
+    svc.executor->recover_interrupted();
     if (const auto why = svc.disk.refusal(); !why.empty()) std::fprintf(stderr, "liqsphd: %s\n", why.c_str());
 
     boost::asio::io_context ioc(svc.config.http_threads);
@@ -124,7 +124,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "liqsphd: listening on http://%s:%u (data %s, %d worker(s) x %d thread(s))\n",
                  svc.config.address.c_str(), port, svc.config.data_dir.c_str(), svc.config.workers,
                  svc.config.threads_per_worker);
-    svc.workers.start();
+    svc.executor->start();
 
     std::thread drainer;
     boost::asio::signal_set signals(ioc, SIGINT, SIGTERM);
@@ -136,7 +136,7 @@ int main(int argc, char** argv) {
       // Workers stop at their next progress report and re-queue their jobs; only then
       // does the I/O stop, so status requests are answered while draining.
       drainer = std::thread([&] {
-        svc.workers.drain();
+        svc.executor->drain();
         ioc.stop();
       });
     });

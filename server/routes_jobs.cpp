@@ -117,7 +117,7 @@ Reply submit(Ctx& c, const std::string& case_text) {
   if (!fresh && row.case_json != case_text)
     return problem(http::status::unprocessable_entity, "idempotency-key-reused", "Idempotency-Key reused",
                    "this key was used for a different case (job " + row.id + ")");
-  if (fresh) svc.workers.wake();
+  if (fresh) svc.executor->wake();
   Reply r = json_reply(status_info(row, c.base()), http::status::created);
   r.header("Location", "/jobs/" + row.id);
   if (!fresh) r.header("Idempotent-Replayed", "true");
@@ -230,9 +230,9 @@ Reply job_dismiss(Ctx& c, const std::string& id) {
   if (!d) return no_such_job(id);
   if (d->before == "dismissed") return dismissed_job(id);
   // A running job stops within one step; its worker then removes its files.
-  if (!c.svc.workers.dismiss(id)) {
+  if (!c.svc.executor->dismiss(id)) {
     std::error_code ec;
-    std::filesystem::remove_all(c.svc.workers.job_dir(id), ec);
+    std::filesystem::remove_all(c.svc.executor->job_dir(id), ec);
   }
   c.svc.hub.publish(id, {d->end_seq, "end", R"({"status":"dismissed"})"});
   row = c.svc.store.get(id);
@@ -257,7 +257,7 @@ Reply job_cancel(Ctx& c, const std::string& id) {
     return problem(http::status::conflict, "job-finished", "Job already finished",
                    "job '" + id + "' is " + t->before + ": there is nothing to cancel; its results stay until "
                    "you dismiss it (DELETE /jobs/" + id + ")");
-  c.svc.workers.cancel(id);
+  c.svc.executor->cancel(id);
   // Asynchronous: the worker stops within one step and records the outcome; poll the job.
   Reply r = json_reply(status_info(*c.svc.store.get(id), c.base()), http::status::accepted);
   r.header("Location", "/jobs/" + id).header("Retry-After", "1");

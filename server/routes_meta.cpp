@@ -197,7 +197,7 @@ Reply health(Ctx& c) {
                {"database", database},
                {"disk", disk},
                {"workers", c.svc.config.workers},
-               {"running", c.svc.workers.running()}};
+               {"running", c.svc.executor->running()}};
   if (db_ok) body["queued"] = counts["accepted"];
   return json_reply(body, db_ok ? http::status::ok : http::status::service_unavailable);
 }
@@ -210,7 +210,7 @@ Reply metrics_text(Ctx& c) {
   o << "# HELP liqsphd_jobs Jobs in the store by status.\n# TYPE liqsphd_jobs gauge\n";
   for (const auto& [s, n] : counts) o << "liqsphd_jobs{status=\"" << s << "\"} " << n << "\n";
   o << "# HELP liqsphd_workers_busy Workers running a job.\n# TYPE liqsphd_workers_busy gauge\n"
-    << "liqsphd_workers_busy " << c.svc.workers.running() << "\n";
+    << "liqsphd_workers_busy " << c.svc.executor->running() << "\n";
   o << c.svc.metrics.render();
   Reply r;
   r.content_type = "text/plain; version=0.0.4; charset=utf-8";

@@ -21,7 +21,7 @@ std::variant<std::vector<liqsph::api::ResultPlot>, Reply> views(Ctx& c, const st
     return problem(http::status::not_found, problem_type::kResultNotReady, "Result not ready",
                    "job '" + id + "' is " + row->status + "; its plots are made once it has finished");
   liqsph::api::ViewCollector run;
-  if (const std::string why = liqsph::io::replay_results(c.svc.workers.job_dir(id) / "results.h5", run); !why.empty())
+  if (const std::string why = liqsph::io::replay_results(c.svc.executor->job_dir(id) / "results.h5", run); !why.empty())
     return problem(http::status::not_found, problem_type::kResultNotReady, "No results", why);
   return liqsph::api::result_plots(row->case_name, run.probes, run.samples, run.digest);
 }

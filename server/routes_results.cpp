@@ -236,7 +236,7 @@ void fill_from_file(Ctx& c, const JobRow& row, const std::string& name, ProbeHis
   for (std::size_t i = 0; i < h.values.size(); ++i)
     if (h.values[i].is_null()) times.push_back(h.time[i]);
   if (times.empty()) return;
-  const auto rows = read_probe_rows(live_h5(c.svc.workers.job_dir(row.id)), name, times);
+  const auto rows = read_probe_rows(live_h5(c.svc.executor->job_dir(row.id)), name, times);
   for (std::size_t i = 0; i < h.values.size(); ++i)
     if (h.values[i].is_null()) {
       auto r = rows.find(h.time[i]);
@@ -274,7 +274,7 @@ Reply results_index(Ctx& c, const std::string& id) {
     return json{{"href", std::move(href)}, {"rel", rel}, {"type", type}, {"title", std::move(title)}};
   };
   json links = json::array();
-  const auto dir = c.svc.workers.job_dir(id);
+  const auto dir = c.svc.executor->job_dir(id);
   std::error_code ec;
   if (finished(*row) && std::filesystem::is_regular_file(dir / "results.h5", ec))
     links.push_back(link(self + "/results.h5", "enclosure", "application/x-hdf5", "HDF5 result file"));
@@ -293,7 +293,7 @@ Reply results_file(Ctx& c, const std::string& id, const std::string& file) {
   if (!type) return problem(http::status::not_found, "not-found", "No such result", "results.h5 or results.xdmf");
   if (auto refused = no_results(*row)) return std::move(*refused);
   if (!finished(*row)) return not_ready(*row, file + " can be downloaded once the job is successful or failed");
-  return download(c, c.svc.workers.job_dir(id) / file, type);
+  return download(c, c.svc.executor->job_dir(id) / file, type);
 }
 
 Reply probe_list(Ctx& c, const std::string& id) {
@@ -420,7 +420,7 @@ Reply snapshot_data(Ctx& c, const std::string& id, const std::string& index) {
     for (std::string f; std::getline(ss, f, ',');) only.push_back(f);
   }
   const double max_values = c.svc.config.limits.max_reply_values;
-  auto snap = read_snapshot(live_h5(c.svc.workers.job_dir(id)), k, only, id, !finished(*row), max_values);
+  auto snap = read_snapshot(live_h5(c.svc.executor->job_dir(id)), k, only, id, !finished(*row), max_values);
   if (snap.status == SnapshotText::Status::Missing)
     return problem(http::status::not_found, "no-such-snapshot", "No such snapshot", "snapshot " + index + " was not written");
   if (snap.status == SnapshotText::Status::TooLarge)

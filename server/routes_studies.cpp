@@ -181,7 +181,7 @@ Reply submit_study_text(Ctx& c, const std::string& text) {
                           estimate ? estimate->dump() : ""});
   }
   const StudyRow row = c.svc.store.create_study(ns);
-  c.svc.workers.wake();
+  c.svc.executor->wake();
   Reply r = json_reply(study_json(c, row), http::status::created);
   r.header("Location", "/studies/" + row.id);
   return r;

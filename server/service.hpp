@@ -1,6 +1,7 @@
 #pragma once
 // Everything a request handler may reach, owned in one place and built in dependency order.
 #include <atomic>
+#include <memory>
 
 #include "server/config.hpp"
 #include "server/disk_guard.hpp"
@@ -17,13 +18,14 @@ struct Service {
         store((config.data_dir / "liqsphd.sqlite").string()),
         disk(config.data_dir, config.min_free_bytes),
         hub(config.limits.max_event_bytes),
-        workers(config, store, hub, metrics, disk) {}
+        // the local worker pool: the one executor so far (server/executor.hpp)
+        executor(std::make_unique<WorkerPool>(config, store, hub, metrics, disk)) {}
   Config config;
   JobStore store;
   DiskGuard disk;
   EventHub hub;
   Metrics metrics;
-  WorkerPool workers;
+  std::unique_ptr<Executor> executor;
   std::atomic<bool> draining{false};  // SIGTERM received: refuse new jobs
   std::size_t orphan_job_folders = 0;  // job folders the database does not know (start-up)
 };

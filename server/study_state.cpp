@@ -34,7 +34,7 @@ StudyState study_state(Service& svc, const StudyRow& row, const std::string& bas
     const json header = job.header_json.empty() ? json::object() : json::parse(job.header_json);
     const api::StudyMember& spec_member = study.members[static_cast<std::size_t>(m.member)];
     liqsph::studies::QuantityRecorder recorder(spec_member.spec, study.quantities);
-    const auto why = liqsph::io::replay_results(svc.workers.job_dir(job.id) / "results.h5", recorder);
+    const auto why = liqsph::io::replay_results(svc.executor->job_dir(job.id) / "results.h5", recorder);
     api::MemberResult r;
     r.index = spec_member.index;
     r.axis_values = spec_member.axis_values;

@@ -23,34 +23,31 @@
 #include "server/config.hpp"
 #include "server/disk_guard.hpp"
 #include "server/event_hub.hpp"
+#include "server/executor.hpp"
 #include "server/job_store.hpp"
 #include "server/metrics.hpp"
 
 namespace liqsphd {
 
-class WorkerPool {
+// The local executor: `workers` threads of this daemon claim jobs from the store and run
+// them with `threads-per-worker` OpenMP threads each (server/executor.hpp says what each
+// call promises).
+class WorkerPool : public Executor {
  public:
   WorkerPool(const Config& config, JobStore& store, EventHub& hub, Metrics& metrics, DiskGuard& disk);
-  ~WorkerPool();
+  ~WorkerPool() override;
 
-  // Crash recovery, before any claim: jobs left 'running' by a daemon that died go back to
-  // the queue, or fail as poison jobs (JobStore::recover_interrupted). When the database
-  // cannot take the write now (full disk, lock held), the workers retry it and claim
-  // nothing until it is done. Returns false when it is still pending.
-  bool recover_interrupted();
-  void start();
-  void wake();  // a job was submitted
-  // Asks a running job to stop because it was dismissed (its files go); false when no
-  // worker runs it.
-  bool dismiss(const std::string& job_id);
-  // Asks a running job to stop and end as failed, "cancelled by the client", keeping its
-  // results. A job claimed but not yet started by its worker is stopped as it starts.
-  void cancel(const std::string& job_id);
-  // Stops claiming, asks every running job to stop and go back to the queue, joins.
-  void drain();
-  std::size_t running() const;
+  // Jobs left 'running' go back to the queue, or fail as poison jobs
+  // (JobStore::recover_interrupted); the workers retry a write the database cannot take now.
+  bool recover_interrupted() override;
+  void start() override;
+  void wake() override;
+  bool dismiss(const std::string& job_id) override;
+  void cancel(const std::string& job_id) override;
+  void drain() override;
+  std::size_t running() const override;
 
-  std::filesystem::path job_dir(const std::string& id) const;
+  std::filesystem::path job_dir(const std::string& id) const override;
 
  private:
   enum Stop : int { kRun = 0, kDismiss = 1, kRequeue = 2, kDiskLow = 3, kCancel = 4 };

@@ -141,7 +141,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   tiny["numerics"]["end_time"] = 0.01;
   tiny["output"]["snapshot_times"] = {0.0, 0.01};
   world->done_id = submitted_id(submit(tiny.dump()));
-  world->svc->workers.start();
+  world->svc->executor->start();
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
   for (;;) {
     const auto row = world->svc->store.get(world->done_id);
@@ -150,7 +150,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
       fail("the start-up job did not succeed: " + (row ? row->status + " " + row->message : "gone"));
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  world->svc->workers.drain();  // no worker from here on: the fuzzed submissions stay queued
+  world->svc->executor->drain();  // no worker from here on: the fuzzed submissions stay queued
   world->queued_id = submitted_id(submit(tiny.dump()));
   std::fprintf(stderr, "fuzz_http_request: data folder %s, jobs %s (successful) and %s (queued)\n",
                world->root.c_str(), world->done_id.c_str(), world->queued_id.c_str());
