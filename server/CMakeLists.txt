@@ -24,6 +24,7 @@ add_library(liqsphd_lib STATIC
   config.cpp
   disk_guard.cpp
   event_hub.cpp
+  event_log_tailer.cpp
   http_server.cpp
   job_json.cpp
   job_sink.cpp

@@ -5,9 +5,9 @@ set(_svc_defs
   LIQSPH_CLI="$<TARGET_FILE:liqsph>"
   LIQSPH_PYTHON="${LIQSPH_SERVICE_PYTHON}")
 
-# every tests/server/<area>_test.cpp but the two unit tests below (no daemon serves in them)
+# every tests/server/<area>_test.cpp but the unit tests below (no daemon serves in them)
 file(GLOB _svc_sources CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-list(REMOVE_ITEM _svc_sources cli_help_test.cpp openmp_env_test.cpp)
+list(REMOVE_ITEM _svc_sources cli_help_test.cpp openmp_env_test.cpp event_log_tailer_test.cpp)
 foreach(source ${_svc_sources})
   string(REGEX REPLACE "_test\\.cpp$" "" t ${source})
   liqsph_test(service_${t} LABEL service TIMEOUT 180
@@ -26,3 +26,6 @@ add_dependencies(cli_help_test liqsphd liqsph)
 liqsph_test(openmp_env_test DAEMON LABEL unit TIMEOUT 60 SOURCES openmp_env_test.cpp)
 target_compile_definitions(openmp_env_test PRIVATE ${_svc_defs})
 add_dependencies(openmp_env_test liqsphd liqsph)
+
+# Issue 14 §1: following a run's NDJSON event log as it grows.
+liqsph_test(event_log_tailer_test LABEL unit SOURCES event_log_tailer_test.cpp LIBS liqsphd_lib liqsph_cli_lib)
