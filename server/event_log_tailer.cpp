@@ -53,7 +53,8 @@ std::vector<EventLogTailer::Line> EventLogTailer::poll(std::size_t max_bytes) {
       line.type = j["type"].get<std::string>();
       line.data = j["data"].dump();
       line.at = j.value("at", 0.0);
-      ended_ = ended_ || line.type == "end";
+      // a suspended run's end is not the last line: --resume appends after it
+      if (line.type == "end") ended_ = j["data"].value("status", std::string()) != "suspended";
       out.push_back(std::move(line));
     } catch (const nlohmann::json::exception&) {
       ++malformed_;

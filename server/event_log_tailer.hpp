@@ -34,7 +34,8 @@ class EventLogTailer {
   // The file is now shorter than what was read: it was replaced or truncated, and what it
   // held before cannot be told from what it holds now. The tailer reads nothing more.
   bool shrank() const { return shrank_; }
-  // An "end" line has been read: nothing follows it from this run.
+  // The last "end" line read is a final one: nothing follows it. An end with status
+  // "suspended" is not (a run resumed from its checkpoint appends after it).
   bool ended() const { return ended_; }
 
  private:

@@ -81,6 +81,17 @@ TEST(EventLogTailer, ReadsAtMostTheBoundButAlwaysOneWholeLine) {
   EXPECT_EQ(tail.poll().size(), 6u);
 }
 
+TEST(EventLogTailer, ASuspendedEndIsNotTheLastLine) {
+  TempFile f;
+  f.append(event(1, "header") + event(2, "end", R"({"status":"suspended"})"));
+  EventLogTailer tail(f.path);
+  EXPECT_EQ(tail.poll().size(), 2u);
+  EXPECT_FALSE(tail.ended());
+  f.append(event(1, "header") + event(2, "end", R"({"status":"successful"})"));
+  EXPECT_EQ(tail.poll().size(), 2u);
+  EXPECT_TRUE(tail.ended());
+}
+
 TEST(EventLogTailer, SkipsAndCountsWhatIsNotAnEvent) {
   TempFile f;
   f.append(event(1, "header") + "not json\n" + "[1,2]\n" + R"({"type":"probe"})" + "\n" + event(2, "end"));
