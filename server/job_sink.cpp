@@ -1,6 +1,7 @@
 #include "server/job_sink.hpp"
 
 #include "api/status_json.hpp"
+#include "server/event_shaping.hpp"
 
 namespace liqsphd {
 
@@ -21,23 +22,12 @@ std::int64_t JobSink::emit(const std::string& type, const std::string& data) {
   return seq;
 }
 
-// The header as an event: whole, unless its probe list (up to max-probes entries) takes it
-// past max-event-bytes; then the list is left out and the event says where it is.
-std::string JobSink::header_event(const std::string& text) const {
-  if (text.size() <= max_event_bytes_) return text;
-  auto j = liqsph::api::header_json(header_);
-  j["probe_count"] = j["probes"].size();
-  j.erase("probes");
-  j["probes_href"] = "/jobs/" + id_ + "/results/probes";
-  return liqsph::api::dump(j);
-}
-
 void JobSink::begin(const liqsph::RunHeader& header) {
   writer_.begin(header);
   header_ = header;
   const auto text = liqsph::api::dump(liqsph::api::header_json(header));
   store_.set_header(id_, text);
-  emit("header", header_event(text));
+  emit("header", header_event_data(id_, text, max_event_bytes_));
 }
 
 void JobSink::resume(const liqsph::RunHeader& header, const liqsph::CheckpointReader& in) {
@@ -47,16 +37,13 @@ void JobSink::resume(const liqsph::RunHeader& header, const liqsph::CheckpointRe
   snapshots_ = writer_.snapshots_written();
   const auto text = liqsph::api::dump(liqsph::api::header_json(header));
   store_.set_header(id_, text);
-  emit("header", header_event(text));
+  emit("header", header_event_data(id_, text, max_event_bytes_));
 }
 
 void JobSink::snapshot(const liqsph::SnapshotView& snap) {
   // The file first: a client that reacts to "snapshot" must find it there.
   writer_.snapshot(snap);
-  auto j = liqsph::api::snapshot_json(snap, snapshots_);
-  j["href"] = "/jobs/" + id_ + "/results/snapshots/" + std::to_string(snapshots_);
-  ++snapshots_;
-  emit("snapshot", liqsph::api::dump(j));
+  emit("snapshot", snapshot_event_data(id_, liqsph::api::snapshot_json(snap, snapshots_++)));
 }
 
 void JobSink::probe_samples(const std::vector<liqsph::ProbeSample>& samples) {
@@ -64,40 +51,25 @@ void JobSink::probe_samples(const std::vector<liqsph::ProbeSample>& samples) {
   // rows and flushes them at snapshots, checkpoints and the end; until then a running job's
   // GET .../probes/{name} gives null for such a sample, a finished one's gives them all).
   writer_.probe_samples(samples);
-  // {"samples":[...]}: the envelope's bytes, then each sample's and a comma between.
-  constexpr std::size_t kEnvelope = sizeof("{\"samples\":[]}") - 1;
-  std::string batch;
-  auto send = [&] {
-    if (batch.empty()) return;
-    emit("probe", "{\"samples\":[" + batch + "]}");
-    batch.clear();
-  };
+  ProbeEventBatcher batcher(max_event_bytes_, [this](std::string data) { emit("probe", data); });
   for (const auto& s : samples) {
     if (s.probe >= header_.probes.size()) continue;
     const auto& name = header_.probes[s.probe].name;
-    auto reference = [&] {
-      return liqsph::api::dump(nlohmann::json{{"probe", name},
-                                              {"time", s.time},
-                                              {"in_results_file", true},
-                                              {"href", "/jobs/" + id_ + "/results/probes/" + name}});
-    };
     std::string text;
     // Every number takes at least two characters: a sample sure to be too large is not
     // even turned into JSON (a million-point line would take some 100 MB to).
-    if (2 * s.values.size() + kEnvelope > max_event_bytes_) {
-      text = reference();
+    if (!batcher.fits(2 * s.values.size())) {
+      text = probe_reference(id_, name, s.time);
     } else {
       const auto one = liqsph::api::probe_samples_json(header_, {s});
       const auto& items = one["samples"];
       if (items.empty()) continue;
       text = liqsph::api::dump(items[0]);
-      if (text.size() + kEnvelope > max_event_bytes_) text = reference();
+      if (!batcher.fits(text.size())) text = probe_reference(id_, name, s.time);
     }
-    if (!batch.empty() && batch.size() + 1 + text.size() + kEnvelope > max_event_bytes_) send();
-    if (!batch.empty()) batch += ',';
-    batch += text;
+    batcher.add(text);
   }
-  send();
+  batcher.flush();
 }
 
 void JobSink::finish(const liqsph::RunSummary& summary) { writer_.finish(summary); }

@@ -2,9 +2,8 @@
 // JobSink: the ResultSink a worker hands to run_case. It forwards everything to the HDF5
 // writer (the result file) and records what a client may follow live — the header, probe
 // samples and snapshot-ready notices — as events in the store, then publishes them.
-// No event's data exceeds the hub's max-event-bytes: a probe batch is split over several
-// events, and a single sample too large for one is logged as a reference to the result
-// file, where its values are (GET /jobs/{id}/results/probes/{name} reads them from there).
+// No event's data exceeds the hub's max-event-bytes (server/event_shaping.hpp: a probe
+// batch is split over several events, a sample too large for one becomes a reference).
 #include <string>
 
 #include "core/io/hdf5_writer.hpp"
@@ -29,8 +28,6 @@ class JobSink : public liqsph::ResultSink {
   std::int64_t emit(const std::string& type, const std::string& data);
 
  private:
-  std::string header_event(const std::string& text) const;
-
   JobStore& store_;
   EventHub& hub_;
   std::string id_;

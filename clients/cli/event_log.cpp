@@ -3,8 +3,13 @@
 #include <stdexcept>
 
 #include "api/status_json.hpp"
+#include "core/sim/checkpoint.hpp"
 
 namespace liqsph::cli {
+
+namespace {
+constexpr const char* kSnapshotsKey = "sink.event_log.snapshots";
+}
 
 EventLogSink::EventLogSink(ResultSink& inner, const std::filesystem::path& file, double flush_period_s)
     : inner_(inner), path_(file), period_s_(flush_period_s), last_flush_(std::chrono::steady_clock::now()) {
@@ -51,6 +56,8 @@ void EventLogSink::begin(const RunHeader& header) {
 void EventLogSink::resume(const RunHeader& header, const CheckpointReader& in) {
   inner_.resume(header, in);
   header_ = header;
+  // Snapshot numbers go on from the checkpoint, as they do in the result file.
+  if (in.has(kSnapshotsKey)) snapshots_ = static_cast<std::size_t>(in.get_i64(kSnapshotsKey));
   append("header", api::header_json(header), true);
 }
 
@@ -70,6 +77,7 @@ void EventLogSink::finish(const RunSummary& summary) { inner_.finish(summary); }
 // resumed from the checkpoint appends after every event the checkpoint covers.
 void EventLogSink::checkpoint(CheckpointWriter& out) {
   inner_.checkpoint(out);
+  out.put(kSnapshotsKey, static_cast<std::int64_t>(snapshots_));
   flush();
 }
 
