@@ -3,6 +3,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <chrono>
 #include <random>
 #include <thread>
@@ -30,6 +31,8 @@ CREATE TABLE IF NOT EXISTS jobs(
   attempts INTEGER NOT NULL DEFAULT 0,
   interruptions INTEGER NOT NULL DEFAULT 0,
   estimate_json TEXT NOT NULL DEFAULT '',
+  exec_ref TEXT NOT NULL DEFAULT '', exec_status TEXT NOT NULL DEFAULT '',
+  exec_message TEXT NOT NULL DEFAULT '', log_offset INTEGER NOT NULL DEFAULT 0,
   lease_owner TEXT, lease_expires REAL,
   UNIQUE(owner, idempotency_key));
 CREATE INDEX IF NOT EXISTS jobs_by_status ON jobs(status, n);
@@ -59,9 +62,14 @@ CREATE TABLE IF NOT EXISTS events(
 
 namespace store_detail {
 
+const char* const kShownStatus =
+    "(CASE WHEN status = 'running' AND exec_status = 'accepted' THEN 'accepted' ELSE status END)";
+const char* const kClearExec = "exec_ref = '', exec_status = '', exec_message = '', log_offset = 0";
+
 const char* const kColumns =
     "id, n, owner, status, case_name, case_json, created, started, finished, updated, progress, "
-    "live_json, summary_json, header_json, message, attempts, interruptions, estimate_json";
+    "live_json, summary_json, header_json, message, attempts, interruptions, estimate_json, "
+    "exec_ref, exec_status, exec_message, log_offset";
 
 JobRow read_row(const Stmt& s, int first) {
   const int o = first;
@@ -84,6 +92,10 @@ JobRow read_row(const Stmt& s, int first) {
   r.attempts = static_cast<int>(s.i64(o + 15));
   r.interruptions = static_cast<int>(s.i64(o + 16));
   r.estimate_json = s.text(o + 17);
+  r.exec_ref = s.text(o + 18);
+  r.exec_status = s.text(o + 19);
+  r.exec_message = s.text(o + 20);
+  r.log_offset = static_cast<std::uint64_t>(s.i64(o + 21));
   return r;
 }
 // 128 random bits: ids are not guessable, so knowing one job's id says nothing of another's.
@@ -155,15 +167,20 @@ void JobStore::release(std::unique_ptr<Db> db) {
 
 void JobStore::migrate(Db& db) {
   db.exec(kSchema);
-  // Databases made before the poison-job count or the cost estimate: add their columns (a
-  // no-op once present).
-  bool has_interruptions = false, has_estimate = false;
+  // Databases made before a column was added get it (a no-op once present): the poison-job
+  // count, the cost estimate, the executor's record (issue 14).
+  std::vector<std::string> present;
   {
     Stmt cols(db, "PRAGMA table_info(jobs)");
-    while (cols.step()) has_interruptions |= cols.text(1) == "interruptions", has_estimate |= cols.text(1) == "estimate_json";
+    while (cols.step()) present.push_back(cols.text(1));
   }
-  if (!has_interruptions) db.exec("ALTER TABLE jobs ADD COLUMN interruptions INTEGER NOT NULL DEFAULT 0");
-  if (!has_estimate) db.exec("ALTER TABLE jobs ADD COLUMN estimate_json TEXT NOT NULL DEFAULT ''");
+  const std::pair<const char*, const char*> added[] = {
+      {"interruptions", "INTEGER NOT NULL DEFAULT 0"}, {"estimate_json", "TEXT NOT NULL DEFAULT ''"},
+      {"exec_ref", "TEXT NOT NULL DEFAULT ''"},        {"exec_status", "TEXT NOT NULL DEFAULT ''"},
+      {"exec_message", "TEXT NOT NULL DEFAULT ''"},    {"log_offset", "INTEGER NOT NULL DEFAULT 0"}};
+  for (const auto& [name, type] : added)
+    if (std::find(present.begin(), present.end(), name) == present.end())
+      db.exec((std::string("ALTER TABLE jobs ADD COLUMN ") + name + " " + type).c_str());
 }
 
 std::string JobStore::quick_check() {
@@ -222,7 +239,7 @@ std::vector<JobRow> JobStore::list(const std::string& owner, const std::vector<s
   std::string sql = std::string("SELECT ") + kColumns + " FROM jobs WHERE n < ?";
   if (!owner.empty()) sql += " AND owner = ?";
   if (!statuses.empty()) {
-    sql += " AND status IN (";
+    sql += std::string(" AND ") + store_detail::kShownStatus + " IN (";
     for (std::size_t i = 0; i < statuses.size(); ++i) sql += i ? ",?" : "?";
     sql += ")";
   }
@@ -333,8 +350,8 @@ std::optional<JobStore::Cancellation> JobStore::cancel_queued(const std::string&
 
 bool JobStore::requeue(const std::string& id, const std::string& reason) {
   return write("re-queue job", [&](Db& db) {
-    Stmt q(db, "UPDATE jobs SET status = 'accepted', updated = ?, lease_owner = NULL, lease_expires = NULL "
-               "WHERE id = ? AND status = 'running' RETURNING attempts");
+    Stmt q(db, std::string("UPDATE jobs SET status = 'accepted', updated = ?, lease_owner = NULL, lease_expires = NULL, ") +
+                   store_detail::kClearExec + " WHERE id = ? AND status = 'running' RETURNING attempts");
     q.bind(1, now()).bind(2, id);
     if (!q.step()) return false;
     const int attempt = static_cast<int>(q.i64(0));
@@ -355,29 +372,37 @@ JobStore::Recovery JobStore::recover_interrupted(const std::string& reason, int 
       while (q.step()) rows.emplace_back(q.text(0), static_cast<int>(q.i64(1)), static_cast<int>(q.i64(2)));
     }
     for (auto [id, attempt, interruptions] : rows) {
-      const double t = now();
-      if (!(stopped_cleanly && stopped_cleanly(id))) ++interruptions;
-      if (interruptions >= max_interruptions) {
-        const std::string msg = "not run again: the daemon stopped " + std::to_string(interruptions) +
-                                " time(s) while running this job (poison-job limit max-interruptions = " +
-                                std::to_string(max_interruptions) + "); resubmit it to try again";
-        Stmt(db, "UPDATE jobs SET status = 'failed', message = ?, finished = ?, updated = ?, lease_owner = NULL, "
-                 "interruptions = ? WHERE id = ?")
-            .bind(1, msg).bind(2, t).bind(3, t).bind(4, interruptions).bind(5, id).run();
-        add_history(db, id, "failed", msg);
-        append_event_in_tx(db, id, attempt, "end", nlohmann::json{{"status", "failed"}, {"message", msg}}.dump());
-        ++out.given_up;
-      } else {
-        Stmt(db, "UPDATE jobs SET status = 'accepted', updated = ?, lease_owner = NULL, lease_expires = NULL, "
-                 "interruptions = ? WHERE id = ?")
-            .bind(1, t).bind(2, interruptions).bind(3, id).run();
-        add_history(db, id, "accepted", reason);
-        append_event_in_tx(db, id, attempt, "status", R"({"status":"accepted","requeued":true})");
+      const bool counted = !(stopped_cleanly && stopped_cleanly(id));
+      if (requeue_or_give_up_in_tx(db, id, attempt, interruptions + (counted ? 1 : 0), reason, max_interruptions))
         ++out.requeued;
-      }
+      else
+        ++out.given_up;
     }
     return out;
   });
+}
+
+bool JobStore::requeue_or_give_up_in_tx(Db& db, const std::string& id, int attempt, int interruptions,
+                                        const std::string& reason, int max_interruptions) {
+  const double t = now();
+  if (interruptions >= max_interruptions) {
+    const std::string msg = "not run again: it was interrupted " + std::to_string(interruptions) +
+                            " time(s) while running (the daemon or its run stopped; poison-job limit "
+                            "max-interruptions = " + std::to_string(max_interruptions) + "); last: " + reason +
+                            "; resubmit it to try again";
+    Stmt(db, "UPDATE jobs SET status = 'failed', message = ?, finished = ?, updated = ?, lease_owner = NULL, "
+             "interruptions = ? WHERE id = ?")
+        .bind(1, msg).bind(2, t).bind(3, t).bind(4, interruptions).bind(5, id).run();
+    add_history(db, id, "failed", msg);
+    append_event_in_tx(db, id, attempt, "end", nlohmann::json{{"status", "failed"}, {"message", msg}}.dump());
+    return false;
+  }
+  Stmt(db, std::string("UPDATE jobs SET status = 'accepted', updated = ?, lease_owner = NULL, lease_expires = NULL, ") +
+               store_detail::kClearExec + ", interruptions = ? WHERE id = ?")
+      .bind(1, t).bind(2, interruptions).bind(3, id).run();
+  add_history(db, id, "accepted", reason);
+  append_event_in_tx(db, id, attempt, "status", R"({"status":"accepted","requeued":true})");
+  return true;
 }
 
 int JobStore::requeue_all_running(const std::string& reason) {
@@ -409,7 +434,7 @@ std::map<std::string, std::int64_t> JobStore::count_by_status() {
   return read("count jobs", [](Db& db) {
     std::map<std::string, std::int64_t> out;
     for (const char* s : {"accepted", "running", "successful", "failed", "dismissed"}) out[s] = 0;
-    Stmt q(db, "SELECT status, COUNT(*) FROM jobs GROUP BY status");
+    Stmt q(db, std::string("SELECT ") + store_detail::kShownStatus + ", COUNT(*) FROM jobs GROUP BY 1");
     while (q.step()) out[q.text(0)] = q.i64(1);
     return out;
   });

@@ -34,6 +34,11 @@ struct JobRow {
   int attempts = 0;
   int interruptions = 0;  // times the daemon died while running it (poison-job count)
   std::string estimate_json;  // the cost estimate made at submission ("" = none)
+  // Where an executor outside this daemon runs it (issue 14: "slurm:1234" or "slurm:1234_5"),
+  // what a client is shown meanwhile ("accepted" while the cluster queues it, else "running")
+  // and the cluster's own words ("PENDING (Resources)"). Empty for the local executor.
+  std::string exec_ref, exec_status, exec_message;
+  std::uint64_t log_offset = 0;  // how far the daemon has read the run's event log
 };
 
 struct NewJob {
@@ -71,6 +76,22 @@ struct StudyMemberRow {
   int member = 0;
   std::string axis_values_json;
   JobRow job;
+};
+
+// A running job as an executor outside this daemon tracks it (job_store_executor.cpp).
+struct ExecJob {
+  std::string id, case_json, estimate_json;
+  int attempt = 0, interruptions = 0;
+  std::string exec_ref, exec_status, exec_message;
+  std::uint64_t log_offset = 0;
+  std::string study_id;  // "" = not a study member
+};
+// One event read from a run's log, as the daemon stores it; a progress event's percent and a
+// header's full text go to the job's row as well.
+struct TailedEvent {
+  std::string type, data;
+  int percent = -1;         // progress: 0..100
+  std::string header_text;  // header: the whole header (data may leave the probe list out)
 };
 
 struct HistoryEntry {
@@ -183,6 +204,26 @@ class JobStore {
   std::vector<StudyMemberRow> study_members(const std::string& id);
   void mark_study_dismissed(const std::string& id);
 
+  // Executors outside this daemon (job_store_executor.cpp). Every running job, with its
+  // executor's record, in claim order.
+  std::vector<ExecJob> running_jobs();
+  // Sets a running job's executor record (all of `jobs` in one transaction: the members of
+  // one Slurm array are recorded together or not at all); a job no longer running is left.
+  struct ExecUpdate {
+    std::string id, ref, status, message;
+  };
+  void set_exec(const std::vector<ExecUpdate>& jobs);
+  // Logs events read from a running job's event log and stores how far it was read, in one
+  // transaction, so that a daemon restarted after kill -9 logs none twice. Returns their
+  // seqs; nullopt when the job is no longer running (dismissed): nothing is logged.
+  std::optional<std::vector<std::int64_t>> ingest_events(const std::string& id, int attempt,
+                                                         const std::vector<TailedEvent>& events,
+                                                         std::uint64_t log_offset);
+  // A running job that died outside the daemon (a node failure, a kill): re-queued, counting
+  // an interruption, or failed once it reaches max_interruptions (the poison-job limit).
+  // Returns "accepted", "failed", or "" when it was no longer running.
+  std::string interrupted(const std::string& id, const std::string& reason, int max_interruptions);
+
   std::map<std::string, std::int64_t> count_by_status();
   // The summary_json of the newest `limit` completed jobs (job_store_costs.cpp).
   std::vector<std::string> finished_summaries(int limit);
@@ -204,6 +245,10 @@ class JobStore {
   void migrate(Db& db);
   std::int64_t append_event_in_tx(Db& db, const std::string& id, int attempt, const std::string& type,
                                   const std::string& data);
+  // running -> accepted with `interruptions` stored, or -> failed once it reaches the limit
+  // (returns false then).
+  bool requeue_or_give_up_in_tx(Db& db, const std::string& id, int attempt, int interruptions,
+                                const std::string& reason, int max_interruptions);
   void add_history(Db& db, const std::string& id, const std::string& status, const std::string& message);
   std::string insert_job_in_tx(Db& db, const NewJob& job);
 

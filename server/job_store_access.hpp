@@ -13,6 +13,11 @@ namespace liqsphd {
 namespace store_detail {
 // The jobs table's columns as read_row() reads them, from column `first` of a statement.
 extern const char* const kColumns;
+// The status a client is shown: a job an executor has handed to a cluster that still queues
+// it is 'accepted' (running in the queue of record: claimed, and not to be claimed again).
+extern const char* const kShownStatus;
+// SET clause that forgets the executor's record (a re-queued job is submitted afresh).
+extern const char* const kClearExec;
 JobRow read_row(const Stmt& s, int first = 0);
 // 128 random bits as 32 hex digits: ids are not guessable (jobs and studies).
 std::string new_job_id();
