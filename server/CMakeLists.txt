@@ -25,6 +25,7 @@ add_library(liqsphd_lib STATIC
   disk_guard.cpp
   event_hub.cpp
   event_log_tailer.cpp
+  event_shaping.cpp
   http_server.cpp
   job_json.cpp
   job_sink.cpp
@@ -32,6 +33,7 @@ add_library(liqsphd_lib STATIC
   job_store_events.cpp
   job_store_studies.cpp
   job_store_costs.cpp
+  job_store_executor.cpp
   metrics.cpp
   probe_reader.cpp
   problem.cpp
@@ -43,6 +45,12 @@ add_library(liqsphd_lib STATIC
   sqlite.cpp
   startup.cpp
   stream_session.cpp
+  slurm_cli.cpp
+  slurm_dispatch.cpp
+  slurm_executor.cpp
+  slurm_follow.cpp
+  slurm_submission.cpp
+  subprocess.cpp
   workers.cpp)
 target_include_directories(liqsphd_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(liqsphd_lib PUBLIC liqsph_api liqsph_io liqsph_core Boost::boost SQLite::SQLite3

@@ -94,6 +94,30 @@ std::vector<std::string> to_origins(const std::string& v) {
   return origins;
 }
 
+void apply_slurm(SlurmConfig& s, const std::string& key, const std::string& v) {
+  if (key == "slurm-shared-dir") s.shared_dir = v;
+  else if (key == "slurm-partition") s.partition = v;
+  else if (key == "slurm-account") s.account = v;
+  else if (key == "slurm-cpus-per-run") s.cpus_per_run = static_cast<int>(to_long(key, v, 1, 4096));
+  else if (key == "slurm-liqsph") s.liqsph = v;
+  else if (key == "slurm-bin-dir") s.bin_dir = v;
+  else if (key == "slurm-max-submitted") s.max_submitted = static_cast<int>(to_long(key, v, 1, 1000000));
+  else if (key == "slurm-poll") s.poll_s = to_double(key, v, 0.1, 3600);
+  else if (key == "slurm-command-timeout") s.command_timeout_s = to_double(key, v, 1, 3600);
+  else if (key == "slurm-time-factor") s.time_factor = to_double(key, v, 1, 1000);
+  else if (key == "slurm-time-margin") s.time_margin_s = to_double(key, v, 0, 1e8);
+  else if (key == "slurm-max-time") s.max_time_s = to_double(key, v, 0, 1e8);
+  else if (key == "slurm-min-time") s.min_time_s = to_double(key, v, 1, 1e8);
+  else if (key == "slurm-default-time") s.default_time_s = to_double(key, v, 1, 1e8);
+  else if (key == "slurm-memory-factor") s.memory_factor = to_double(key, v, 1, 1000);
+  else if (key == "slurm-min-memory-mb") s.min_memory_mb = to_long(key, v, 1, 1L << 30);
+  else throw ConfigError("unknown setting '" + key + "'");
+  // names the shell and Slurm see as they are: no quoting games in them
+  if ((key == "slurm-partition" || key == "slurm-account") &&
+      v.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.,") != std::string::npos)
+    throw ConfigError(key + ": '" + v + "' is not a Slurm partition or account name");
+}
+
 void apply(Config& c, const std::string& key, const std::string& v) {
   auto& L = c.limits;
   if (key == "address") c.address = v;
@@ -116,6 +140,10 @@ void apply(Config& c, const std::string& key, const std::string& v) {
   else if (key == "max-interruptions") c.max_interruptions = static_cast<int>(to_long(key, v, 1, 1000));
   else if (key == "db-patience") c.db_patience_s = to_double(key, v, 0.1, 3600);
   else if (key == "worker-db-patience") c.worker_db_patience_s = to_double(key, v, 0.1, 86400);
+  else if (key == "executor") {
+    if (v != "local" && v != "slurm") throw ConfigError("executor: expected local or slurm");
+    c.executor = v;
+  } else if (key.starts_with("slurm-")) apply_slurm(c.slurm, key, v);
   else if (key == "token") c.tokens.push_back(to_token(v));
   else if (key == "allowed-hosts") c.allowed_hosts = to_hosts(v);
   else if (key == "allowed-origins") c.allowed_origins = to_origins(v);
@@ -201,6 +229,8 @@ const char* usage_text() {
          "                            workers x threads-per-worker never exceeds cores\n"
          "  --token NAME:SECRET[:admin]  require bearer tokens (repeatable)\n"
          "  --recovery requeue|resume after a crash, start interrupted jobs again or resume\n"
+         "  --executor local|slurm    run jobs in this daemon (local) or submit them to Slurm\n"
+         "                            (slurm-* keys: deploy/liqsphd.conf, deploy/SLURM.md)\n"
          "deploy/liqsphd.conf lists every key with its default and meaning.\n"
          "Idle OpenMP threads spin 1000 times, then sleep (GOMP_SPINCOUNT=1000), unless the\n"
          "environment sets OMP_WAIT_POLICY or GOMP_SPINCOUNT.\n"

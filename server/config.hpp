@@ -53,6 +53,29 @@ struct Limits {
   std::size_t max_reply_bytes_in_flight = std::size_t{256} << 20;
 };
 
+// The Slurm executor (issue 14; server/slurm_executor.hpp): `executor = slurm` submits each
+// claimed job to the cluster with sbatch instead of running it in this daemon.
+struct SlurmConfig {
+  // Job folders go here (shared_dir/jobs/<id>): a file system every compute node and this
+  // daemon see at the same path. "" = data-dir (then data-dir must be that shared).
+  std::filesystem::path shared_dir;
+  std::string partition, account;  // "" = the cluster's defaults
+  int cpus_per_run = 1;            // --cpus-per-task, and the run's OpenMP threads
+  // The liqsph binary, as the compute nodes find it; "" = the one installed beside liqsphd.
+  std::string liqsph;
+  std::string bin_dir;             // where sbatch, squeue, scontrol, scancel are ("" = PATH)
+  int max_submitted = 100;         // liqsph jobs in Slurm's queue at once (pending or running)
+  double poll_s = 2;               // squeue and the event logs are read this often
+  double command_timeout_s = 60;   // one Slurm command may take this long (controller busy)
+  // --time: the estimate's high wall time x time_factor + time_margin_s, at least min_time_s
+  // (Slurm counts whole minutes); a case without an estimate gets default_time_s.
+  // and never more than max_time_s (0 = no cap: the partition's own MaxTime still applies).
+  double time_factor = 3, time_margin_s = 60, min_time_s = 300, default_time_s = 3600, max_time_s = 0;
+  // --mem: the estimate's state bytes x memory_factor + 256 MiB, at least min_memory_mb.
+  double memory_factor = 3;
+  long min_memory_mb = 512;
+};
+
 struct Config {
   std::string address = "127.0.0.1";
   int port = 8080;
@@ -70,6 +93,8 @@ struct Config {
   // checkpoint (written every checkpoint_every_s, and on SIGTERM).
   std::string recovery = "requeue";
   double checkpoint_every_s = 60;
+  std::string executor = "local";  // local: this daemon's workers; slurm: sbatch (SlurmConfig)
+  SlurmConfig slurm;
   // Faults (issue 8). Below min_free_bytes free in the data folder no job is claimed or
   // accepted and a running one stops (failed, with the reason): 256 MiB leaves room for the
   // database to record that, and for a few snapshots in flight. A job that was running

@@ -37,11 +37,23 @@ void finish_run_block(json& run, const JobRow& row, const json& summary) {
 
 json status_info(const JobRow& row, const std::string& base) {
   const std::string self = base + "/jobs/" + row.id;
+  // A job handed to a cluster is 'running' in the queue of record from its claim on; while
+  // the cluster still queues it, a client is shown 'accepted' and the cluster's reason.
+  const bool on_cluster = row.status == "running" && !row.exec_status.empty();
+  const std::string shown = on_cluster ? row.exec_status : row.status;
+  const std::string message = on_cluster && row.message.empty() ? row.exec_message : row.message;
   json j{{"jobID", row.id},       {"processID", "sph"},          {"type", "process"},
-         {"status", row.status},  {"message", row.message},      {"created", rfc3339(row.created)},
+         {"status", shown},       {"message", message},      {"created", rfc3339(row.created)},
          {"updated", rfc3339(row.updated)}, {"progress", row.progress}, {"case_name", row.case_name},
          {"attempts", row.attempts}};
   if (row.started > 0) j["started"] = rfc3339(row.started);
+  // where the cluster runs it (its own tools know it by this id: squeue -j, sacct -j)
+  if (!row.exec_ref.empty()) {
+    const auto colon = row.exec_ref.find(':');
+    j["executor"] = {{"name", row.exec_ref.substr(0, colon)},
+                     {"job_id", colon == std::string::npos ? "" : row.exec_ref.substr(colon + 1)},
+                     {"state", row.exec_message}};
+  }
   if (row.finished > 0) j["finished"] = rfc3339(row.finished);
   const auto summary = parse_or_null(row.summary_json);
   auto live = parse_or_null(row.live_json);

@@ -121,9 +121,14 @@ int main(int argc, char** argv) {
     liqsphd::HttpServer server(ioc, svc);
     const auto port = server.listen(svc.config.address, static_cast<unsigned short>(svc.config.port));
     if (!svc.config.port_file.empty()) write_port_file(svc.config.port_file, port);
-    std::fprintf(stderr, "liqsphd: listening on http://%s:%u (data %s, %d worker(s) x %d thread(s))\n",
-                 svc.config.address.c_str(), port, svc.config.data_dir.c_str(), svc.config.workers,
-                 svc.config.threads_per_worker);
+    if (svc.config.executor == "slurm")
+      std::fprintf(stderr, "liqsphd: listening on http://%s:%u (data %s; jobs go to Slurm: %d cpu(s) a run, folders in %s)\n",
+                   svc.config.address.c_str(), port, svc.config.data_dir.c_str(), svc.config.slurm.cpus_per_run,
+                   svc.executor->job_dir("").string().c_str());
+    else
+      std::fprintf(stderr, "liqsphd: listening on http://%s:%u (data %s, %d worker(s) x %d thread(s))\n",
+                   svc.config.address.c_str(), port, svc.config.data_dir.c_str(), svc.config.workers,
+                   svc.config.threads_per_worker);
     svc.executor->start();
 
     std::thread drainer;

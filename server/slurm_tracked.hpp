@@ -1,0 +1,23 @@
+#pragma once
+// SlurmExecutor's record of one job it follows (server/slurm_executor.cpp, slurm_follow.cpp).
+#include <memory>
+#include <string>
+
+#include "server/event_log_tailer.hpp"
+#include "server/slurm_executor.hpp"
+
+namespace liqsphd {
+
+struct SlurmExecutor::Tracked {
+  ExecJob job;
+  std::string ref;             // Slurm's id: "1234" or "1234_5"
+  std::string shown, message;  // what the store shows a client now
+  std::unique_ptr<EventLogTailer> tailer;
+  double sim_time = -1;        // the last progress report's simulated time
+  bool end_seen = false;       // a final "end" line was read
+  std::string end_status, end_message, end_summary;
+  bool scancel_sent = false;
+  int unseen_polls = 0;        // polls in which neither squeue nor scontrol knew it
+};
+
+}  // namespace liqsphd
