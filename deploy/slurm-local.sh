@@ -38,7 +38,8 @@ node_names() {  # liqsph-n1 .. liqsph-nN
 write_conf() {
   local host cpus mem per_cpu per_mem i
   host=$(hostname -s)
-  cpus=$(nproc)
+  # nproc counts OMP_NUM_THREADS, which test runners set to 1: the cores this process may use
+  cpus=$(env -u OMP_NUM_THREADS -u OMP_THREAD_LIMIT nproc)
   mem=$(awk '/MemTotal/ { print int($2 / 1024) }' /proc/meminfo)
   per_cpu=$((cpus / nodes)); [ "$per_cpu" -ge 1 ] || per_cpu=1
   per_mem=$(((mem - 1024) / nodes)); [ "$per_mem" -ge 256 ] || per_mem=256  # 1 GiB left to the host
