@@ -34,6 +34,7 @@ add_library(liqsphd_lib STATIC
   job_store_studies.cpp
   job_store_costs.cpp
   job_store_executor.cpp
+  job_store_recovery.cpp
   metrics.cpp
   probe_reader.cpp
   problem.cpp

@@ -257,21 +257,23 @@ std::vector<JobRow> JobStore::list(const std::string& owner, const std::vector<s
   });
 }
 
-std::optional<Claim> JobStore::claim(const std::string& worker, double lease_s) {
+std::optional<Claim> JobStore::claim(const std::string& worker, double lease_s, const std::string& shown,
+                                     const std::string& message) {
   return write("claim job", [&](Db& db) -> std::optional<Claim> {
     const double t = now();
     Stmt q(db,
            "UPDATE jobs SET status = 'running', started = ?1, updated = ?1, progress = 0, live_json = '', "
-           "attempts = attempts + 1, lease_owner = ?2, lease_expires = ?3 "
+           "attempts = attempts + 1, lease_owner = ?2, lease_expires = ?3, exec_status = ?4, exec_message = ?5 "
            "WHERE n = (SELECT n FROM jobs WHERE status = 'accepted' ORDER BY n LIMIT 1) "
            "RETURNING id, case_json, attempts");
-    q.bind(1, t).bind(2, worker).bind(3, t + lease_s);
+    q.bind(1, t).bind(2, worker).bind(3, t + lease_s).bind(4, shown).bind(5, message);
     if (!q.step()) return std::nullopt;
     Claim c{q.text(0), q.text(1), static_cast<int>(q.i64(2))};
     q.reset();
     add_history(db, c.id, "running", "claimed by " + worker);
-    append_event_in_tx(db, c.id, c.attempt, "status",
-                       R"({"status":"running","attempt":)" + std::to_string(c.attempt) + "}");
+    nlohmann::json status{{"status", shown.empty() ? "running" : shown}, {"attempt", c.attempt}};
+    if (!message.empty()) status["message"] = message;
+    append_event_in_tx(db, c.id, c.attempt, "status", status.dump());
     return c;
   });
 }
@@ -346,88 +348,6 @@ std::optional<JobStore::Cancellation> JobStore::cancel_queued(const std::string&
     out.end_seq = append_event_in_tx(db, id, attempt, "end", out.end_data);
     return out;
   });
-}
-
-bool JobStore::requeue(const std::string& id, const std::string& reason) {
-  return write("re-queue job", [&](Db& db) {
-    Stmt q(db, std::string("UPDATE jobs SET status = 'accepted', updated = ?, lease_owner = NULL, lease_expires = NULL, ") +
-                   store_detail::kClearExec + " WHERE id = ? AND status = 'running' RETURNING attempts");
-    q.bind(1, now()).bind(2, id);
-    if (!q.step()) return false;
-    const int attempt = static_cast<int>(q.i64(0));
-    q.reset();
-    add_history(db, id, "accepted", reason);
-    append_event_in_tx(db, id, attempt, "status", R"({"status":"accepted","requeued":true})");
-    return true;
-  });
-}
-
-JobStore::Recovery JobStore::recover_interrupted(const std::string& reason, int max_interruptions,
-                                                 const std::function<bool(const std::string&)>& stopped_cleanly) {
-  return write("recover interrupted jobs", [&](Db& db) {
-    Recovery out;
-    std::vector<std::tuple<std::string, int, int>> rows;  // id, attempt, interruptions
-    {
-      Stmt q(db, "SELECT id, attempts, interruptions FROM jobs WHERE status = 'running'");
-      while (q.step()) rows.emplace_back(q.text(0), static_cast<int>(q.i64(1)), static_cast<int>(q.i64(2)));
-    }
-    for (auto [id, attempt, interruptions] : rows) {
-      const bool counted = !(stopped_cleanly && stopped_cleanly(id));
-      if (requeue_or_give_up_in_tx(db, id, attempt, interruptions + (counted ? 1 : 0), reason, max_interruptions))
-        ++out.requeued;
-      else
-        ++out.given_up;
-    }
-    return out;
-  });
-}
-
-bool JobStore::requeue_or_give_up_in_tx(Db& db, const std::string& id, int attempt, int interruptions,
-                                        const std::string& reason, int max_interruptions) {
-  const double t = now();
-  if (interruptions >= max_interruptions) {
-    const std::string msg = "not run again: it was interrupted " + std::to_string(interruptions) +
-                            " time(s) while running (the daemon or its run stopped; poison-job limit "
-                            "max-interruptions = " + std::to_string(max_interruptions) + "); last: " + reason +
-                            "; resubmit it to try again";
-    Stmt(db, "UPDATE jobs SET status = 'failed', message = ?, finished = ?, updated = ?, lease_owner = NULL, "
-             "interruptions = ? WHERE id = ?")
-        .bind(1, msg).bind(2, t).bind(3, t).bind(4, interruptions).bind(5, id).run();
-    add_history(db, id, "failed", msg);
-    append_event_in_tx(db, id, attempt, "end", nlohmann::json{{"status", "failed"}, {"message", msg}}.dump());
-    return false;
-  }
-  Stmt(db, std::string("UPDATE jobs SET status = 'accepted', updated = ?, lease_owner = NULL, lease_expires = NULL, ") +
-               store_detail::kClearExec + ", interruptions = ? WHERE id = ?")
-      .bind(1, t).bind(2, interruptions).bind(3, id).run();
-  add_history(db, id, "accepted", reason);
-  append_event_in_tx(db, id, attempt, "status", R"({"status":"accepted","requeued":true})");
-  return true;
-}
-
-int JobStore::requeue_all_running(const std::string& reason) {
-  const auto ids = read("list running jobs", [](Db& db) {
-    std::vector<std::string> out;
-    Stmt q(db, "SELECT id FROM jobs WHERE status = 'running'");
-    while (q.step()) out.push_back(q.text(0));
-    return out;
-  });
-  int n = 0;
-  for (const auto& id : ids) n += requeue(id, reason) ? 1 : 0;
-  return n;
-}
-
-int JobStore::requeue_expired_leases(const std::string& reason) {
-  const auto ids = read("list expired leases", [](Db& db) {
-    std::vector<std::string> out;
-    Stmt q(db, "SELECT id FROM jobs WHERE status = 'running' AND lease_expires < ?");
-    q.bind(1, now());
-    while (q.step()) out.push_back(q.text(0));
-    return out;
-  });
-  int n = 0;
-  for (const auto& id : ids) n += requeue(id, reason) ? 1 : 0;
-  return n;
 }
 
 std::map<std::string, std::int64_t> JobStore::count_by_status() {

@@ -140,7 +140,10 @@ class JobStore {
   std::vector<JobRow> list(const std::string& owner, const std::vector<std::string>& statuses,
                            std::optional<std::int64_t> before, int limit);
 
-  std::optional<Claim> claim(const std::string& worker, double lease_s);
+  // `shown`: what a client sees of the claimed job until its executor says more ("" =
+  // running; an executor that hands it to a cluster: "accepted", with `message`).
+  std::optional<Claim> claim(const std::string& worker, double lease_s, const std::string& shown = "",
+                             const std::string& message = "");
   // Heartbeat + progress: extends the lease, stores the live status and logs the event
   // (returns its seq). nullopt when the job is no longer running (dismissed): stop it.
   std::optional<std::int64_t> record_progress(const std::string& id, int attempt, int percent,

@@ -32,7 +32,8 @@ void SlurmExecutor::dispatch() {
   if (!store_.file_problem().empty() || !disk_.refusal().empty()) return;  // as the local workers
   std::vector<std::string> claimed;
   for (auto free = config_.slurm.max_submitted - static_cast<int>(tracked_.size()); free > 0; --free) {
-    auto c = store_.claim("slurm", config_.lease_s);
+    // shown as accepted from its claim on: Slurm has yet to run it
+    auto c = store_.claim("slurm", config_.lease_s, "accepted", "submitting to Slurm");
     if (!c) break;
     std::lock_guard lock(m_);
     known_.insert(c->id);

@@ -106,9 +106,17 @@ void SlurmExecutor::pass() {
   std::string error;
   const auto queue = slurm_.squeue(error);
   if (!queue) {
-    // The controller does not answer: nothing can be decided; the runs go on meanwhile.
+    // The controller does not answer: no state can be decided, and nothing is submitted;
+    // the runs go on meanwhile, and their logs still reach the streams.
     if (error != last_problem_) std::fprintf(stderr, "liqsphd: slurm executor: %s; retrying\n", error.c_str());
     last_problem_ = error;
+    for (auto& [id, t] : tracked_) {
+      try {
+        if (ask_for(id) != Ask::Dismiss) tail(*t);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "liqsphd: slurm executor: job %s: %s\n", id.c_str(), e.what());
+      }
+    }
     return;
   }
   if (!last_problem_.empty()) std::fprintf(stderr, "liqsphd: slurm executor: squeue answers again\n");

@@ -6,6 +6,7 @@
 //   - scancel from outside, a member killed with SIGKILL on the node and a daemon kill -9
 //     while members run: every member ends successful, none run to completion twice, and
 //     the event log of record holds each run's events once;
+//   - with recovery = resume, a run killed on the node goes on from its checkpoint;
 //   - a job past its --time fails with Slurm's TIMEOUT, and the daemon keeps serving.
 #include <gtest/gtest.h>
 
@@ -202,6 +203,30 @@ TEST(SlurmExecutor, ScancelAKilledRunAndADaemonKillDashNineLoseNothingAndRunNoth
     EXPECT_EQ(ends, 1) << "member " << k;
   }
   EXPECT_EQ(d->terminate(), 0);
+  fs::remove_all(root);
+}
+
+TEST(SlurmExecutor, WithRecoveryResumeARunKilledOnTheNodeGoesOnFromItsCheckpoint) {
+  if (!g_skip.empty()) GTEST_SKIP() << g_skip;
+  auto root = make_temp_dir("slurm-resume");
+  Daemon d(root, slurm_flags({"--recovery", "resume", "--checkpoint-every", "1"}));
+  auto r = d.post("/jobs", tiny_case(6.0).dump());
+  ASSERT_EQ(r.status, 201) << r.body;
+  const std::string id = r.json()["jobID"];
+  const auto dir = d.data_dir() / "jobs" / id;
+  wait_status(d, id, [&](const json& j) { return j.value("progress", 0) > 30 && fs::exists(dir / "checkpoint.ckpt"); },
+              120);
+  const pid_t pid = run_pid(dir);
+  ASSERT_GT(pid, 0);
+  ::kill(pid, SIGKILL);
+  const json j = d.wait_done(id, 300);
+  EXPECT_EQ(j["status"], "successful") << j.dump();
+  EXPECT_EQ(j["attempts"], 2);
+  EXPECT_EQ(j["summary"]["resumed"], true) << j.dump();
+  EXPECT_GT(j["summary"]["resumed_from_time"].get<double>(), 1.0) << j.dump();
+  EXPECT_EQ(completed_runs(dir), 1);
+  EXPECT_FALSE(fs::exists(dir / "checkpoint.ckpt"));  // a finished job needs none
+  EXPECT_EQ(d.terminate(), 0);
   fs::remove_all(root);
 }
 
