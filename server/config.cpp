@@ -264,8 +264,11 @@ Config load_config(int argc, char** argv) {
 
   // The cores this process may use (taskset, a container's cpuset), not the machine's.
   if (c.cores == 0) c.cores = liqsph::available_cores();
+  // With Slurm the runs take slurm-cpus-per-run each on the cluster's nodes, not this host's
+  // cores; the estimates are made at that count.
+  if (c.executor == "slurm") c.threads_per_worker = c.slurm.cpus_per_run;
   if (c.threads_per_worker == 0) c.threads_per_worker = std::max(1, c.cores / c.workers);
-  if (c.workers * c.threads_per_worker > c.cores)
+  if (c.executor == "local" && c.workers * c.threads_per_worker > c.cores)
     throw ConfigError("workers x threads-per-worker = " + std::to_string(c.workers * c.threads_per_worker) +
                       " exceeds cores = " + std::to_string(c.cores));
   if (!is_loopback(c.address) && c.tokens.empty())

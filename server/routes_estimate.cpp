@@ -62,8 +62,11 @@ json case_estimate(Service& svc, const liqsph::CaseSpec& spec) {
 }
 
 std::optional<json> submission_estimate(Service& svc, const liqsph::CaseSpec& spec) {
-  if (liqsph::studies::rough_fluid_particles(spec) > kBuildAtSubmissionParticles) return std::nullopt;
   try {
+    // A scene too large to build on the HTTP thread gets the rough cost from its boxes: the
+    // Slurm executor asks for its --time from this (server/slurm_submission.hpp).
+    if (liqsph::studies::rough_fluid_particles(spec) > kBuildAtSubmissionParticles)
+      return rough_cost(svc, spec, calibrated_cost_model(svc));
     return case_estimate(svc, spec);
   } catch (const std::exception&) {
     return std::nullopt;  // the worker will report what the scene cannot be

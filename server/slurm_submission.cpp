@@ -26,8 +26,14 @@ Resources resources_for(const std::string& estimate_json, const SlurmConfig& con
       const double high = w["high"].get<double>() * std::max(1.0, threads / r.cpus);
       time_s = std::max(config.min_time_s, high * config.time_factor + config.time_margin_s);
     }
+    double state_bytes = 0;
     if (const auto m = e.value("memory", json::object()); m.is_object() && m.contains("state_bytes") && m["state_bytes"].is_number())
-      memory_mb = std::max(memory_mb, m["state_bytes"].get<double>() * config.memory_factor / 1048576.0 + 256.0);
+      state_bytes = m["state_bytes"].get<double>();
+    else if (e.contains("fluid_particles") && e["fluid_particles"].is_number())
+      // the rough cost of a scene too large to build at submission counts particles only:
+      // 1 KiB each is above the ~350 B a particle the built estimate finds in 2D
+      state_bytes = e["fluid_particles"].get<double>() * 1024.0;
+    if (state_bytes > 0) memory_mb = std::max(memory_mb, state_bytes * config.memory_factor / 1048576.0 + 256.0);
   }
   if (config.max_time_s > 0) time_s = std::min(time_s, config.max_time_s);
   r.time_s = static_cast<long>(std::ceil(time_s));

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -96,6 +97,11 @@ TEST(SlurmSubmission, ResourcesComeFromTheEstimate) {
   // a short run gets min-time
   const json quick{{"wall_seconds", {{"high", 1}, {"threads", 1}}}};
   EXPECT_EQ(slurm::resources_for(quick.dump(), c).time_s, 300);
+  // a scene too large to build at submission: its rough cost counts particles only
+  const json rough{{"fluid_particles", 1e6}, {"wall_seconds", {{"high", 4000}, {"threads", 2}}}};
+  r = slurm::resources_for(rough.dump(), c);
+  EXPECT_EQ(r.time_s, 12060);
+  EXPECT_EQ(r.memory_mb, static_cast<long>(std::ceil(1e6 * 1024 * 3 / 1048576.0 + 256)));
   c.max_time_s = 120;  // the partition's limit, say
   EXPECT_EQ(slurm::resources_for(e.dump(), c).time_s, 120);
   EXPECT_EQ(slurm::slurm_time(660), "00:11:00");
