@@ -31,6 +31,7 @@ liqsph_embed_schema(study)
 add_library(liqsph_api STATIC
   case_parser.cpp
   case_mapping.cpp
+  material_mapping.cpp
   registry_schema.cpp
   base_shaking_mapping.cpp
   schema_validator.cpp
