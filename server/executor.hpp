@@ -35,6 +35,10 @@ class Executor {
   virtual std::size_t running() const = 0;
   // The folder of a job's files (results, checkpoint).
   virtual std::filesystem::path job_dir(const std::string& id) const = 0;
+  // "local", "slurm": for /health.
+  virtual const char* name() const = 0;
+  // Why this executor cannot hand out work now ("" = it can): /health says it.
+  virtual std::string problem() const { return ""; }
 };
 
 }  // namespace liqsphd

@@ -262,7 +262,7 @@ std::optional<Claim> JobStore::claim(const std::string& worker, double lease_s, 
   return write("claim job", [&](Db& db) -> std::optional<Claim> {
     const double t = now();
     Stmt q(db,
-           "UPDATE jobs SET status = 'running', started = ?1, updated = ?1, progress = 0, live_json = '', "
+           "UPDATE jobs SET status = 'running', started = ?1, updated = ?1, progress = 0, live_json = '', message = '', "
            "attempts = attempts + 1, lease_owner = ?2, lease_expires = ?3, exec_status = ?4, exec_message = ?5 "
            "WHERE n = (SELECT n FROM jobs WHERE status = 'accepted' ORDER BY n LIMIT 1) "
            "RETURNING id, case_json, attempts");

@@ -224,8 +224,14 @@ class JobStore {
                                                          std::uint64_t log_offset);
   // A running job that died outside the daemon (a node failure, a kill): re-queued, counting
   // an interruption, or failed once it reaches max_interruptions (the poison-job limit).
-  // Returns "accepted", "failed", or "" when it was no longer running.
-  std::string interrupted(const std::string& id, const std::string& reason, int max_interruptions);
+  // Returns the outcome ("accepted", "failed", or "" when it was no longer running) and the
+  // event it logged, for the live streams.
+  struct Requeued {
+    std::string outcome;
+    std::int64_t seq = 0;
+    std::string type, data;
+  };
+  Requeued interrupted(const std::string& id, const std::string& reason, int max_interruptions);
 
   std::map<std::string, std::int64_t> count_by_status();
   // The summary_json of the newest `limit` completed jobs (job_store_costs.cpp).
@@ -248,9 +254,9 @@ class JobStore {
   void migrate(Db& db);
   std::int64_t append_event_in_tx(Db& db, const std::string& id, int attempt, const std::string& type,
                                   const std::string& data);
-  // running -> accepted with `interruptions` stored, or -> failed once it reaches the limit
-  // (returns false then).
-  bool requeue_or_give_up_in_tx(Db& db, const std::string& id, int attempt, int interruptions,
+  // running -> accepted with `interruptions` stored (the reason its message until it runs
+  // again), or -> failed once it reaches the limit.
+  Requeued requeue_or_give_up_in_tx(Db& db, const std::string& id, int attempt, int interruptions,
                                 const std::string& reason, int max_interruptions);
   void add_history(Db& db, const std::string& id, const std::string& status, const std::string& message);
   std::string insert_job_in_tx(Db& db, const NewJob& job);

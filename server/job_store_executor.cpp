@@ -67,15 +67,14 @@ std::optional<std::vector<std::int64_t>> JobStore::ingest_events(const std::stri
   });
 }
 
-std::string JobStore::interrupted(const std::string& id, const std::string& reason, int max_interruptions) {
-  return write("re-queue interrupted job", [&](Db& db) -> std::string {
+JobStore::Requeued JobStore::interrupted(const std::string& id, const std::string& reason, int max_interruptions) {
+  return write("re-queue interrupted job", [&](Db& db) -> Requeued {
     Stmt q(db, "SELECT attempts, interruptions FROM jobs WHERE id = ? AND status = 'running'");
     q.bind(1, id);
-    if (!q.step()) return "";
+    if (!q.step()) return {};
     const int attempt = static_cast<int>(q.i64(0)), interruptions = static_cast<int>(q.i64(1));
     q.reset();
-    return requeue_or_give_up_in_tx(db, id, attempt, interruptions + 1, reason, max_interruptions) ? "accepted"
-                                                                                                    : "failed";
+    return requeue_or_give_up_in_tx(db, id, attempt, interruptions + 1, reason, max_interruptions);
   });
 }
 

@@ -33,7 +33,8 @@ JobStore::Recovery JobStore::recover_interrupted(const std::string& reason, int 
     }
     for (auto [id, attempt, interruptions] : rows) {
       const bool counted = !(stopped_cleanly && stopped_cleanly(id));
-      if (requeue_or_give_up_in_tx(db, id, attempt, interruptions + (counted ? 1 : 0), reason, max_interruptions))
+      if (requeue_or_give_up_in_tx(db, id, attempt, interruptions + (counted ? 1 : 0), reason, max_interruptions)
+              .outcome == "accepted")
         ++out.requeued;
       else
         ++out.given_up;
@@ -42,7 +43,7 @@ JobStore::Recovery JobStore::recover_interrupted(const std::string& reason, int 
   });
 }
 
-bool JobStore::requeue_or_give_up_in_tx(Db& db, const std::string& id, int attempt, int interruptions,
+JobStore::Requeued JobStore::requeue_or_give_up_in_tx(Db& db, const std::string& id, int attempt, int interruptions,
                                         const std::string& reason, int max_interruptions) {
   const double t = now();
   if (interruptions >= max_interruptions) {
@@ -54,15 +55,15 @@ bool JobStore::requeue_or_give_up_in_tx(Db& db, const std::string& id, int attem
              "interruptions = ? WHERE id = ?")
         .bind(1, msg).bind(2, t).bind(3, t).bind(4, interruptions).bind(5, id).run();
     add_history(db, id, "failed", msg);
-    append_event_in_tx(db, id, attempt, "end", nlohmann::json{{"status", "failed"}, {"message", msg}}.dump());
-    return false;
+    const auto data = nlohmann::json{{"status", "failed"}, {"message", msg}}.dump();
+    return {"failed", append_event_in_tx(db, id, attempt, "end", data), "end", data};
   }
   Stmt(db, std::string("UPDATE jobs SET status = 'accepted', updated = ?, lease_owner = NULL, lease_expires = NULL, ") +
-               store_detail::kClearExec + ", interruptions = ? WHERE id = ?")
-      .bind(1, t).bind(2, interruptions).bind(3, id).run();
+               store_detail::kClearExec + ", interruptions = ?, message = ? WHERE id = ?")
+      .bind(1, t).bind(2, interruptions).bind(3, "re-queued: " + reason).bind(4, id).run();
   add_history(db, id, "accepted", reason);
-  append_event_in_tx(db, id, attempt, "status", R"({"status":"accepted","requeued":true})");
-  return true;
+  const auto data = nlohmann::json{{"status", "accepted"}, {"requeued", true}, {"message", reason}}.dump();
+  return {"accepted", append_event_in_tx(db, id, attempt, "status", data), "status", data};
 }
 
 int JobStore::requeue_all_running(const std::string& reason) {

@@ -183,6 +183,8 @@ Reply health(Ctx& c) {
     refusal = "the data folder is full (" + human_bytes(free) + " free)";
   if (!refusal.empty()) reasons.push_back(refusal);
   if (c.svc.draining) reasons.push_back("draining: the daemon is shutting down");
+  const std::string executor_problem = c.svc.executor->problem();
+  if (!executor_problem.empty()) reasons.push_back(executor_problem);
   if (c.svc.orphan_job_folders > 0)
     reasons.push_back(std::to_string(c.svc.orphan_job_folders) +
                       " job folder(s) under jobs/ have no job in the database (found at start-up)");
@@ -196,8 +198,10 @@ Reply health(Ctx& c) {
                {"reasons", reasons},
                {"database", database},
                {"disk", disk},
-               {"workers", c.svc.config.workers},
+               {"executor", {{"name", c.svc.executor->name()},
+                             {"state", executor_problem.empty() ? "ok" : executor_problem}}},
                {"running", c.svc.executor->running()}};
+  if (c.svc.config.executor == "local") body["workers"] = c.svc.config.workers;
   if (db_ok) body["queued"] = counts["accepted"];
   return json_reply(body, db_ok ? http::status::ok : http::status::service_unavailable);
 }

@@ -150,8 +150,9 @@ std::optional<JobState> Commands::show_job(const std::string& id) const {
   return parse_scontrol(r.out, id);
 }
 
-bool Commands::scancel(const std::string& id, const std::string& signal, std::string& error) const {
+bool Commands::scancel(const std::string& id, const std::string& signal, std::string& error, bool batch_only) const {
   std::vector<std::string> argv{tool("scancel")};
+  if (batch_only) argv.push_back("--batch");
   if (!signal.empty()) argv.push_back("--signal=" + signal);
   argv.push_back(id);
   const auto r = run_command(argv, timeout_s_);

@@ -48,8 +48,9 @@ class Commands {
   // nullopt when squeue failed (the controller does not answer): `error` says why.
   std::optional<std::map<std::string, JobState>> squeue(std::string& error) const;
   std::optional<JobState> show_job(const std::string& id) const;
-  // scancel [--signal=SIG] ID; false with `error` when refused.
-  bool scancel(const std::string& id, const std::string& signal, std::string& error) const;
+  // scancel [--batch] [--signal=SIG] ID; false with `error` when refused. `batch_only`: the
+  // signal goes to the job's batch process alone (liqsph, which the job script execs).
+  bool scancel(const std::string& id, const std::string& signal, std::string& error, bool batch_only = false) const;
 
  private:
   std::string tool(const char* name) const { return bin_dir_.empty() ? name : bin_dir_ + "/" + name; }

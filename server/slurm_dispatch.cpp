@@ -138,6 +138,7 @@ void SlurmExecutor::submit(std::vector<ExecJob> jobs) {
         forget(job.id);
       }
     } else {
+      std::fprintf(stderr, "liqsphd: Slurm refused %zu job(s): %s\n", ready.size(), error.c_str());
       for (const auto& job : ready) fail(job, "Slurm refused the job: " + error);
     }
     return;

@@ -33,7 +33,13 @@ SlurmExecutor::SlurmExecutor(const Config& config, JobStore& store, EventHub& hu
       disk_(disk),
       slurm_(config.slurm.bin_dir, config.slurm.command_timeout_s),
       liqsph_bin_(config.slurm.liqsph.empty() ? default_liqsph_binary() : config.slurm.liqsph),
-      jobs_root_((config.slurm.shared_dir.empty() ? config.data_dir : config.slurm.shared_dir) / "jobs") {}
+      jobs_root_((config.slurm.shared_dir.empty() ? config.data_dir : config.slurm.shared_dir) / "jobs") {
+  // The nodes may mount it elsewhere, so this is no refusal; but a path not even here is
+  // worth saying at once (a job that cannot start fails saying the same).
+  if (liqsph_bin_.find('/') != std::string::npos && ::access(liqsph_bin_.c_str(), X_OK) != 0)
+    std::fprintf(stderr, "liqsphd: warning: slurm-liqsph %s is not an executable file on this host; "
+                         "the compute nodes must have it at that path\n", liqsph_bin_.c_str());
+}
 
 SlurmExecutor::~SlurmExecutor() { drain(); }
 
@@ -41,6 +47,12 @@ std::filesystem::path SlurmExecutor::job_dir(const std::string& id) const { retu
 
 void SlurmExecutor::start() {
   thread_ = std::thread([this] { loop(); });
+}
+
+std::string SlurmExecutor::problem() const {
+  std::lock_guard lock(m_);
+  return last_problem_.empty() ? "" : "the Slurm controller does not answer (" + last_problem_ + "): jobs are neither "
+                                      "submitted nor followed until it does";
 }
 
 void SlurmExecutor::wake() {
@@ -108,8 +120,11 @@ void SlurmExecutor::pass() {
   if (!queue) {
     // The controller does not answer: no state can be decided, and nothing is submitted;
     // the runs go on meanwhile, and their logs still reach the streams.
-    if (error != last_problem_) std::fprintf(stderr, "liqsphd: slurm executor: %s; retrying\n", error.c_str());
-    last_problem_ = error;
+    {
+      std::lock_guard lock(m_);
+      if (error != last_problem_) std::fprintf(stderr, "liqsphd: slurm executor: %s; retrying\n", error.c_str());
+      last_problem_ = error;
+    }
     for (auto& [id, t] : tracked_) {
       try {
         if (ask_for(id) != Ask::Dismiss) tail(*t);
@@ -119,8 +134,11 @@ void SlurmExecutor::pass() {
     }
     return;
   }
-  if (!last_problem_.empty()) std::fprintf(stderr, "liqsphd: slurm executor: squeue answers again\n");
-  last_problem_.clear();
+  {
+    std::lock_guard lock(m_);
+    if (!last_problem_.empty()) std::fprintf(stderr, "liqsphd: slurm executor: squeue answers again\n");
+    last_problem_.clear();
+  }
   if (!recovered_ && !adopt_all(*queue)) return;
   recovered_ = true;
   for (auto it = tracked_.begin(); it != tracked_.end();) {

@@ -52,6 +52,8 @@ class SlurmExecutor : public Executor {
   void drain() override;
   std::size_t running() const override;
   std::filesystem::path job_dir(const std::string& id) const override;
+  const char* name() const override { return "slurm"; }
+  std::string problem() const override;
 
   // The liqsph binary the job scripts run: slurm-liqsph, else the one beside liqsphd.
   static std::string default_liqsph_binary();
@@ -67,6 +69,9 @@ class SlurmExecutor : public Executor {
   void tail(Tracked& t);
   void conclude(Tracked& t, const slurm::JobState& s, bool gone);
   void record_end(Tracked& t, const std::string& status, const std::string& message, const std::string& summary);
+  // What a client is shown changes: stored, and told to the streams as a status event.
+  void show(Tracked& t, const std::string& shown, const std::string& message);
+  void publish_requeue(const std::string& id, const JobStore::Requeued& r);
   void dispatch();
   void submit(std::vector<ExecJob> jobs);
   void track(const ExecJob& job, const std::string& ref, const std::string& shown, const std::string& message);
@@ -85,7 +90,7 @@ class SlurmExecutor : public Executor {
   std::map<std::string, std::unique_ptr<Tracked>> tracked_;  // the loop thread's own
   bool recovered_ = false;                                    // the loop thread's (and start-up's)
   double submit_backoff_until_ = 0;
-  std::string last_problem_;
+  std::string last_problem_;  // guarded by m_: the controller's last failure ("" = answers)
 
   mutable std::mutex m_;  // guards what HTTP threads reach: below
   std::condition_variable cv_;

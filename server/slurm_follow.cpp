@@ -1,6 +1,7 @@
 // SlurmExecutor, following a submitted job: its event log into the store and the streams,
 // its Slurm state into what a client is shown, and its end into the job's outcome.
 #include <cstdio>
+#include <fstream>
 
 #include "api/status_json.hpp"
 #include "server/event_log_tailer.hpp"
@@ -17,6 +18,23 @@ namespace {
 // A job neither squeue nor scontrol knows for this many polls is gone from the controller
 // (purged past MinJobAge, or lost with its state): decided by its log.
 constexpr int kGoneAfterPolls = 3;
+// A run asked to cancel (SIGUSR1) that is still running after this long is killed (scancel).
+constexpr double kCancelGraceS = 30;
+
+// The last lines of a file, for a message (a run's output when it did not start).
+std::string last_lines(const std::filesystem::path& file, std::size_t max_bytes = 400) {
+  std::ifstream in(file, std::ios::binary | std::ios::ate);
+  if (!in) return "";
+  const auto size = static_cast<std::size_t>(in.tellg());
+  const auto from = size > max_bytes ? size - max_bytes : 0;
+  in.seekg(static_cast<std::streamoff>(from));
+  std::string text(size - from, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+  for (auto& c : text)
+    if (c == '\n') c = ' ';
+  return text;
+}
 }  // namespace
 
 void SlurmExecutor::tail(Tracked& t) {
@@ -24,6 +42,7 @@ void SlurmExecutor::tail(Tracked& t) {
   for (int round = 0; round < 16; ++round) {
     const auto lines = t.tailer->poll();
     if (lines.empty()) return;
+    t.log_seen = true;
     std::vector<TailedEvent> events;
     const auto max_bytes = hub_.max_event_bytes();
     for (const auto& line : lines) {
@@ -52,6 +71,8 @@ void SlurmExecutor::tail(Tracked& t) {
           events.push_back({"probe", std::move(data), -1, ""});
       }
     }
+    // a run that writes has started, even where squeue has not said so yet, or cannot
+    if (t.shown == "accepted") show(t, "running", "RUNNING");
     const auto seqs = store_.ingest_events(t.job.id, t.job.attempt, events, t.tailer->offset());
     if (!seqs) return;  // no longer running here (dismissed): nothing more to log
     for (std::size_t k = 0; k < events.size(); ++k)
@@ -60,15 +81,23 @@ void SlurmExecutor::tail(Tracked& t) {
 }
 
 bool SlurmExecutor::follow(Tracked& t, const std::map<std::string, slurm::JobState>& queue) {
-  const Ask ask = ask_for(t.job.id);
-  if (ask != Ask::None && !t.scancel_sent) {
-    std::string error;
-    if (slurm_.scancel(t.ref, "", error)) t.scancel_sent = true;
-    else std::fprintf(stderr, "liqsphd: job %s: %s\n", t.job.id.c_str(), error.c_str());
-  }
   std::optional<slurm::JobState> state;
   if (auto it = queue.find(t.ref); it != queue.end()) state = it->second;
   else state = slurm_.show_job(t.ref);
+  const Ask ask = ask_for(t.job.id);
+  if (ask != Ask::None) {
+    std::string error;
+    const bool active = state && slurm::is_active(state->state);
+    if (ask == Ask::Cancel && active && !t.cancel_signalled) {
+      // A client's cancel: liqsph stops within a step on SIGUSR1 and closes its results as
+      // a cancelled run's; scancel alone would kill it with its result file unfinished.
+      if (slurm_.scancel(t.ref, "USR1", error, true)) t.cancel_signalled = true, t.cancel_signalled_at = JobStore::now();
+    } else if (!t.scancel_sent && (ask == Ask::Dismiss || !active ||
+                                   JobStore::now() - t.cancel_signalled_at > kCancelGraceS)) {
+      if (slurm_.scancel(t.ref, "", error)) t.scancel_sent = true;
+    }
+    if (!error.empty()) std::fprintf(stderr, "liqsphd: job %s: %s\n", t.job.id.c_str(), error.c_str());
+  }
   // The log first: what the run wrote before it exited is all there once Slurm says so.
   if (ask != Ask::Dismiss) tail(t);
   if (!state) {
@@ -78,17 +107,30 @@ bool SlurmExecutor::follow(Tracked& t, const std::map<std::string, slurm::JobSta
   }
   t.unseen_polls = 0;
   if (slurm::is_queued(state->state) || slurm::is_active(state->state)) {
-    const std::string shown = slurm::is_queued(state->state) ? "accepted" : "running";
-    const std::string message = slurm::describe(*state);
-    if (shown != t.shown || message != t.message) {
-      store_.set_exec({{t.job.id, "slurm:" + t.ref, shown, message}});
-      t.shown = shown;
-      t.message = message;
-    }
+    // a run that has written to its log has started, whatever a slow squeue says yet
+    const bool queued = slurm::is_queued(state->state) && !t.log_seen;
+    const std::string message = queued || slurm::is_active(state->state) ? slurm::describe(*state) : "RUNNING";
+    show(t, queued ? "accepted" : "running", message);
     return false;
   }
+  // squeue says how it ended, scontrol also with what exit code or signal
+  if (auto detail = slurm_.show_job(t.ref); detail && detail->state == state->state) state = detail;
   conclude(t, *state, false);
   return true;
+}
+
+void SlurmExecutor::show(Tracked& t, const std::string& shown, const std::string& message) {
+  if (shown == t.shown && message == t.message) return;
+  store_.set_exec({{t.job.id, "slurm:" + t.ref, shown, message}});
+  // the streams hear of it as of a local job's start: a status event
+  const auto data = json{{"status", shown}, {"message", message}, {"attempt", t.job.attempt}}.dump();
+  hub_.publish(t.job.id, {store_.append_event(t.job.id, t.job.attempt, "status", data), "status", data, t.job.attempt});
+  t.shown = shown;
+  t.message = message;
+}
+
+void SlurmExecutor::publish_requeue(const std::string& id, const JobStore::Requeued& r) {
+  if (r.seq > 0) hub_.publish(id, {r.seq, r.type, r.data});
 }
 
 void SlurmExecutor::conclude(Tracked& t, const slurm::JobState& s, bool gone) {
@@ -103,17 +145,24 @@ void SlurmExecutor::conclude(Tracked& t, const slurm::JobState& s, bool gone) {
   const std::string where = "Slurm job " + t.ref + ": " + (gone ? "no longer known to the controller" : slurm::describe(s));
   // the job's record keeps how Slurm saw it end (sacct -j finds it by this id)
   store_.set_exec({{t.job.id, "slurm:" + t.ref, "running", gone ? "gone from the controller" : slurm::describe(s)}});
+  if (ask == Ask::Cancel && !(t.end_seen && t.end_status == "successful" && (gone || s.state == "COMPLETED"))) {
+    // cancelled as a local job is: "cancelled by the client at t = 0.42 s", its results kept
+    // (closed by the run on SIGUSR1, with its summary)
+    std::string message = "cancelled by the client";
+    if (t.end_seen && t.end_message.starts_with("cancelled")) message += t.end_message.substr(9);
+    else if (t.sim_time >= 0) {
+      char at[64];
+      std::snprintf(at, sizeof at, " at t = %.6g s", t.sim_time);
+      message += at;
+    }
+    record_end(t, "failed", message, t.end_summary);
+    return;
+  }
   // A result is published only from a run that exited by itself: the log's end line and
   // an exit Slurm saw as COMPLETED (or, once the controller forgot the job, the end line).
   const bool exited = gone || s.state == "COMPLETED" || s.state == "FAILED";
   if (t.end_seen && exited && !(t.end_status == "successful" && s.state == "FAILED")) {
     record_end(t, t.end_status, t.end_message, t.end_summary);
-    return;
-  }
-  if (ask == Ask::Cancel) {
-    char at[64] = "";
-    if (t.sim_time >= 0) std::snprintf(at, sizeof at, " at t = %.6g s", t.sim_time);
-    record_end(t, "failed", std::string("cancelled by the client") + at, t.end_summary);
     return;
   }
   std::error_code ec;
@@ -131,11 +180,23 @@ void SlurmExecutor::conclude(Tracked& t, const slurm::JobState& s, bool gone) {
                "");
     return;
   }
+  // Never started: the job script failed before liqsph wrote a line (a binary not found on
+  // the node, a folder it cannot reach). Running it again would fail the same way.
+  if (!t.log_seen && t.job.log_offset == 0 && s.state == "FAILED" && s.exit_code != 0 && s.signal == 0) {
+    const auto output = last_lines(dir / "run.log");
+    record_end(t, "failed",
+               "the run did not start on its node (" + where + ")" + (output.empty() ? "" : ": " + output) +
+                   "; check slurm-liqsph and slurm-shared-dir",
+               "");
+    return;
+  }
   // Died on the cluster (NODE_FAIL, PREEMPTED, scancel from outside, a kill on the node, or
   // an exit without its end line): run again, from the checkpoint where there is one.
-  const std::string outcome = store_.interrupted(t.job.id, "interrupted on the cluster (" + where + ")" +
-                                                               (resumable ? "; resuming from its checkpoint" : ""),
-                                                 config_.max_interruptions);
+  const auto requeued = store_.interrupted(t.job.id, "interrupted on the cluster (" + where + ")" +
+                                                         (resumable ? "; resuming from its checkpoint" : ""),
+                                           config_.max_interruptions);
+  publish_requeue(t.job.id, requeued);
+  const std::string& outcome = requeued.outcome;
   std::fprintf(stderr, "liqsphd: job %s: %s; %s\n", t.job.id.c_str(), where.c_str(),
                outcome == "accepted" ? "re-queued" : outcome == "failed" ? "failed (max-interruptions)" : "gone");
 }

@@ -70,6 +70,8 @@ std::string job_script(const SubmitJob& job, const Config& config, const std::st
   s += "# liqsph job " + job.id + ", attempt " + std::to_string(job.attempt) +
        ": written by liqsphd for sbatch (issue 14). The daemon follows " + event_log_name(job.attempt) + ".\n";
   s += "cd " + shell_quote(job.dir.string()) + " || exit 1\n";
+  // the run's own output in its folder (Slurm's notices go to the --output file)
+  s += "exec >> run.log 2>&1\n";
   if (resume) {
     // recovery = resume: an attempt after an interruption goes on from the checkpoint
     s += "set --\n[ -f checkpoint.ckpt ] && set -- --resume\n";

@@ -17,6 +17,9 @@ struct SlurmExecutor::Tracked {
   bool end_seen = false;       // a final "end" line was read
   std::string end_status, end_message, end_summary;
   bool scancel_sent = false;
+  bool cancel_signalled = false;  // SIGUSR1 sent for a client's cancel (liqsph closes its results)
+  double cancel_signalled_at = 0;
+  bool log_seen = false;          // the run wrote to its log: it started on its node
   int unseen_polls = 0;        // polls in which neither squeue nor scontrol knew it
 };
 

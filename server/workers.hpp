@@ -48,6 +48,7 @@ class WorkerPool : public Executor {
   std::size_t running() const override;
 
   std::filesystem::path job_dir(const std::string& id) const override;
+  const char* name() const override { return "local"; }
 
  private:
   enum Stop : int { kRun = 0, kDismiss = 1, kRequeue = 2, kDiskLow = 3, kCancel = 4 };

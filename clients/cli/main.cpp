@@ -8,7 +8,9 @@
 //   liqsph submit | status | watch | fetch ...   a liqsphd daemon (remote_commands.hpp)
 //   liqsph --help | -h | help | --version          (exit 0)
 // With --checkpoint, SIGINT/SIGTERM suspend the run after a checkpoint (exit 5); --resume
-// goes on from that checkpoint (core/sim/CHECKPOINTS.md).
+// goes on from that checkpoint (core/sim/CHECKPOINTS.md). Without it they cancel the run, as
+// SIGUSR1 always does: it stops within a step, its results closed as a cancelled run's (exit
+// 4), which is how the daemon's Slurm executor cancels a run for its client.
 // Exit codes: 0 success, 1 usage or I/O error, 2 invalid case, 3 unstable run, 4 cancelled,
 // 5 suspended.
 #include <csignal>
@@ -44,6 +46,8 @@ using namespace liqsph::cli;  // exit codes
 
 volatile std::sig_atomic_t g_suspend = 0;
 extern "C" void request_suspend(int) { g_suspend = 1; }
+volatile std::sig_atomic_t g_cancel = 0;
+extern "C" void request_cancel(int) { g_cancel = 1; }
 
 #ifndef LIQSPH_VERSION
 #define LIQSPH_VERSION "unknown"
@@ -75,7 +79,8 @@ int usage(bool asked = false) {
                "     $OMP_NUM_THREADS, else one per core this process may use); idle OpenMP threads\n"
                "     spin 1000 times, then sleep (GOMP_SPINCOUNT=1000), unless OMP_WAIT_POLICY or\n"
                "     GOMP_SPINCOUNT is set\n"
-               "exit codes: 0 ok, 1 usage/io error, 2 invalid case, 3 unstable run, 4 cancelled,\n"
+               "exit codes: 0 ok, 1 usage/io error, 2 invalid case, 3 unstable run, 4 cancelled (SIGUSR1;\n"
+               "            SIGINT/SIGTERM without --checkpoint: results closed as a cancelled run's),\n"
                "            5 suspended (SIGINT/SIGTERM with --checkpoint; go on with --resume)\n");
   return asked ? kExitOk : kExitUsage;
 }
@@ -178,7 +183,12 @@ int main(int argc, char** argv) {
   if (out_dir.empty()) out_dir = "out/" + spec.name;
   try {
     liqsph::io::Hdf5ResultWriter writer(out_dir);
-    if (!control.checkpoint_path.empty()) {
+    std::signal(SIGUSR1, request_cancel);
+    control.cancel_requested = [] { return g_cancel != 0; };
+    if (control.checkpoint_path.empty()) {
+      std::signal(SIGINT, request_cancel);
+      std::signal(SIGTERM, request_cancel);
+    } else {
       std::signal(SIGINT, request_suspend);
       std::signal(SIGTERM, request_suspend);
       control.suspend_requested = [] { return g_suspend != 0; };

@@ -6,6 +6,8 @@
 //   - scancel from outside, a member killed with SIGKILL on the node and a daemon kill -9
 //     while members run: every member ends successful, none run to completion twice, and
 //     the event log of record holds each run's events once;
+//   - a client's cancel keeps the results, closed, as a local cancel does; a job whose
+//     liqsph the node lacks fails saying so;
 //   - with recovery = resume, a run killed on the node goes on from its checkpoint;
 //   - a job past its --time fails with Slurm's TIMEOUT, and the daemon keeps serving.
 #include <gtest/gtest.h>
@@ -104,6 +106,7 @@ TEST(SlurmExecutor, AStudyOfFourRunsAsOneArrayAndMatchesTheLocalExecutorBitForBi
   std::map<std::string, std::vector<std::string>> members;  // executor -> member job ids
   std::map<std::string, fs::path> data;
   for (const std::string executor : {"local", "slurm"}) {
+    fs::create_directories(root / executor);
     Daemon d(root / executor, executor == "slurm" ? slurm_flags() : std::vector<std::string>{});
     auto r = d.post("/studies", study.dump());
     ASSERT_EQ(r.status, 201) << r.body;
@@ -203,6 +206,45 @@ TEST(SlurmExecutor, ScancelAKilledRunAndADaemonKillDashNineLoseNothingAndRunNoth
     EXPECT_EQ(ends, 1) << "member " << k;
   }
   EXPECT_EQ(d->terminate(), 0);
+  fs::remove_all(root);
+}
+
+TEST(SlurmExecutor, ACancelKeepsTheResultsAsALocalOneDoesAndAJobThatCannotStartSaysWhy) {
+  if (!g_skip.empty()) GTEST_SKIP() << g_skip;
+  auto root = make_temp_dir("slurm-cancel");
+  fs::create_directories(root / "a");
+  fs::create_directories(root / "b");
+  {
+    Daemon d(root / "a", slurm_flags());
+    auto r = d.post("/jobs", tiny_case(6.0).dump());
+    ASSERT_EQ(r.status, 201) << r.body;
+    const std::string id = r.json()["jobID"];
+    wait_status(d, id, [](const json& j) { return j.value("progress", 0) > 10; }, 120);
+    EXPECT_EQ(d.post("/jobs/" + id + "/cancel", "").status, 202);
+    const json j = d.wait_done(id, 120);
+    EXPECT_EQ(j["status"], "failed");
+    EXPECT_EQ(j["message"].get<std::string>().rfind("cancelled by the client at t = ", 0), 0u) << j.dump();
+    EXPECT_EQ(j["summary"]["outcome"], "cancelled") << j.dump();
+    EXPECT_EQ(d.get("/jobs/" + id + "/results/results.h5").status, 200);
+    EXPECT_EQ(d.get("/jobs/" + id + "/results/snapshots/0").status, 200);
+    // the stream heard it start: a status event running, with its node
+    const auto events = d.get("/jobs/" + id + "/events?format=ndjson").body;
+    EXPECT_NE(events.find(R"("status":"running")"), std::string::npos) << events.substr(0, 3000);
+    EXPECT_EQ(d.terminate(), 0);
+  }
+  {
+    // a liqsph that the node does not have: failed at once, saying why, not re-queued
+    Daemon d(root / "b", slurm_flags({"--slurm-liqsph", "/no/such/liqsph"}));
+    EXPECT_NE(d.log().find("not an executable file"), std::string::npos) << d.log();
+    auto r = d.post("/jobs", tiny_case(0.05).dump());
+    ASSERT_EQ(r.status, 201) << r.body;
+    const json j = d.wait_done(r.json()["jobID"], 120);
+    EXPECT_EQ(j["status"], "failed");
+    EXPECT_EQ(j["attempts"], 1);
+    EXPECT_NE(j["message"].get<std::string>().find("did not start on its node"), std::string::npos) << j.dump();
+    EXPECT_NE(j["message"].get<std::string>().find("/no/such/liqsph"), std::string::npos) << j.dump();
+    EXPECT_EQ(d.terminate(), 0);
+  }
   fs::remove_all(root);
 }
 

@@ -210,18 +210,20 @@ TEST(StoreExecutorRecord, ShownStatusIngestionOnceAndThePoisonLimit) {
   EXPECT_EQ(store.get(a.id)->log_offset, 123u);
 
   // interrupted on the cluster: re-queued with its record cleared, then failed at the limit
-  EXPECT_EQ(store.interrupted(a.id, "NODE_FAIL", 2), "accepted");
+  EXPECT_EQ(store.interrupted(a.id, "NODE_FAIL", 2).outcome, "accepted");
   row = store.get(a.id);
   EXPECT_EQ(row->status, "accepted");
   EXPECT_EQ(row->exec_ref, "");
   EXPECT_EQ(row->log_offset, 0u);
+  EXPECT_EQ(row->message, "re-queued: NODE_FAIL");  // why it waits again
   ASSERT_TRUE(store.claim("slurm", 60));
-  EXPECT_EQ(store.interrupted(a.id, "NODE_FAIL", 2), "failed");
+  EXPECT_EQ(store.get(a.id)->message, "");
+  EXPECT_EQ(store.interrupted(a.id, "NODE_FAIL", 2).outcome, "failed");
   row = store.get(a.id);
   EXPECT_EQ(row->status, "failed");
   EXPECT_NE(row->message.find("max-interruptions = 2"), std::string::npos) << row->message;
   EXPECT_NE(row->message.find("NODE_FAIL"), std::string::npos) << row->message;
-  EXPECT_EQ(store.interrupted(a.id, "again", 2), "");
+  EXPECT_EQ(store.interrupted(a.id, "again", 2).outcome, "");
 }
 
 }  // namespace
