@@ -35,12 +35,16 @@ void finish_run_block(json& run, const JobRow& row, const json& summary) {
 }
 }  // namespace
 
+std::string shown_status(const JobRow& row) {
+  return row.status == "running" && !row.exec_status.empty() ? row.exec_status : row.status;
+}
+
 json status_info(const JobRow& row, const std::string& base) {
   const std::string self = base + "/jobs/" + row.id;
   // A job handed to a cluster is 'running' in the queue of record from its claim on; while
   // the cluster still queues it, a client is shown 'accepted' and the cluster's reason.
   const bool on_cluster = row.status == "running" && !row.exec_status.empty();
-  const std::string shown = on_cluster ? row.exec_status : row.status;
+  const std::string shown = shown_status(row);
   const std::string message = on_cluster && row.message.empty() ? row.exec_message : row.message;
   json j{{"jobID", row.id},       {"processID", "sph"},          {"type", "process"},
          {"status", shown},       {"message", message},      {"created", rfc3339(row.created)},

@@ -11,5 +11,7 @@ namespace liqsphd {
 nlohmann::json status_info(const JobRow& row, const std::string& base);
 
 bool is_terminal(const std::string& status);  // successful | failed | dismissed
+// The status a client is shown: a job handed to a cluster that still queues it is accepted.
+std::string shown_status(const JobRow& row);
 
 }  // namespace liqsphd

@@ -68,7 +68,8 @@ json study_json(Ctx& c, const StudyRow& row) {
   out["processID"] = "sph-study";
   out["type"] = "process";
   out["progress"] = n > 0 ? 100 * done / n : 0;
-  out["message"] = std::to_string(done) + " of " + std::to_string(n) + " members finished";
+  out["message"] = row.dismissed ? "dismissed, with its " + std::to_string(n) + " members"
+                                 : std::to_string(done) + " of " + std::to_string(n) + " members finished";
   out["counts"] = count;
   out["members"] = st.list;
   out["table"] = api::study_table_json(st.study, st.rows);

@@ -2,6 +2,7 @@
 
 #include "core/io/results_replay.hpp"
 #include "core/studies/quantity.hpp"
+#include "server/job_json.hpp"
 
 namespace liqsphd {
 
@@ -20,10 +21,10 @@ StudyState study_state(Service& svc, const StudyRow& row, const std::string& bas
   std::map<std::string, int>& count = st.count;
   for (const auto& m : members) {
     const JobRow& job = m.job;
-    ++count[job.status];
+    ++count[shown_status(job)];
     list.push_back({{"member", m.member},
                     {"jobID", job.id},
-                    {"status", job.status},
+                    {"status", shown_status(job)},
                     {"progress", job.progress},
                     {"axis_values", json::parse(m.axis_values_json)},
                     {"links", json::array({{{"href", base + "/jobs/" + job.id}, {"rel", "monitor"},
