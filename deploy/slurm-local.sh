@@ -7,7 +7,8 @@
 # cgroups (processes are tracked by their parent ids).
 #   bash deploy/slurm-local.sh start [--nodes N]   install what is missing, write slurm.conf,
 #                                                  start munged, slurmctld and N slurmd, and
-#                                                  wait until every node is idle
+#                                                  wait until every node answers (a no-op
+#                                                  when it already runs with N nodes)
 #   bash deploy/slurm-local.sh stop                stop them (the state folder stays)
 #   bash deploy/slurm-local.sh status              sinfo, or why there is none
 #   bash deploy/slurm-local.sh env                 the SLURM_CONF line to eval in a shell
@@ -96,10 +97,14 @@ start_munge() {
 }
 
 stop_all() {
-  local pidfile
+  local pidfile pid
   for pidfile in "$dir"/slurmd-*.pid "$dir"/slurmctld.pid; do
     [ -f "$pidfile" ] || continue
-    kill "$(cat "$pidfile")" 2>/dev/null || true
+    pid=$(cat "$pidfile")
+    kill "$pid" 2>/dev/null || true
+    # wait for it to exit: slurmctld saves its state (the next job id, the jobs' ends) as it
+    # goes, and one started before that is done reuses job ids and revives finished jobs
+    for _ in $(seq 1 100); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
     rm -f "$pidfile"
   done
   # slurmd keeps no pid file when it failed at start; match this set-up's config only
@@ -109,6 +114,13 @@ stop_all() {
 case "$cmd" in
   start)
     [ "$(id -u)" = 0 ] || cannot "it needs root (the daemons run as root here)"
+    # already up with as many nodes, all answering: nothing to do (tests start it each)
+    if [ -f "$conf" ] && [ -f "$dir/slurmctld.pid" ] && kill -0 "$(cat "$dir/slurmctld.pid")" 2>/dev/null &&
+       [ "$(grep -c '^NodeName=' "$conf")" = "$nodes" ] &&
+       [ "$(SLURM_CONF=$conf sinfo -h -N -t idle,mix,alloc -o '%N' 2>/dev/null | sort -u | wc -l)" -ge "$nodes" ]; then
+      echo "export SLURM_CONF=$conf"
+      exit 0
+    fi
     if ! command -v slurmctld > /dev/null || ! command -v slurmd > /dev/null || ! command -v munged > /dev/null; then
       export DEBIAN_FRONTEND=noninteractive
       apt-get install -y -q slurm-wlm munge > /dev/null || cannot "apt-get install slurm-wlm munge failed"
@@ -123,7 +135,8 @@ case "$cmd" in
       slurmd -f "$conf" -N "$n" || cannot "slurmd $n did not start ($dir/log/slurmd-$n.log)"
     done
     for _ in $(seq 1 150); do
-      idle=$(sinfo -h -N -t idle -o '%N' 2>/dev/null | sort -u | wc -l)
+      # answering: idle, or running jobs the controller remembers from before
+      idle=$(sinfo -h -N -t idle,mix,alloc -o '%N' 2>/dev/null | sort -u | wc -l)
       [ "$idle" -ge "$nodes" ] && { sinfo; echo "export SLURM_CONF=$conf"; exit 0; }
       sleep 0.2
     done

@@ -79,7 +79,16 @@ void SlurmExecutor::cancel(const std::string& id) {
     auto& a = asks_[id];
     if (a == Ask::None) a = Ask::Cancel;  // a dismissal says more
   }
+  // kept until carried out: a daemon restarted before then carries it out (adopt_all)
+  std::ofstream(job_dir(id) / kCancelMarker).put('\n');
   wake();
+}
+
+void SlurmExecutor::forget(const std::string& id) {
+  metrics_.clear_solver_rate(id);
+  std::lock_guard lock(m_);
+  known_.erase(id);
+  asks_.erase(id);
 }
 
 void SlurmExecutor::drain() {
@@ -141,24 +150,41 @@ void SlurmExecutor::pass() {
   }
   if (!recovered_ && !adopt_all(*queue)) return;
   recovered_ = true;
+  const auto by_comment = comment_index(*queue);
   for (auto it = tracked_.begin(); it != tracked_.end();) {
     bool over = false;
     try {
-      over = follow(*it->second, *queue);
+      over = follow(*it->second, *queue, by_comment);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "liqsphd: slurm executor: job %s: %s\n", it->first.c_str(), e.what());
     }
     if (over) {
-      metrics_.clear_solver_rate(it->first);
-      std::lock_guard lock(m_);
-      known_.erase(it->first);
-      asks_.erase(it->first);
+      forget(it->first);
       it = tracked_.erase(it);
     } else {
       ++it;
     }
   }
   if (!stopping_) dispatch();
+}
+
+std::map<std::string, std::string> SlurmExecutor::comment_index(
+    const std::map<std::string, slurm::JobState>& queue) const {
+  // Array members, by the manifest each array's submission wrote: "task job-id attempt".
+  std::map<std::string, std::string> by_comment;  // comment -> Slurm id
+  for (const auto& [id, s] : queue) {
+    if (s.comment.starts_with("liqsph job ")) by_comment[s.comment] = id;
+    if (!s.comment.starts_with("liqsph array ")) continue;
+    const auto manifest = jobs_root_.parent_path() / "arrays" / (s.comment.substr(13) + ".members");
+    std::ifstream in(manifest);
+    std::string task, job;
+    int attempt = 0;
+    while (in >> task >> job >> attempt) {
+      const auto base = id.substr(0, id.find('_'));
+      if (queue.count(base + "_" + task)) by_comment[slurm::job_comment(job, attempt)] = base + "_" + task;
+    }
+  }
+  return by_comment;
 }
 
 bool SlurmExecutor::recover_interrupted() {
@@ -179,20 +205,7 @@ bool SlurmExecutor::recover_interrupted() {
 }
 
 bool SlurmExecutor::adopt_all(const std::map<std::string, slurm::JobState>& queue) {
-  // Array members, by the manifest each array's submission wrote: "task job-id attempt".
-  std::map<std::string, std::string> by_comment;  // comment -> Slurm id
-  for (const auto& [id, s] : queue) {
-    if (s.comment.starts_with("liqsph job ")) by_comment[s.comment] = id;
-    if (!s.comment.starts_with("liqsph array ")) continue;
-    const auto manifest = jobs_root_.parent_path() / "arrays" / (s.comment.substr(13) + ".members");
-    std::ifstream in(manifest);
-    std::string task, job;
-    int attempt = 0;
-    while (in >> task >> job >> attempt) {
-      const auto base = id.substr(0, id.find('_'));
-      if (queue.count(base + "_" + task)) by_comment[slurm::job_comment(job, attempt)] = base + "_" + task;
-    }
-  }
+  const auto by_comment = comment_index(queue);
   int adopted = 0, requeued = 0;
   for (const auto& job : store_.running_jobs()) {
     if (tracked_.count(job.id)) continue;
@@ -208,6 +221,11 @@ bool SlurmExecutor::adopt_all(const std::map<std::string, slurm::JobState>& queu
       continue;
     }
     track(job, ref, job.exec_status.empty() ? "running" : job.exec_status, job.exec_message);
+    std::error_code ec;
+    if (std::filesystem::exists(job_dir(job.id) / kCancelMarker, ec)) {
+      std::lock_guard lock(m_);
+      asks_.emplace(job.id, Ask::Cancel);  // asked before the restart, not yet carried out
+    }
     ++adopted;
   }
   if (adopted > 0) std::fprintf(stderr, "liqsphd: following %d Slurm job(s) submitted before the restart\n", adopted);
@@ -222,7 +240,9 @@ void SlurmExecutor::track(const ExecJob& job, const std::string& ref, const std:
   t->ref = ref;
   t->shown = shown;
   t->message = message;
-  t->tailer = std::make_unique<EventLogTailer>(job_dir(job.id) / slurm::event_log_name(job.attempt), job.log_offset);
+  t->tailer_path = job_dir(job.id) / slurm::event_log_name(job.attempt);
+  t->tailer = std::make_unique<EventLogTailer>(t->tailer_path, job.log_offset);
+  t->committed_offset = job.log_offset;
   hub_.begin_attempt(job.id, job.attempt);
   {
     std::lock_guard lock(m_);

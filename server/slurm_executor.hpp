@@ -28,6 +28,7 @@
 #include "server/config.hpp"
 #include "server/disk_guard.hpp"
 #include "server/event_hub.hpp"
+#include "server/event_log_tailer.hpp"
 #include "server/executor.hpp"
 #include "server/job_store.hpp"
 #include "server/metrics.hpp"
@@ -58,16 +59,28 @@ class SlurmExecutor : public Executor {
   // The liqsph binary the job scripts run: slurm-liqsph, else the one beside liqsphd.
   static std::string default_liqsph_binary();
 
+  struct Tracked;  // one job followed (server/slurm_tracked.hpp)
+
  private:
-  struct Tracked;
   enum class Ask { None, Cancel, Dismiss };
+  // A client's cancel, kept in the job's folder until it is carried out, so that a daemon
+  // restarted meanwhile still carries it out.
+  static constexpr const char* kCancelMarker = "cancel-requested";
 
   void loop();
   void pass();
   // One job: its log tailed, its Slurm state read; true once it is over (forget it).
-  bool follow(Tracked& t, const std::map<std::string, slurm::JobState>& queue);
+  // by_comment: Slurm's id of every liqsph job by its comment (array members by the
+  // array's manifest), for a job whose sbatch answer was lost.
+  bool follow(Tracked& t, const std::map<std::string, slurm::JobState>& queue,
+              const std::map<std::string, std::string>& by_comment);
   void tail(Tracked& t);
-  void conclude(Tracked& t, const slurm::JobState& s, bool gone);
+  void ingest(Tracked& t, const std::vector<EventLogTailer::Line>& lines);
+  bool rescan_end(Tracked& t);
+  // false: not yet (a clean exit whose end line is not visible yet)
+  bool conclude(Tracked& t, const slurm::JobState& s, bool gone);
+  std::map<std::string, std::string> comment_index(const std::map<std::string, slurm::JobState>& queue) const;
+  void forget(const std::string& id);
   void record_end(Tracked& t, const std::string& status, const std::string& message, const std::string& summary);
   // What a client is shown changes: stored, and told to the streams as a status event.
   void show(Tracked& t, const std::string& shown, const std::string& message);

@@ -13,6 +13,8 @@ struct SlurmExecutor::Tracked {
   std::string ref;             // Slurm's id: "1234" or "1234_5"
   std::string shown, message;  // what the store shows a client now
   std::unique_ptr<EventLogTailer> tailer;
+  std::filesystem::path tailer_path;
+  std::uint64_t committed_offset = 0;  // what the store holds: a failed pass reads on from here
   double sim_time = -1;        // the last progress report's simulated time
   bool end_seen = false;       // a final "end" line was read
   std::string end_status, end_message, end_summary;

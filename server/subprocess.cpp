@@ -18,7 +18,8 @@ std::string CommandResult::why(const std::string& command) const {
   std::string text = err.empty() ? out : err;
   while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
   if (text.size() > 500) text = text.substr(0, 500) + "...";
-  const std::string code = exit_code < 0 ? "could not run" : "exit " + std::to_string(exit_code);
+  const std::string code = signal > 0 ? "killed by signal " + std::to_string(signal)
+                           : exit_code < 0 ? "could not run" : "exit " + std::to_string(exit_code);
   return command + " failed (" + code + (text.empty() ? ")" : "): " + text);
 }
 
@@ -41,6 +42,9 @@ CommandResult run_command(const std::vector<std::string>& argv, double timeout_s
   posix_spawn_file_actions_adddup2(&actions, out_pipe[1], 1);
   posix_spawn_file_actions_adddup2(&actions, err_pipe[1], 2);
   posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+  // nothing else of the daemon's (client sockets Asio opened without close-on-exec) reaches
+  // the command: it could hold a client's connection open for as long as it runs
+  posix_spawn_file_actions_addclosefrom_np(&actions, 3);
   pid_t pid = -1;
   const int spawned = ::posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
@@ -84,6 +88,7 @@ CommandResult run_command(const std::vector<std::string>& argv, double timeout_s
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
   if (!r.timed_out && WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
+  if (!r.timed_out && WIFSIGNALED(status)) r.signal = WTERMSIG(status);
   return r;
 }
 

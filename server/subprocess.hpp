@@ -11,6 +11,7 @@ namespace liqsphd {
 struct CommandResult {
   int exit_code = -1;  // -1: it could not be started, was killed, or timed out
   bool timed_out = false;
+  int signal = 0;  // the signal that ended it, if one did
   std::string out, err;
   bool ok() const { return exit_code == 0; }
   // "sbatch: error: ..." or "exit 1" or "timed out after 30 s": for messages

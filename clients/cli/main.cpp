@@ -13,6 +13,7 @@
 // 4), which is how the daemon's Slurm executor cancels a run for its client.
 // Exit codes: 0 success, 1 usage or I/O error, 2 invalid case, 3 unstable run, 4 cancelled,
 // 5 suspended.
+#include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -44,10 +45,12 @@ namespace {
 
 using namespace liqsph::cli;  // exit codes
 
-volatile std::sig_atomic_t g_suspend = 0;
+// Set by the signal handlers, read by the solver's threads: lock-free atomics are safe for both.
+std::atomic<int> g_suspend{0};
 extern "C" void request_suspend(int) { g_suspend = 1; }
-volatile std::sig_atomic_t g_cancel = 0;
+std::atomic<int> g_cancel{0};
 extern "C" void request_cancel(int) { g_cancel = 1; }
+static_assert(std::atomic<int>::is_always_lock_free);
 
 #ifndef LIQSPH_VERSION
 #define LIQSPH_VERSION "unknown"

@@ -29,7 +29,6 @@ using nlohmann::json;
 namespace {
 
 std::string g_skip;  // why there is no cluster ("" = there is one)
-bool g_started = false;
 
 class SlurmCluster : public ::testing::Environment {
  public:
@@ -42,11 +41,10 @@ class SlurmCluster : public ::testing::Environment {
       return;
     }
     ::setenv("SLURM_CONF", conf.c_str(), 1);
-    g_started = true;
   }
-  void TearDown() override {
-    if (g_started) run_shell("bash '" + std::string(LIQSPH_SOURCE_DIR) + "/deploy/slurm-local.sh' stop 2>&1");
-  }
+  // The cluster is left running for the next test (start is a no-op then): restarting it
+  // between tests is what a quick stop and start gets wrong (job ids reused). `bash
+  // deploy/slurm-local.sh stop` ends it.
 };
 const auto* const g_env = ::testing::AddGlobalTestEnvironment(new SlurmCluster);
 
