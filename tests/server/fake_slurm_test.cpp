@@ -12,6 +12,7 @@
 #include <fstream>
 
 #include "daemon.hpp"
+#include "slurm_runs.hpp"
 
 using namespace svctest;
 using nlohmann::json;
@@ -32,17 +33,6 @@ struct FakeSlurm {
   }
   void touch(const char* name, const std::string& text = "") const { std::ofstream(dir / name) << text; }
 };
-
-int completed_runs(const fs::path& job_dir) {
-  int n = 0;
-  for (const auto& e : fs::directory_iterator(job_dir)) {
-    if (e.path().filename().string().rfind("events-", 0) != 0) continue;
-    std::ifstream in(e.path());
-    for (std::string line; std::getline(in, line);)
-      n += line.find(R"("type":"end")") != std::string::npos && line.find(R"("status":"successful")") != std::string::npos;
-  }
-  return n;
-}
 
 bool file_has(const fs::path& p, const std::string& text) { return read_text(p).find(text) != std::string::npos; }
 

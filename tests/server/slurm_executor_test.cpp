@@ -22,6 +22,7 @@
 
 #include "daemon.hpp"
 #include "shell.hpp"
+#include "slurm_runs.hpp"
 
 using namespace svctest;
 using nlohmann::json;
@@ -75,20 +76,6 @@ pid_t run_pid(const fs::path& job_dir) {
     if (read_text(e.path() / "comm").rfind("liqsph", 0) == 0) return std::stoi(name);
   }
   return -1;
-}
-
-// Final "end" lines with status successful across every attempt's event log in a folder.
-int completed_runs(const fs::path& job_dir) {
-  int n = 0;
-  for (const auto& e : fs::directory_iterator(job_dir)) {
-    if (e.path().filename().string().rfind("events-", 0) != 0) continue;
-    std::ifstream in(e.path());
-    for (std::string line; std::getline(in, line);) {
-      const auto j = json::parse(line, nullptr, false);
-      if (j.is_object() && j.value("type", "") == "end" && j["data"].value("status", "") == "successful") ++n;
-    }
-  }
-  return n;
 }
 
 json study_of_tiny_runs(double end_time, std::vector<double> ends) {
