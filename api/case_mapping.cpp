@@ -163,6 +163,7 @@ void map_numerics(const json& n, CaseSpec& spec) {
   spec.max_steps = int_or<long>(n, "max_steps", 100000000L, "/numerics");
   spec.threads = int_or(n, "threads", 0, "/numerics");
   spec.max_particles = int_or<long>(n, "max_particles", 2000000L, "/numerics");
+  spec.cluster_pair_loop = value_or<std::string>(n, "pair_loop", "auto") == "auto";
 }
 
 

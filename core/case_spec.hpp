@@ -312,6 +312,9 @@ struct CaseSpec {
   long max_steps = 100000000;
   int threads = 0;                 // 0 = OpenMP default
   long max_particles = 2000000;
+  // numerics.pair_loop: the pair loop in SIMD lanes over cluster pairs where the case's
+  // terms allow it (core/physics/pair_forces_clusters.hpp), or the scalar loop always
+  bool cluster_pair_loop = true;
 
   StabilityLimits limits;
   std::vector<ProbeSpec> probes;

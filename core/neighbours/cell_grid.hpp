@@ -114,6 +114,19 @@ class CellGrid {
     return marked_before_.empty() || marked_before_[end] - marked_before_[begin] != end - begin;
   }
 
+  // The cell (linear index) particle i was sorted into by the last build.
+  std::uint32_t cell_index(std::uint32_t i) const { return cell_id_[i]; }
+  // The first place in sorted() of a cell's particles; cell_start(cell_count()) is the size.
+  std::uint32_t cell_start(std::uint32_t cell) const { return cell_start_[cell]; }
+  bool periodic(int d) const { return periodic_[d]; }
+  const V& lengths() const { return length_; }
+  // A cell's coordinates from its linear index.
+  std::array<int, D> coordinates(std::uint32_t cell) const {
+    std::array<int, D> c{};
+    for (int d = D - 1; d >= 0; --d) c[d] = static_cast<int>(cell / static_cast<std::uint32_t>(stride_[d])), cell -= static_cast<std::uint32_t>(c[d] * stride_[d]);
+    return c;
+  }
+
   // Particle indices in cell order: the permutation that reorders storage by cell.
   const std::vector<std::uint32_t>& sorted() const { return sorted_; }
   // The inverse: rank()[i] is particle i's place in sorted(). The symmetric pair loop takes
@@ -132,11 +145,20 @@ class CellGrid {
   // plain indices rather than a callback. Returns the number of ranges written.
   int neighbour_ranges(const V& xi, Range* out) const {
     const auto ci = cell_of(xi);
+    return block_ranges(ci, ci[0], out);
+  }
+
+  // The same for a run of cells along x: the cells (x0 .. ci[0], ci[1..]) and their
+  // neighbours, i.e. the candidates of every point in that run (the cluster pair list,
+  // core/physics/cluster_pairs.hpp). x0 <= ci[0], and the run plus 2 kSub cells must fit in
+  // the row along a periodic x (cells_along(0) >= ci[0] - x0 + 2 kSub + 1), or a cell would
+  // be listed twice.
+  int block_ranges(const std::array<int, D>& ci, int x0, Range* out) const {
     int count = 0;
     std::array<int, D> off{};
     for (int d = 1; d < D; ++d) off[d] = -kSub;
-    const int x_lo = std::max(ci[0] - kSub, 0), x_hi = std::min(ci[0] + kSub, n_[0] - 1);
-    const int below = periodic_[0] ? std::max(0, kSub - ci[0]) : 0;               // wrapped cells
+    const int x_lo = std::max(x0 - kSub, 0), x_hi = std::min(ci[0] + kSub, n_[0] - 1);
+    const int below = periodic_[0] ? std::max(0, kSub - x0) : 0;                  // wrapped cells
     const int above = periodic_[0] ? std::max(0, ci[0] + kSub - (n_[0] - 1)) : 0;  // at each end
     while (true) {
       std::array<int, D> c{};

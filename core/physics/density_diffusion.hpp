@@ -43,11 +43,16 @@ class HydrostaticSeries {
     c5_ = c4_ * (1.0 - 4.0 * g1) / 5.0;
   }
   double g1() const { return g1_; }
+  // |y| up to which the series holds
+  double limit() const { return limit_; }
+  // The series alone, for a double or for the lanes of a vector (pair_forces_clusters.hpp)
+  template <class T>
+  T series(T y) const {
+    const T y2 = y * y;
+    return (1.0 + y) + y2 * ((c2_ + c3_ * y) + y2 * (c4_ + c5_ * y));
+  }
   double ratio(double y) const {
-    if (std::abs(y) <= limit_) {
-      const double y2 = y * y;
-      return (1.0 + y) + y2 * ((c2_ + c3_ * y) + y2 * (c4_ + c5_ * y));
-    }
+    if (std::abs(y) <= limit_) return series(y);
     if (g1_ == 0.0) return std::exp(y);
     return std::pow(std::max(0.0, 1.0 + g1_ * y), 1.0 / g1_);
   }

@@ -18,6 +18,16 @@ PairForcesFn<D> find_pair_forces(KernelKind kernel, unsigned mask) {
   return fn;
 }
 
+bool cluster_pair_loop_covers(KernelKind kernel, unsigned mask) {
+  switch (kernel) {
+    case KernelKind::Quintic: return cluster_loop_covers<kernels::Quintic<2>>(mask);
+    case KernelKind::CubicSpline: return cluster_loop_covers<kernels::CubicSpline<2>>(mask);
+    case KernelKind::WendlandC2: return cluster_loop_covers<kernels::WendlandC2<2>>(mask);
+    case KernelKind::Gaussian: return cluster_loop_covers<kernels::Gaussian<2>>(mask);
+  }
+  return false;
+}
+
 template PairForcesFn<2> find_pair_forces<2>(KernelKind, unsigned);
 template PairForcesFn<3> find_pair_forces<3>(KernelKind, unsigned);
 

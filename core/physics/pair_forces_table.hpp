@@ -5,13 +5,15 @@
 #include <utility>
 
 #include "core/kernels/kernels.hpp"
+#include "core/physics/pair_forces_clusters.hpp"
 #include "core/physics/pair_terms.hpp"
 
 namespace liqsph::detail {
 
 template <int D, class K, unsigned M>
 constexpr PairForcesFn<D> pair_entry() {
-  if constexpr (valid_pair_mask(M)) return &pair_forces<D, K, M>;
+  if constexpr (cluster_loop_covers<K>(M)) return &cluster_pair_forces<D, K, M>;
+  else if constexpr (valid_pair_mask(M)) return &pair_forces<D, K, M>;
   else return nullptr;
 }
 

@@ -52,6 +52,7 @@
 #include "core/case_spec.hpp"
 #include "core/neighbours/cell_grid.hpp"
 #include "core/particles/particle_set.hpp"
+#include "core/physics/cluster_pairs.hpp"
 #include "core/physics/density_diffusion.hpp"
 #include "core/boundary/morris_no_slip.hpp"
 #include "core/physics/pair_viscosity.hpp"
@@ -124,6 +125,10 @@ struct PairContext {
   // between calls (the loop clears what it reads).
   std::vector<double> p_over_rho2, volume, ddt_slope;
   std::vector<PairPartial<D>> partial;
+  // The vectorised loop's layout (pair_forces_clusters.hpp), where the case's terms allow it;
+  // false: the scalar loop below always (numerics.pair_loop 'scalar').
+  bool clusters = true;
+  ClusterScratch<D> clusters_scratch;
 };
 
 // The pair loop takes each pair once (Newton's third law; issue 15): a fluid particle i
@@ -350,7 +355,9 @@ template <int D>
 using PairForcesFn = void (*)(PairContext<D>&);
 
 // The instantiation for (kernel, mask); throws std::invalid_argument for an invalid mask.
+// Where the cluster loop covers the pair (cluster_pair_loop_covers), it is that loop.
 template <int D>
 PairForcesFn<D> find_pair_forces(KernelKind kernel, unsigned mask);
+bool cluster_pair_loop_covers(KernelKind kernel, unsigned mask);
 
 }  // namespace liqsph

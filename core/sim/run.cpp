@@ -112,7 +112,7 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
   RunSummary summary;
   summary.threads = omp_get_max_threads();
   summary.fluid_particles = sim.fluid_count();
-  summary.cost_key = studies::cost_key(D, kernels::kernel_name(spec.kernel), header.modules);
+  summary.cost_key = studies::cost_key(D, kernels::kernel_name(spec.kernel), header.modules, sim.uses_cluster_pair_loop());
   summary.settling = control.resume_from.empty() || !spec.initial_settling
                          ? sim.settling_summary()
                          : "resumed from a checkpoint: the settling ran before the first session";

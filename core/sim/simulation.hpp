@@ -116,6 +116,11 @@ class Simulation {
   // Bytes of the particle arrays, the cell grid and the reorder scratch: the step's working
   // set (the implicit solver's vectors, probes and output buffers come on top).
   std::size_t state_bytes() const;
+  // Whether the pair loop is the one in SIMD lanes over cluster pairs
+  // (core/physics/pair_forces_clusters.hpp): the case's terms and kernel allow it and
+  // numerics.pair_loop is 'auto'. It may still take the scalar loop on a step where the
+  // clusters do not apply (a periodic x too short, materials of two gammas under Fourtakas).
+  bool uses_cluster_pair_loop() const { return pair_ctx_.clusters && cluster_pair_loop_covers(spec_.kernel, pair_mask_); }
   // Why the built state is not a scene at rest in equilibrium, "" when it is (what an
   // "auto" initial settling asks before it settles; core/sim/settling.cpp).
   std::string at_rest_reason() const;

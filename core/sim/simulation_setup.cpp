@@ -283,6 +283,7 @@ void Simulation<D>::compile_pipeline() {
   compile_wall_treatment();
 
   pair_ctx_.particles = &P_;
+  pair_ctx_.clusters = spec_.cluster_pair_loop;
   pair_ctx_.grid = &grid_;
   pair_ctx_.fluid = &fluid_;
   pair_ctx_.h = h_;

@@ -157,11 +157,14 @@ std::size_t Simulation<D>::state_bytes() const {
   // the cell grid: an offset per cell, and a cell index, a slot, a rank and a wall count per
   // particle
   bytes += (grid_.cell_count() + 1) * sizeof(std::uint32_t) + 4 * P_.size() * sizeof(std::uint32_t);
-  // the pair loop's scratch (core/physics/pair_terms.hpp), as it will be once it has run:
+  // the pair loop's scratch, as it will be once it has run: the cluster loop's
+  // (core/physics/cluster_pairs.hpp), or the scalar loop's (core/physics/pair_terms.hpp):
   // three doubles per particle and one partial sum per thread and particle; the strain-rate
   // pass's (core/physics/pre_pass.hpp): one velocity gradient per thread and particle
   const std::size_t threads = static_cast<std::size_t>(omp_get_max_threads());
-  bytes += P_.size() * (3 * sizeof(double) + threads * sizeof(PairPartial<D>));
+  if (uses_cluster_pair_loop())
+    bytes += ClusterScratch<D>::estimated_bytes(P_.size(), threads, (pair_mask_ & kViscMorris) != 0, (pair_mask_ & kXsph) != 0);
+  else bytes += P_.size() * (3 * sizeof(double) + threads * sizeof(PairPartial<D>));
   if (strain_) bytes += P_.size() * threads * sizeof(Mat<D>);
   // the reorder's scratch: one buffer of the widest element type
   bytes += P_.size() * sizeof(Mat<D>);

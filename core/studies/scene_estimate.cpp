@@ -12,9 +12,11 @@
 
 namespace liqsph::studies {
 
-std::string cost_key(int dimension, const std::string& kernel, const std::vector<std::string>& modules) {
+std::string cost_key(int dimension, const std::string& kernel, const std::vector<std::string>& modules,
+                     bool cluster_pair_loop) {
   std::string key = std::to_string(dimension) + "d/" + kernel + "/";
   for (std::size_t k = 0; k < modules.size(); ++k) key += (k ? "," : "") + modules[k];
+  if (cluster_pair_loop) key += "/clusters";
   return key;
 }
 
@@ -113,7 +115,7 @@ SceneEstimate estimate_dim(const CaseSpec& spec) {
   e.particle_steps = e.steps * static_cast<double>(e.fluid_particles);
   e.state_bytes = sim.state_bytes();
   e.modules = sim.module_names();
-  e.cost_key = cost_key(D, e.kernel, e.modules);
+  e.cost_key = cost_key(D, e.kernel, e.modules, sim.uses_cluster_pair_loop());
   e.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return e;
 }

@@ -43,8 +43,10 @@ double rough_particle_steps(const CaseSpec& spec);
 // The first factor of it: the fluid boxes' and disks' volume over spacing^D.
 double rough_fluid_particles(const CaseSpec& spec);
 
-// "<dimension>d/<kernel>/<module,module,...>": runs with the same key do the same work per
-// particle-step (the same kernel support and pair terms).
-std::string cost_key(int dimension, const std::string& kernel, const std::vector<std::string>& modules);
+// "<dimension>d/<kernel>/<module,module,...>", with "/clusters" where the pair loop runs in
+// SIMD lanes over cluster pairs (numerics.pair_loop; about 1.5x faster): runs with the same
+// key do the same work per particle-step (the same kernel support, pair terms and loop).
+std::string cost_key(int dimension, const std::string& kernel, const std::vector<std::string>& modules,
+                     bool cluster_pair_loop);
 
 }  // namespace liqsph::studies

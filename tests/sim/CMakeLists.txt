@@ -22,6 +22,11 @@ liqsph_test(sim_pair_symmetry_test LABEL unit
   SOURCES pair_symmetry_test.cpp
   LIBS liqsph_core liqsph_api)
 
+# Issue 15: the pair loop in SIMD lanes over cluster pairs against the loop over every pair.
+liqsph_test(sim_cluster_pair_test LABEL unit
+  SOURCES cluster_pair_test.cpp
+  LIBS liqsph_core liqsph_api)
+
 # Issue 15: the strain-rate pass that takes each pair once against the gather it replaced.
 liqsph_test(sim_strain_symmetry_test LABEL unit
   SOURCES strain_symmetry_test.cpp

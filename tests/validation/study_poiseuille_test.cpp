@@ -48,9 +48,11 @@ TEST(PoiseuilleStudy, ObservesSecondOrderAndExtrapolatesTheCentreVelocity) {
     // one thread: its CPU time is the member's own, at most its wall time
     EXPECT_GT(m["cpu_seconds"].get<double>(), 0.0);
     EXPECT_LE(m["cpu_seconds"].get<double>(), 1.02 * m["wall_seconds"].get<double>() + 0.02);
-    // the particle state: ~250 bytes a particle, fluid and walls (bench/RESULTS.md, "Cost estimates")
+    // the particle state, ~250 bytes a particle, fluid and walls (bench/RESULTS.md, "Cost
+    // estimates"), and the cluster pair loop's scratch, ~300 more (cluster_pairs.hpp): per
+    // fluid particle, with this narrow channel's walls, 800 to 1000
     EXPECT_GT(m["state_memory_mb"].get<double>(), 200 * m["particles"].get<double>() / 1e6);
-    EXPECT_LT(m["state_memory_mb"].get<double>(), 600 * m["particles"].get<double>() / 1e6);
+    EXPECT_LT(m["state_memory_mb"].get<double>(), 1200 * m["particles"].get<double>() / 1e6);
   }
   const json* linf = nullptr;
   const json* centre = nullptr;

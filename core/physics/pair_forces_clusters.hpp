@@ -1,0 +1,386 @@
+#pragma once
+// The pair loop in SIMD lanes (issue 15): one particle i of a cluster against the kLanes
+// particles of each cluster in its list (cluster_pairs.hpp), every pair once, with i's sums
+// in registers across the list and the other cluster's sums added lane by lane into the
+// thread's partials, in slot order, with no gather or scatter. The terms and their
+// sources are pair_terms.hpp's, which this loop must equal to round-off
+// (tests/sim/cluster_pair_test.cpp holds it to the every-pair loop to 1e-10):
+//   pressure, continuity, artificial viscosity, delta-SPH (Molteni or Fourtakas), the Morris
+//   viscosity (with the harmonic pair viscosity and the no-slip extrapolation) and XSPH.
+// Cases with the stress form of the viscosity, the Gaussian kernel, a Fourtakas diffusion
+// across materials of different gamma, or a periodic x too short for the clusters' blocks
+// take the scalar loop (pair_forces): cluster_loop_covers says which masks compile here.
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/kernels/kernels.hpp"
+#include "core/physics/cluster_pairs.hpp"
+#include "core/physics/lane_kernels.hpp"
+#include "core/physics/pair_terms.hpp"
+#include "core/physics/simd_lanes.hpp"
+
+namespace liqsph {
+
+inline constexpr unsigned kClusterTerms =
+    kContinuity | kArtificialViscosity | kDensityDiffusion | kViscMorris | kHarmonicMean | kMorrisNoSlip | kXsph;
+
+// Morris et al. 1997's no-slip factor (core/boundary/morris_no_slip.hpp) on lanes
+template <int D>
+simd::Lanes lane_no_slip_beta(const simd::Lanes (&normal)[D], simd::Lanes depth, const simd::Lanes (&x_ab)[D],
+                              double beta_max) {
+  simd::Lanes d_a = -depth;
+  for (int d = 0; d < D; ++d) d_a += normal[d] * x_ab[d];
+  return d_a * (beta_max - 1.0) > depth ? 1.0 + depth / d_a : simd::splat(beta_max);
+}
+
+// the pair viscosity (core/physics/pair_viscosity.hpp) on lanes
+template <bool Harmonic>
+simd::Lanes lane_pair_viscosity(simd::Lanes mu_i, simd::Lanes mu_j) {
+  const simd::Lanes sum = mu_i + mu_j;
+  if constexpr (Harmonic) return simd::zero_unless(sum > 0.0, 4.0 * mu_i * mu_j / sum);
+  return sum;
+}
+
+template <class K>
+constexpr bool cluster_loop_covers(unsigned mask) {
+  return LaneShape<K>::defined && (mask & ~kClusterTerms) == 0;
+}
+
+namespace detail {
+
+// Whether this call can take the clusters.
+template <int D>
+bool clusters_apply(const PairContext<D>& c, bool fourtakas) {
+  const ParticleSet<D>& P = *c.particles;
+  if (!c.clusters || !ClusterPairs<D>::fits(*c.grid) || c.fluid->empty()) return false;
+  if (fourtakas) {  // one series for every pair: one gamma for every fluid particle
+    const auto& fluid = *c.fluid;
+    for (auto i : fluid)
+      if (P.gamma[i] != P.gamma[fluid.front()]) return false;
+  }
+  return true;
+}
+
+}  // namespace detail
+
+template <int D, class K, unsigned Mask>
+void cluster_pair_forces(PairContext<D>& c) {
+  static_assert(cluster_loop_covers<K>(Mask));
+  using simd::LaneMask;
+  using simd::Lanes;
+  constexpr int W = simd::kLanes;
+  using S = ClusterScratch<D>;
+  constexpr bool morris = (Mask & kViscMorris) != 0, no_slip = (Mask & kMorrisNoSlip) != 0;
+  constexpr bool xsph = (Mask & kXsph) != 0;
+  constexpr int FS = morris ? S::kFields : S::kInviscidFields;  // fields per slot
+  constexpr int SS = xsph ? S::kSums : S::kSumsWithoutXsph;     // sums per slot
+  const bool fourtakas = (Mask & kDensityDiffusion) != 0 && c.ddt_fourtakas;
+  if (!detail::clusters_apply(c, fourtakas)) {
+    pair_forces<D, K, Mask>(c);
+    return;
+  }
+  S& s = c.clusters_scratch;
+  ClusterPairs<D>& cp = s.pairs;
+  ParticleSet<D>& P = *c.particles;
+  const CellGrid<D>& grid = *c.grid;
+  const auto& fluid = *c.fluid;
+  const double h = c.h, radius2 = (c.support * h) * (c.support * h);
+  const double inv_h = 1.0 / h, gq = K::norm(h) * inv_h * inv_h;
+  [[maybe_unused]] const double ddt_eta2 = 0.01 * h * h;
+  const int max_threads = omp_get_max_threads();
+  if (cp.lists.size() < static_cast<std::size_t>(max_threads)) cp.lists.resize(max_threads);
+  if (s.partial.size() < static_cast<std::size_t>(max_threads)) s.partial.resize(max_threads);
+  [[maybe_unused]] HydrostaticSeries series;
+  if (fourtakas) series = HydrostaticSeries(P.gamma[fluid.front()] - 1.0);
+  const std::int64_t rows = cp.rows(grid), n = static_cast<std::int64_t>(fluid.size());
+  cp.row_first.resize(rows + 1);
+  std::int64_t n_owners = 0;
+  double* __restrict F = nullptr;
+
+#pragma omp parallel
+  {
+    const int t = omp_get_thread_num(), threads = omp_get_num_threads();
+    // the clusters, row by row, and the fields in slot order (the padding far away,
+    // massless and not fluid)
+    std::uint32_t r0 = 0, r1 = 0;
+    cp.row_block(grid, t, threads, r0, r1);
+    for (std::uint32_t r = r0; r < r1; ++r) cp.row_first[r + 1] = cp.count_row(grid, r);
+#pragma omp barrier
+#pragma omp single
+    {
+      cp.row_first[0] = 0;
+      for (std::int64_t r = 0; r < rows; ++r) cp.row_first[r + 1] += cp.row_first[r];
+      const std::size_t total = cp.row_first[rows], slots = W * total;
+      cp.resize(total, P.size());
+      s.fields.resize(slots * FS);
+      if (s.partial_slots < slots || s.partial_sums != SS) {  // zero, as the loop leaves them
+        s.partial_slots = std::max(s.partial_slots, slots + slots / 4);
+        s.partial_sums = SS;
+        for (auto& p : s.partial) p.assign(s.partial_slots * SS, 0.0);
+      }
+      for (auto& p : s.partial)
+        if (p.size() != s.partial_slots * SS) p.assign(s.partial_slots * SS, 0.0);
+      F = s.fields.data();
+    }
+    // a slot's field or sum f: cluster by cluster, each field's W lanes side by side
+    auto at = [](std::size_t slot, int f, int count) { return (slot / W * count + f) * W + slot % W; };
+    auto write = [&](std::size_t k, std::uint32_t i) {
+      double* __restrict out = F + at(k, 0, FS);
+      auto field = [&](int f) { return out + W * f; };
+      if (i == ClusterPairs<D>::kPad) {
+        for (int d = 0; d < D; ++d) *field(S::kX + d) = 1e30, *field(S::kV + d) = 0.0;
+        for (int f = S::kRho; f < FS; ++f) *field(f) = 0.0;
+        *field(S::kRho) = 1.0;
+        return;
+      }
+      for (int d = 0; d < D; ++d) *field(S::kX + d) = P.x[i][d], *field(S::kV + d) = P.v_eval[i][d];
+      const double rho = P.rho_eval[i];
+      *field(S::kRho) = rho;
+      *field(S::kPr2) = P.p[i] / (rho * rho);
+      *field(S::kMass) = P.m[i];
+      *field(S::kSound) = P.c0[i];
+      const bool is_fluid = P.kind[i] == ParticleKind::Fluid;
+      *field(S::kFluid) = is_fluid ? 1.0 : 0.0;
+      if constexpr ((Mask & kDensityDiffusion) != 0) {
+        *field(S::kVolume) = P.m[i] / rho;
+        *field(S::kSlope) = fourtakas && is_fluid ? hydrostatic_slope(rho, P.rho0[i], P.gamma[i], P.c0[i]) : 0.0;
+      }
+      if constexpr (morris) {
+        *field(S::kMu) = P.mu[i];
+        const Vec<D>& visc = c.viscous_velocity ? c.viscous_velocity[i] : P.v_eval[i];
+        for (int d = 0; d < D; ++d) *field(S::kVisc + d) = visc[d];
+        const bool wall_data = no_slip && !is_fluid;  // the normals are a wall particle's
+        for (int d = 0; d < D; ++d) *field(S::kNormal + d) = wall_data ? P.wall_normal[i][d] : 0.0;
+        *field(S::kDepth) = wall_data ? P.wall_depth[i] : 0.0;
+      }
+    };
+    for (std::uint32_t r = r0; r < r1; ++r) cp.fill_row(grid, r, cp.row_first[r], P, write);
+#pragma omp barrier
+#pragma omp single
+    {
+      cp.finish(grid);
+      n_owners = static_cast<std::int64_t>(cp.owners.size());
+    }
+    double* __restrict mine = s.partial[t].data();
+    std::vector<typename ClusterPairs<D>::Entry>& list = cp.lists[t].entries;
+    list.clear();
+#pragma omp for schedule(static)
+    for (std::int64_t k = 0; k < n_owners; ++k) cp.list(static_cast<std::size_t>(k), grid, radius2, list);
+
+    // the pairs; the same static schedule as the lists above, so each thread reads its own.
+    // The context's numbers are copied: the compiler cannot tell that the partial sums'
+    // stores leave them alone.
+    const double av_alpha = c.av_alpha, av_beta = c.av_beta, av_phi2 = c.av_phi2;
+    [[maybe_unused]] const double eta2 = c.eta2, beta_max = c.beta_max, wn = K::norm(h);
+    [[maybe_unused]] const bool xsph_over_walls = c.xsph_over_walls;
+    double ddt_g[D];
+    for (int d = 0; d < D; ++d) ddt_g[d] = c.ddt_gravity[d];
+    const LaneMask lane = simd::lane_index();
+#pragma omp for schedule(static)
+    for (std::int64_t k = 0; k < n_owners; ++k) {
+      const std::uint32_t a = cp.owners[k];
+      const auto* e0 = list.data() + cp.begin[k];
+      const auto* e1 = list.data() + cp.end[k];
+      for (int li = 0; li < cp.count[a]; ++li) {
+        const double* __restrict fa = F + static_cast<std::size_t>(a) * W * FS + li;
+        auto field_i = [&](int f) { return fa[W * f]; };
+        const bool fluid_i = field_i(S::kFluid) != 0.0;
+        double xi[D], vi[D];
+        for (int d = 0; d < D; ++d) xi[d] = field_i(S::kX + d), vi[d] = field_i(S::kV + d);
+        const double rhoi = field_i(S::kRho), pr2i = field_i(S::kPr2), mi = field_i(S::kMass);
+        [[maybe_unused]] const double ci = field_i(S::kSound);
+        [[maybe_unused]] const double voli = field_i(S::kVolume), slopei = field_i(S::kSlope);
+        [[maybe_unused]] double mui = 0, visc_i[D] = {}, depth_i = 0;
+        [[maybe_unused]] simd::Lanes normal_i[D];
+        if constexpr (morris) {
+          mui = field_i(S::kMu), depth_i = field_i(S::kDepth);
+          for (int d = 0; d < D; ++d)
+            visc_i[d] = field_i(S::kVisc + d), normal_i[d] = simd::splat(field_i(S::kNormal + d));
+        }
+        Lanes acc[D], xs[D];
+        for (int d = 0; d < D; ++d) acc[d] = Lanes{}, xs[d] = Lanes{};
+        Lanes drho{}, diff{};
+        for (const auto* e = e0; e < e1; ++e) {
+          const std::uint32_t b = e->cluster;
+          const bool fluid_b = cp.has_fluid[b] != 0;  // else no sums for b's lanes
+          if (!fluid_i && !fluid_b) continue;
+          const double* __restrict fb = F + static_cast<std::size_t>(b) * W * FS;
+          auto field = [&](int f) { return fb + W * f; };
+          double* __restrict pa = mine + static_cast<std::size_t>(b) * W * SS;
+          const Vec<D>& shift = cp.shifts[e->shift];
+          Lanes dx[D];
+          Lanes r2{};
+          for (int d = 0; d < D; ++d) {
+            dx[d] = (xi[d] - shift[d]) - simd::load(field(S::kX + d));
+            r2 += dx[d] * dx[d];
+          }
+          LaneMask act = r2 < radius2;
+          if (b == a) act &= lane > li;
+          if (!simd::any(act)) continue;
+          const LaneMask to_j = act & (simd::load(field(S::kFluid)) != 0.0);
+          const Lanes q = simd::sqrt(r2) * inv_h;
+          const Lanes gs = gq * LaneShape<K>::dshape_over_q(q);  // grad W = dx gs
+          const Lanes mb = simd::load(field(S::kMass));
+          Lanes coef = pr2i + simd::load(field(S::kPr2));
+          [[maybe_unused]] Lanes vx{};
+          if constexpr ((Mask & (kContinuity | kArtificialViscosity)) != 0)
+            for (int d = 0; d < D; ++d) vx += (vi[d] - simd::load(field(S::kV + d))) * dx[d];
+          [[maybe_unused]] Lanes rhob{};
+          if constexpr ((Mask & (kArtificialViscosity | kDensityDiffusion | kViscMorris | kXsph)) != 0)
+            rhob = simd::load(field(S::kRho));
+          [[maybe_unused]] Lanes inv_ddt{};  // 1 / (r2 + 0.01 h^2), from the division below
+          if constexpr ((Mask & kArtificialViscosity) != 0) {
+            // eq. 3.30, as pair_terms.hpp writes it; with delta-SPH, one division for both
+            const Lanes d1 = r2 + av_phi2, rho_ij = 0.5 * (rhoi + rhob);
+            Lanes inv;
+            if constexpr ((Mask & kDensityDiffusion) != 0) {
+              const Lanes e = r2 + ddt_eta2, both = 1.0 / (d1 * rho_ij * e);
+              inv = both * e, inv_ddt = both * (d1 * rho_ij);
+            } else {
+              inv = 1.0 / (d1 * rho_ij);
+            }
+            const Lanes phi = h * vx * rho_ij * inv;
+            const Lanes cij = 0.5 * (ci + simd::load(field(S::kSound)));
+            const Lanes pi_ij = phi * (-av_alpha * cij + av_beta * phi) * d1 * inv;
+            coef += simd::zero_unless(vx < 0.0, pi_ij);
+          }
+          const Lanes fg = coef * gs;  // the pair's force is m fg dx
+          const Lanes fi = simd::zero_unless(act, mb * fg), fj = simd::zero_unless(to_j, mi * fg);
+          for (int d = 0; d < D; ++d) {
+            acc[d] -= fi * dx[d];
+            double* pd = pa + W * (S::kA + d);
+            if (fluid_b) simd::store(pd, simd::load(pd) + fj * dx[d]);
+          }
+          if constexpr ((Mask & kContinuity) != 0) {
+            const Lanes vg = vx * gs;
+            drho += simd::zero_unless(act, mb * vg);
+            double* pd = pa + W * S::kDrho;
+            if (fluid_b) simd::store(pd, simd::load(pd) + simd::zero_unless(to_j, mi * vg));
+          }
+          if constexpr ((Mask & kDensityDiffusion) != 0) {
+            if (fluid_i && fluid_b) {  // fluid pairs only
+              Lanes fw;
+              if constexpr ((Mask & kArtificialViscosity) != 0)
+                fw = r2 * gs * inv_ddt;
+              else
+                fw = r2 * gs / (r2 + ddt_eta2);
+              Lanes psi_ij, psi_ji;
+              if (fourtakas) {
+                Lanes gx{};
+                for (int d = 0; d < D; ++d) gx += ddt_g[d] * dx[d];
+                const Lanes y_i = slopei * gx, y_j = -simd::load(field(S::kSlope)) * gx;
+                psi_ij = rhoi * series.series(y_i) - rhob;
+                psi_ji = rhob * series.series(y_j) - rhoi;
+                const double lim = series.limit();
+                const LaneMask far = to_j & ((y_i > lim) | (y_i < -lim) | (y_j > lim) | (y_j < -lim));
+                if (simd::any(far)) {  // past the series: the closed form, lane by lane
+                  for (int l = 0; l < W; ++l) {
+                    if (!far[l]) continue;
+                    psi_ij[l] = rhoi * series.ratio(y_i[l]) - rhob[l];
+                    psi_ji[l] = rhob[l] * series.ratio(y_j[l]) - rhoi;
+                  }
+                }
+              } else {
+                psi_ij = rhoi - rhob;
+                psi_ji = -psi_ij;
+              }
+              diff += simd::zero_unless(to_j, psi_ij * simd::load(field(S::kVolume)) * fw);
+              double* pd = pa + W * S::kDiff;
+              simd::store(pd, simd::load(pd) + simd::zero_unless(to_j, psi_ji * voli * fw));
+            }
+          }
+          if constexpr (morris) {
+            // Morris et al. 1997 eq. 8, as pair_terms.hpp writes it: a wall's viscosity is
+            // the fluid particle's, its velocity the wall treatment's, and with no-slip
+            // the fluid side takes beta from the wall's normal and depth
+            const Lanes mub = simd::load(field(S::kMu));
+            const Lanes over = r2 * gs / (rhoi * rhob * (r2 + eta2));  // (x . grad W) / (rho rho (r^2 + eta^2))
+            double* pd = pa + W * S::kA;
+            if (fluid_i) {
+              const LaneMask wall_b = simd::load(field(S::kFluid)) == 0.0;
+              const Lanes coefm =
+                  lane_pair_viscosity<(Mask & kHarmonicMean) != 0>(simd::splat(mui), wall_b ? simd::splat(mui) : mub) *
+                  over;
+              Lanes beta = simd::splat(1.0);
+              if constexpr (no_slip) {
+                Lanes nb[D];
+                for (int d = 0; d < D; ++d) nb[d] = simd::load(field(S::kNormal + d));
+                beta = wall_b ? lane_no_slip_beta<D>(nb, simd::load(field(S::kDepth)), dx, beta_max) : beta;
+              }
+              const Lanes fi_m = simd::zero_unless(act, beta * mb * coefm), fj_m = simd::zero_unless(to_j, mi * coefm);
+              for (int d = 0; d < D; ++d) {
+                const Lanes dv = vi[d] - simd::load(field(S::kVisc + d));
+                acc[d] += fi_m * dv;
+                if (fluid_b) simd::store(pd + W * d, simd::load(pd + W * d) - fj_m * dv);
+              }
+            } else {  // a wall particle i: its fluid neighbours' share, with their viscosity
+              const Lanes coefm = lane_pair_viscosity<(Mask & kHarmonicMean) != 0>(mub, mub) * over;
+              Lanes beta = simd::splat(1.0);
+              if constexpr (no_slip) {
+                Lanes x_ba[D];
+                for (int d = 0; d < D; ++d) x_ba[d] = -dx[d];
+                beta = lane_no_slip_beta<D>(normal_i, simd::splat(depth_i), x_ba, beta_max);
+              }
+              const Lanes fj_m = simd::zero_unless(to_j, beta * mi * coefm);
+              for (int d = 0; d < D; ++d)
+                simd::store(pd + W * d, simd::load(pd + W * d) + fj_m * (simd::load(field(S::kV + d)) - visc_i[d]));
+            }
+          }
+          if constexpr (xsph) {
+            // eq. 4.1: -eps sum m_j v_ij W_ij / rho_bar_ij, over fluid neighbours (and walls
+            // with physics.xsph.walls 'include')
+            const Lanes f = wn * LaneShape<K>::shape(q) / (0.5 * (rhoi + rhob));
+            const LaneMask take_i = xsph_over_walls ? act : act & (simd::load(field(S::kFluid)) != 0.0);
+            const Lanes fi_x = simd::zero_unless(take_i, mb * f), fj_x = simd::zero_unless(to_j, mi * f);
+            const bool give_j = fluid_b && (fluid_i || xsph_over_walls);
+            double* pd = pa + W * S::kXs;
+            for (int d = 0; d < D; ++d) {
+              const Lanes vij = vi[d] - simd::load(field(S::kV + d));
+              xs[d] -= fi_x * vij;
+              if (give_j) simd::store(pd + W * d, simd::load(pd + W * d) + fj_x * vij);
+            }
+          }
+        }
+        if (!fluid_i) continue;
+        double* pi = mine + static_cast<std::size_t>(a) * W * SS + li;
+        for (int d = 0; d < D; ++d) pi[W * (S::kA + d)] += simd::sum(acc[d]);
+        if constexpr ((Mask & kContinuity) != 0) pi[W * S::kDrho] += simd::sum(drho);
+        if constexpr ((Mask & kDensityDiffusion) != 0) pi[W * S::kDiff] += simd::sum(diff);
+        if constexpr (xsph)
+          for (int d = 0; d < D; ++d) pi[W * (S::kXs + d)] += simd::sum(xs[d]);
+      }
+    }
+
+    // the partial sums of every thread, cleared as they are read
+#pragma omp for schedule(static)
+    for (std::int64_t k = 0; k < n; ++k) {
+      const std::uint32_t i = fluid[k];
+      const std::size_t si = cp.slot_of[i];
+      double sum[SS] = {};
+      for (int u = 0; u < threads; ++u) {
+        double* p = s.partial[u].data() + at(si, 0, SS);
+        for (int q = 0; q < SS; ++q) sum[q] += p[W * q], p[W * q] = 0.0;
+      }
+      Vec<D> a = c.gravity;
+      for (int d = 0; d < D; ++d) a[d] += sum[S::kA + d];
+      P.a[i] = a;
+      if constexpr ((Mask & kContinuity) != 0) {
+        if constexpr ((Mask & kDensityDiffusion) != 0)
+          P.drho[i] = sum[S::kDrho] + c.ddt_2delta_h * P.c0[i] * sum[S::kDiff];
+        else
+          P.drho[i] = sum[S::kDrho];
+      }
+      if constexpr (xsph) {
+        Vec<D> x = Vec<D>::Zero();
+        for (int d = 0; d < D; ++d) x[d] = sum[S::kXs + d];
+        P.xsph[i] = c.xsph_epsilon * x;
+      }
+      if (c.near_wall) c.near_wall[i] = cp.near_wall[si / W];
+    }
+  }
+  c.executed_mask = Mask;
+}
+
+}  // namespace liqsph
