@@ -14,6 +14,7 @@ add_library(liqsph_core STATIC
   physics/pair_forces_wendland.cpp
   physics/pair_forces_gaussian.cpp
   physics/pair_forces_registry.cpp
+  physics/cluster_pairs.cpp
   physics/pre_pass.cpp
   physics/implicit_viscosity.cpp
   physics/particle_shifting.cpp

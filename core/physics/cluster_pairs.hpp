@@ -129,46 +129,13 @@ struct ClusterPairs {
     });
     if (c != first - 1) close();
   }
-  void finish(const CellGrid<D>& grid) {
-    owners.clear();
-    for (std::size_t c = 0; c < count.size(); ++c)
-      if (has_fluid[c]) owners.push_back(static_cast<std::uint32_t>(c));
-    begin.resize(owners.size());
-    end.resize(owners.size());
-    const V L = grid.lengths();
-    for (int code = 0; code < 27; ++code) {
-      int rest = code;
-      for (int d = 0; d < D; ++d, rest /= 3) shifts[code][d] = (rest % 3 - 1) * L[d];
-    }
-  }
+  void finish(const CellGrid<D>& grid);
 
   // The list of owners[k], into `out` (the calling thread's entries); sets its near_wall
   // flag where a cluster with a wall lies within reach (a superset of the fluid particles
   // with a wall particle inside the support, which is what the crossing monitor needs).
-  void list(std::size_t k, const CellGrid<D>& grid, double radius2, std::vector<Entry>& out) {
-    const std::uint32_t a = owners[k];
-    begin[k] = static_cast<std::uint32_t>(out.size());
-    typename CellGrid<D>::Range ranges[CellGrid<D>::kMaxRanges];
-    const int nr = grid.block_ranges(last_cell[a], first_x[a], ranges);
-    bool near = has_wall[a] != 0;
-    for (int rr = 0; rr < nr; ++rr) {
-      if (ranges[rr].begin == ranges[rr].end) continue;
-      const V& s = ranges[rr].shift;
-      const std::uint32_t code = shift_code(s);
-      const std::uint32_t b0 = cluster_of_rank[ranges[rr].begin], b1 = cluster_of_rank[ranges[rr].end - 1];
-      // a run before a's clusters lends a only its walls: none there, nothing to take
-      if (b1 < a && !grid.may_hold_marked(ranges[rr].begin, ranges[rr].end)) continue;
-      for (std::uint32_t b = b0; b <= b1; ++b) {
-        const bool owned = b == a || !has_fluid[b] || b > a;
-        if (!owned && !(has_wall[b] && !near)) continue;
-        if (b != a && gap2(a, b, s) >= radius2) continue;
-        near |= has_wall[b] != 0;
-        if (owned) out.push_back({b, code});
-      }
-    }
-    near_wall[a] = near;
-    end[k] = static_cast<std::uint32_t>(out.size());
-  }
+  // (cluster_pairs.cpp)
+  void list(std::size_t k, const CellGrid<D>& grid, double radius2, std::vector<Entry>& out);
 
  private:
   using V = Vec<D>;
@@ -193,15 +160,6 @@ struct ClusterPairs {
     std::uint32_t code = 0, place = 1;
     for (int d = 0; d < D; ++d, place *= 3) code += place * static_cast<std::uint32_t>(s[d] < 0 ? 0 : s[d] > 0 ? 2 : 1);
     return code;
-  }
-  // squared distance between the boxes of a and of b seen shifted by s
-  double gap2(std::uint32_t a, std::uint32_t b, const V& s) const {
-    double g2 = 0;
-    for (int d = 0; d < D; ++d) {
-      const double g = std::max({0.0, lo[a][d] - (hi[b][d] + s[d]), (lo[b][d] + s[d]) - hi[a][d]});
-      g2 += g * g;
-    }
-    return g2;
   }
 };
 

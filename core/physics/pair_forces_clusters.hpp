@@ -1,8 +1,9 @@
 #pragma once
-// The pair loop in SIMD lanes (issue 15): one particle i of a cluster against the kLanes
-// particles of each cluster in its list (cluster_pairs.hpp), every pair once, with i's sums
-// in registers across the list and the other cluster's sums added lane by lane into the
-// thread's partials, in slot order, with no gather or scatter. The terms and their
+// The pair loop in SIMD lanes (issue 15): one particle i of a cluster (two at once with
+// AVX-512, simd_lanes.hpp's Wide) against the kLanes particles of each cluster in its list
+// (cluster_pairs.hpp), every pair once, with i's sums in registers across the list and the
+// other cluster's sums added lane by lane into the thread's partials, in slot order, with no
+// gather or scatter. The terms and their
 // sources are pair_terms.hpp's, which this loop must equal to round-off
 // (tests/sim/cluster_pair_test.cpp holds it to the every-pair loop to 1e-10):
 //   pressure, continuity, artificial viscosity, delta-SPH (Molteni or Fourtakas), the Morris
@@ -27,18 +28,17 @@ inline constexpr unsigned kClusterTerms =
     kContinuity | kArtificialViscosity | kDensityDiffusion | kViscMorris | kHarmonicMean | kMorrisNoSlip | kXsph;
 
 // Morris et al. 1997's no-slip factor (core/boundary/morris_no_slip.hpp) on lanes
-template <int D>
-simd::Lanes lane_no_slip_beta(const simd::Lanes (&normal)[D], simd::Lanes depth, const simd::Lanes (&x_ab)[D],
-                              double beta_max) {
-  simd::Lanes d_a = -depth;
+template <int D, class V>
+V lane_no_slip_beta(const V (&normal)[D], V depth, const V (&x_ab)[D], double beta_max) {
+  V d_a = -depth;
   for (int d = 0; d < D; ++d) d_a += normal[d] * x_ab[d];
-  return d_a * (beta_max - 1.0) > depth ? 1.0 + depth / d_a : simd::splat(beta_max);
+  return d_a * (beta_max - 1.0) > depth ? 1.0 + depth / d_a : simd::splat<V>(beta_max);
 }
 
 // the pair viscosity (core/physics/pair_viscosity.hpp) on lanes
-template <bool Harmonic>
-simd::Lanes lane_pair_viscosity(simd::Lanes mu_i, simd::Lanes mu_j) {
-  const simd::Lanes sum = mu_i + mu_j;
+template <bool Harmonic, class V>
+V lane_pair_viscosity(V mu_i, V mu_j) {
+  const V sum = mu_i + mu_j;
   if constexpr (Harmonic) return simd::zero_unless(sum > 0.0, 4.0 * mu_i * mu_j / sum);
   return sum;
 }
@@ -65,11 +65,11 @@ bool clusters_apply(const PairContext<D>& c, bool fourtakas) {
 
 }  // namespace detail
 
-template <int D, class K, unsigned Mask>
+// I: the particles i the loop takes at once (simd_lanes.hpp's Wide), the build's widest by
+// default
+template <int D, class K, unsigned Mask, int I = simd::kIPerWide>
 void cluster_pair_forces(PairContext<D>& c) {
   static_assert(cluster_loop_covers<K>(Mask));
-  using simd::LaneMask;
-  using simd::Lanes;
   constexpr int W = simd::kLanes;
   using S = ClusterScratch<D>;
   constexpr bool morris = (Mask & kViscMorris) != 0, no_slip = (Mask & kMorrisNoSlip) != 0;
@@ -177,179 +177,194 @@ void cluster_pair_forces(PairContext<D>& c) {
     [[maybe_unused]] const bool xsph_over_walls = c.xsph_over_walls;
     double ddt_g[D];
     for (int d = 0; d < D; ++d) ddt_g[d] = c.ddt_gravity[d];
-    const LaneMask lane = simd::lane_index();
+    // I particles i of a cluster at once, each against the W lanes of a listed cluster;
+    // with I = 2, an odd cluster's last pass takes its padding as the second, which is out
+    // of reach of everything
+    using V = simd::Wide<I>;
+    using M = simd::WideMask<I>;
+    const M lane_j = simd::wide_lane_index<I>();
 #pragma omp for schedule(static)
     for (std::int64_t k = 0; k < n_owners; ++k) {
       const std::uint32_t a = cp.owners[k];
       const auto* e0 = list.data() + cp.begin[k];
       const auto* e1 = list.data() + cp.end[k];
-      for (int li = 0; li < cp.count[a]; ++li) {
+      for (int li = 0; li < cp.count[a]; li += I) {
         const double* __restrict fa = F + static_cast<std::size_t>(a) * W * FS + li;
-        auto field_i = [&](int f) { return fa[W * f]; };
-        const bool fluid_i = field_i(S::kFluid) != 0.0;
-        double xi[D], vi[D];
+        auto field_i = [&](int f) { return simd::per_i<I>(fa + W * f); };
+        bool fluid_k[I], wall_k[I];  // particle i number k is fluid, or a wall particle
+        bool any_fluid = false, any_wall = false;
+        for (int u = 0; u < I; ++u) {
+          const bool real = li + u < cp.count[a];
+          fluid_k[u] = fa[W * S::kFluid + u] != 0.0, wall_k[u] = real && !fluid_k[u];
+          any_fluid |= fluid_k[u], any_wall |= wall_k[u];
+        }
+        const M fluid_i = field_i(S::kFluid) != 0.0;
+        const M self = lane_j > simd::wide_i_index<I>(li);  // within a's own cluster, each pair once
+        V xi[D], vi[D];
         for (int d = 0; d < D; ++d) xi[d] = field_i(S::kX + d), vi[d] = field_i(S::kV + d);
-        const double rhoi = field_i(S::kRho), pr2i = field_i(S::kPr2), mi = field_i(S::kMass);
-        [[maybe_unused]] const double ci = field_i(S::kSound);
-        [[maybe_unused]] const double voli = field_i(S::kVolume), slopei = field_i(S::kSlope);
-        [[maybe_unused]] double mui = 0, visc_i[D] = {}, depth_i = 0;
-        [[maybe_unused]] simd::Lanes normal_i[D];
+        const V rhoi = field_i(S::kRho), pr2i = field_i(S::kPr2), mi = field_i(S::kMass);
+        [[maybe_unused]] const V ci = field_i(S::kSound);
+        [[maybe_unused]] V voli{}, slopei{};
+        if constexpr ((Mask & kDensityDiffusion) != 0) voli = field_i(S::kVolume), slopei = field_i(S::kSlope);
+        [[maybe_unused]] V mui{}, depth_i{}, visc_i[D], normal_i[D];
         if constexpr (morris) {
           mui = field_i(S::kMu), depth_i = field_i(S::kDepth);
-          for (int d = 0; d < D; ++d)
-            visc_i[d] = field_i(S::kVisc + d), normal_i[d] = simd::splat(field_i(S::kNormal + d));
+          for (int d = 0; d < D; ++d) visc_i[d] = field_i(S::kVisc + d), normal_i[d] = field_i(S::kNormal + d);
         }
-        Lanes acc[D], xs[D];
-        for (int d = 0; d < D; ++d) acc[d] = Lanes{}, xs[d] = Lanes{};
-        Lanes drho{}, diff{};
+        V acc[D], xs[D];
+        for (int d = 0; d < D; ++d) acc[d] = V{}, xs[d] = V{};
+        V drho{}, diff{};
         for (const auto* e = e0; e < e1; ++e) {
           const std::uint32_t b = e->cluster;
           const bool fluid_b = cp.has_fluid[b] != 0;  // else no sums for b's lanes
-          if (!fluid_i && !fluid_b) continue;
+          if (!any_fluid && !fluid_b) continue;
           const double* __restrict fb = F + static_cast<std::size_t>(b) * W * FS;
-          auto field = [&](int f) { return fb + W * f; };
+          auto field = [&](int f) { return simd::per_j<I>(fb + W * f); };
           double* __restrict pa = mine + static_cast<std::size_t>(b) * W * SS;
+          // b's sum number f, plus the parts of every particle i
+          auto give = [&](int f, V add) {
+            double* p = pa + W * f;
+            simd::store(p, simd::load(p) + simd::to_j(add));
+          };
           const Vec<D>& shift = cp.shifts[e->shift];
-          Lanes dx[D];
-          Lanes r2{};
+          V dx[D];
+          V r2{};
           for (int d = 0; d < D; ++d) {
-            dx[d] = (xi[d] - shift[d]) - simd::load(field(S::kX + d));
+            dx[d] = (xi[d] - shift[d]) - field(S::kX + d);
             r2 += dx[d] * dx[d];
           }
-          LaneMask act = r2 < radius2;
-          if (b == a) act &= lane > li;
+          M act = r2 < radius2;
+          if (b == a) act &= self;
           if (!simd::any(act)) continue;
-          const LaneMask to_j = act & (simd::load(field(S::kFluid)) != 0.0);
-          const Lanes q = simd::sqrt(r2) * inv_h;
-          const Lanes gs = gq * LaneShape<K>::dshape_over_q(q);  // grad W = dx gs
-          const Lanes mb = simd::load(field(S::kMass));
-          Lanes coef = pr2i + simd::load(field(S::kPr2));
-          [[maybe_unused]] Lanes vx{};
+          const M fluid_j = field(S::kFluid) != 0.0;
+          const M to_j = act & fluid_j;
+          const V q = simd::sqrt(r2) * inv_h;
+          const V gs = gq * LaneShape<K>::dshape_over_q(q);  // grad W = dx gs
+          const V mb = field(S::kMass);
+          V coef = pr2i + field(S::kPr2);
+          [[maybe_unused]] V vx{};
           if constexpr ((Mask & (kContinuity | kArtificialViscosity)) != 0)
-            for (int d = 0; d < D; ++d) vx += (vi[d] - simd::load(field(S::kV + d))) * dx[d];
-          [[maybe_unused]] Lanes rhob{};
+            for (int d = 0; d < D; ++d) vx += (vi[d] - field(S::kV + d)) * dx[d];
+          [[maybe_unused]] V rhob{};
           if constexpr ((Mask & (kArtificialViscosity | kDensityDiffusion | kViscMorris | kXsph)) != 0)
-            rhob = simd::load(field(S::kRho));
-          [[maybe_unused]] Lanes inv_ddt{};  // 1 / (r2 + 0.01 h^2), from the division below
+            rhob = field(S::kRho);
+          [[maybe_unused]] V inv_ddt{};  // 1 / (r2 + 0.01 h^2), from the division below
           if constexpr ((Mask & kArtificialViscosity) != 0) {
             // eq. 3.30, as pair_terms.hpp writes it; with delta-SPH, one division for both
-            const Lanes d1 = r2 + av_phi2, rho_ij = 0.5 * (rhoi + rhob);
-            Lanes inv;
+            const V d1 = r2 + av_phi2, rho_ij = 0.5 * (rhoi + rhob);
+            V inv;
             if constexpr ((Mask & kDensityDiffusion) != 0) {
-              const Lanes e = r2 + ddt_eta2, both = 1.0 / (d1 * rho_ij * e);
+              const V e = r2 + ddt_eta2, both = 1.0 / (d1 * rho_ij * e);
               inv = both * e, inv_ddt = both * (d1 * rho_ij);
             } else {
               inv = 1.0 / (d1 * rho_ij);
             }
-            const Lanes phi = h * vx * rho_ij * inv;
-            const Lanes cij = 0.5 * (ci + simd::load(field(S::kSound)));
-            const Lanes pi_ij = phi * (-av_alpha * cij + av_beta * phi) * d1 * inv;
+            const V phi = h * vx * rho_ij * inv;
+            const V cij = 0.5 * (ci + field(S::kSound));
+            const V pi_ij = phi * (-av_alpha * cij + av_beta * phi) * d1 * inv;
             coef += simd::zero_unless(vx < 0.0, pi_ij);
           }
-          const Lanes fg = coef * gs;  // the pair's force is m fg dx
-          const Lanes fi = simd::zero_unless(act, mb * fg), fj = simd::zero_unless(to_j, mi * fg);
+          const V fg = coef * gs;  // the pair's force is m fg dx
+          const V fi = simd::zero_unless(act, mb * fg), fj = simd::zero_unless(to_j, mi * fg);
           for (int d = 0; d < D; ++d) {
             acc[d] -= fi * dx[d];
-            double* pd = pa + W * (S::kA + d);
-            if (fluid_b) simd::store(pd, simd::load(pd) + fj * dx[d]);
+            if (fluid_b) give(S::kA + d, fj * dx[d]);
           }
           if constexpr ((Mask & kContinuity) != 0) {
-            const Lanes vg = vx * gs;
+            const V vg = vx * gs;
             drho += simd::zero_unless(act, mb * vg);
-            double* pd = pa + W * S::kDrho;
-            if (fluid_b) simd::store(pd, simd::load(pd) + simd::zero_unless(to_j, mi * vg));
+            if (fluid_b) give(S::kDrho, simd::zero_unless(to_j, mi * vg));
           }
           if constexpr ((Mask & kDensityDiffusion) != 0) {
-            if (fluid_i && fluid_b) {  // fluid pairs only
-              Lanes fw;
+            if (any_fluid && fluid_b) {  // fluid pairs only
+              const M pair = to_j & fluid_i;
+              V fw;
               if constexpr ((Mask & kArtificialViscosity) != 0)
                 fw = r2 * gs * inv_ddt;
               else
                 fw = r2 * gs / (r2 + ddt_eta2);
-              Lanes psi_ij, psi_ji;
+              V psi_ij, psi_ji;
               if (fourtakas) {
-                Lanes gx{};
+                V gx{};
                 for (int d = 0; d < D; ++d) gx += ddt_g[d] * dx[d];
-                const Lanes y_i = slopei * gx, y_j = -simd::load(field(S::kSlope)) * gx;
+                const V y_i = slopei * gx, y_j = -field(S::kSlope) * gx;
                 psi_ij = rhoi * series.series(y_i) - rhob;
                 psi_ji = rhob * series.series(y_j) - rhoi;
                 const double lim = series.limit();
-                const LaneMask far = to_j & ((y_i > lim) | (y_i < -lim) | (y_j > lim) | (y_j < -lim));
+                const M far = pair & ((y_i > lim) | (y_i < -lim) | (y_j > lim) | (y_j < -lim));
                 if (simd::any(far)) {  // past the series: the closed form, lane by lane
-                  for (int l = 0; l < W; ++l) {
+                  for (int l = 0; l < W * I; ++l) {
                     if (!far[l]) continue;
-                    psi_ij[l] = rhoi * series.ratio(y_i[l]) - rhob[l];
-                    psi_ji[l] = rhob[l] * series.ratio(y_j[l]) - rhoi;
+                    psi_ij[l] = rhoi[l] * series.ratio(y_i[l]) - rhob[l];
+                    psi_ji[l] = rhob[l] * series.ratio(y_j[l]) - rhoi[l];
                   }
                 }
               } else {
                 psi_ij = rhoi - rhob;
                 psi_ji = -psi_ij;
               }
-              diff += simd::zero_unless(to_j, psi_ij * simd::load(field(S::kVolume)) * fw);
-              double* pd = pa + W * S::kDiff;
-              simd::store(pd, simd::load(pd) + simd::zero_unless(to_j, psi_ji * voli * fw));
+              diff += simd::zero_unless(pair, psi_ij * field(S::kVolume) * fw);
+              give(S::kDiff, simd::zero_unless(pair, psi_ji * voli * fw));
             }
           }
           if constexpr (morris) {
             // Morris et al. 1997 eq. 8, as pair_terms.hpp writes it: a wall's viscosity is
             // the fluid particle's, its velocity the wall treatment's, and with no-slip
             // the fluid side takes beta from the wall's normal and depth
-            const Lanes mub = simd::load(field(S::kMu));
-            const Lanes over = r2 * gs / (rhoi * rhob * (r2 + eta2));  // (x . grad W) / (rho rho (r^2 + eta^2))
-            double* pd = pa + W * S::kA;
-            if (fluid_i) {
-              const LaneMask wall_b = simd::load(field(S::kFluid)) == 0.0;
-              const Lanes coefm =
-                  lane_pair_viscosity<(Mask & kHarmonicMean) != 0>(simd::splat(mui), wall_b ? simd::splat(mui) : mub) *
-                  over;
-              Lanes beta = simd::splat(1.0);
+            const V mub = field(S::kMu);
+            const V over = r2 * gs / (rhoi * rhob * (r2 + eta2));  // (x . grad W) / (rho rho (r^2 + eta^2))
+            if (any_fluid) {                                       // the particles i that are fluid
+              const M wall_b = ~fluid_j;
+              const V coefm = lane_pair_viscosity<(Mask & kHarmonicMean) != 0>(mui, wall_b ? mui : mub) * over;
+              V beta = simd::splat<V>(1.0);
               if constexpr (no_slip) {
-                Lanes nb[D];
-                for (int d = 0; d < D; ++d) nb[d] = simd::load(field(S::kNormal + d));
-                beta = wall_b ? lane_no_slip_beta<D>(nb, simd::load(field(S::kDepth)), dx, beta_max) : beta;
+                V nb[D];
+                for (int d = 0; d < D; ++d) nb[d] = field(S::kNormal + d);
+                beta = wall_b ? lane_no_slip_beta<D>(nb, field(S::kDepth), dx, beta_max) : beta;
               }
-              const Lanes fi_m = simd::zero_unless(act, beta * mb * coefm), fj_m = simd::zero_unless(to_j, mi * coefm);
+              const V fi_m = simd::zero_unless(act, beta * mb * coefm);
+              const V fj_m = simd::zero_unless(to_j & fluid_i, mi * coefm);
               for (int d = 0; d < D; ++d) {
-                const Lanes dv = vi[d] - simd::load(field(S::kVisc + d));
+                const V dv = vi[d] - field(S::kVisc + d);
                 acc[d] += fi_m * dv;
-                if (fluid_b) simd::store(pd + W * d, simd::load(pd + W * d) - fj_m * dv);
+                if (fluid_b) give(S::kA + d, -(fj_m * dv));
               }
-            } else {  // a wall particle i: its fluid neighbours' share, with their viscosity
-              const Lanes coefm = lane_pair_viscosity<(Mask & kHarmonicMean) != 0>(mub, mub) * over;
-              Lanes beta = simd::splat(1.0);
+            }
+            if (any_wall && fluid_b) {  // the wall particles i: their fluid neighbours' share, with their viscosity
+              const V coefm = lane_pair_viscosity<(Mask & kHarmonicMean) != 0>(mub, mub) * over;
+              V beta = simd::splat<V>(1.0);
               if constexpr (no_slip) {
-                Lanes x_ba[D];
+                V x_ba[D];
                 for (int d = 0; d < D; ++d) x_ba[d] = -dx[d];
-                beta = lane_no_slip_beta<D>(normal_i, simd::splat(depth_i), x_ba, beta_max);
+                beta = lane_no_slip_beta<D>(normal_i, depth_i, x_ba, beta_max);
               }
-              const Lanes fj_m = simd::zero_unless(to_j, beta * mi * coefm);
-              for (int d = 0; d < D; ++d)
-                simd::store(pd + W * d, simd::load(pd + W * d) + fj_m * (simd::load(field(S::kV + d)) - visc_i[d]));
+              const V fj_m = simd::zero_unless(to_j & ~fluid_i, beta * mi * coefm);
+              for (int d = 0; d < D; ++d) give(S::kA + d, fj_m * (field(S::kV + d) - visc_i[d]));
             }
           }
           if constexpr (xsph) {
             // eq. 4.1: -eps sum m_j v_ij W_ij / rho_bar_ij, over fluid neighbours (and walls
             // with physics.xsph.walls 'include')
-            const Lanes f = wn * LaneShape<K>::shape(q) / (0.5 * (rhoi + rhob));
-            const LaneMask take_i = xsph_over_walls ? act : act & (simd::load(field(S::kFluid)) != 0.0);
-            const Lanes fi_x = simd::zero_unless(take_i, mb * f), fj_x = simd::zero_unless(to_j, mi * f);
-            const bool give_j = fluid_b && (fluid_i || xsph_over_walls);
-            double* pd = pa + W * S::kXs;
+            const V f = wn * LaneShape<K>::shape(q) / (0.5 * (rhoi + rhob));
+            const M take_i = xsph_over_walls ? act : to_j;
+            const M give_j = xsph_over_walls ? to_j : to_j & fluid_i;
+            const V fi_x = simd::zero_unless(take_i, mb * f), fj_x = simd::zero_unless(give_j, mi * f);
             for (int d = 0; d < D; ++d) {
-              const Lanes vij = vi[d] - simd::load(field(S::kV + d));
+              const V vij = vi[d] - field(S::kV + d);
               xs[d] -= fi_x * vij;
-              if (give_j) simd::store(pd + W * d, simd::load(pd + W * d) + fj_x * vij);
+              if (fluid_b) give(S::kXs + d, fj_x * vij);
             }
           }
         }
-        if (!fluid_i) continue;
-        double* pi = mine + static_cast<std::size_t>(a) * W * SS + li;
-        for (int d = 0; d < D; ++d) pi[W * (S::kA + d)] += simd::sum(acc[d]);
-        if constexpr ((Mask & kContinuity) != 0) pi[W * S::kDrho] += simd::sum(drho);
-        if constexpr ((Mask & kDensityDiffusion) != 0) pi[W * S::kDiff] += simd::sum(diff);
-        if constexpr (xsph)
-          for (int d = 0; d < D; ++d) pi[W * (S::kXs + d)] += simd::sum(xs[d]);
+        for (int u = 0; u < I; ++u) {
+          if (!fluid_k[u]) continue;
+          double* pi = mine + static_cast<std::size_t>(a) * W * SS + li + u;
+          for (int d = 0; d < D; ++d) pi[W * (S::kA + d)] += simd::i_sum(acc[d], u);
+          if constexpr ((Mask & kContinuity) != 0) pi[W * S::kDrho] += simd::i_sum(drho, u);
+          if constexpr ((Mask & kDensityDiffusion) != 0) pi[W * S::kDiff] += simd::i_sum(diff, u);
+          if constexpr (xsph)
+            for (int d = 0; d < D; ++d) pi[W * (S::kXs + d)] += simd::i_sum(xs[d], u);
+        }
       }
     }
 
@@ -363,9 +378,9 @@ void cluster_pair_forces(PairContext<D>& c) {
         double* p = s.partial[u].data() + at(si, 0, SS);
         for (int q = 0; q < SS; ++q) sum[q] += p[W * q], p[W * q] = 0.0;
       }
-      Vec<D> a = c.gravity;
-      for (int d = 0; d < D; ++d) a[d] += sum[S::kA + d];
-      P.a[i] = a;
+      // component by component: a whole vector read back from the sums' scalar stores
+      // would wait on them (a failed store forwarding, 4 % of this loop)
+      for (int d = 0; d < D; ++d) P.a[i][d] = c.gravity[d] + sum[S::kA + d];
       if constexpr ((Mask & kContinuity) != 0) {
         if constexpr ((Mask & kDensityDiffusion) != 0)
           P.drho[i] = sum[S::kDrho] + c.ddt_2delta_h * P.c0[i] * sum[S::kDiff];
@@ -373,9 +388,7 @@ void cluster_pair_forces(PairContext<D>& c) {
           P.drho[i] = sum[S::kDrho];
       }
       if constexpr (xsph) {
-        Vec<D> x = Vec<D>::Zero();
-        for (int d = 0; d < D; ++d) x[d] = sum[S::kXs + d];
-        P.xsph[i] = c.xsph_epsilon * x;
+        for (int d = 0; d < D; ++d) P.xsph[i][d] = c.xsph_epsilon * sum[S::kXs + d];
       }
       if (c.near_wall) c.near_wall[i] = cp.near_wall[si / W];
     }

@@ -48,7 +48,7 @@ struct Agreement {
   bool took_clusters = false;
 };
 
-template <int D, class K, unsigned Mask>
+template <int D, class K, unsigned Mask, int I>
 Agreement compare(const Simulation<D>& sim, const ParticleSet<D>& state, bool fourtakas, int threads,
                   bool over_walls = false) {
   ParticleSet<D> fast = state, slow = state;
@@ -63,7 +63,7 @@ Agreement compare(const Simulation<D>& sim, const ParticleSet<D>& state, bool fo
   std::vector<std::uint8_t> near_fast(state.size(), 0), near_slow(state.size(), 0);
   cf.near_wall = near_fast.data();
   omp_set_num_threads(threads);
-  cluster_pair_forces<D, K, Mask>(cf);
+  cluster_pair_forces<D, K, Mask, I>(cf);
   testing::reference_pair_forces<D, K, Mask>(cs);
   // the scalar loop, for the wall flags the crossing monitor reads
   ParticleSet<D> scalar = state;
@@ -89,7 +89,7 @@ Agreement compare(const Simulation<D>& sim, const ParticleSet<D>& state, bool fo
   // A second call on the same state gives the same bits: the partial sums are left cleared.
   ParticleSet<D> again = state;
   cf.particles = &again;
-  cluster_pair_forces<D, K, Mask>(cf);
+  cluster_pair_forces<D, K, Mask, I>(cf);
   // A grid without the wall marks makes the list scan the runs below a cluster that hold
   // no wall, which it otherwise skips: the same lists, so the same bits.
   CellGrid<D> unmarked = sim.grid();
@@ -97,7 +97,7 @@ Agreement compare(const Simulation<D>& sim, const ParticleSet<D>& state, bool fo
   ParticleSet<D> plain = state;
   cf.grid = &unmarked;
   cf.particles = &plain;
-  cluster_pair_forces<D, K, Mask>(cf);
+  cluster_pair_forces<D, K, Mask, I>(cf);
   for (auto i : fluid)
     for (const ParticleSet<D>* other : {&again, &plain}) {
       EXPECT_EQ(other->a[i], fast.a[i]) << "slot " << i;
@@ -123,9 +123,10 @@ constexpr unsigned kMasks[] = {
     kViscMorris | kMorrisNoSlip | kXsph,
 };
 
-template <int D, class K, std::size_t... I>
+// I: the particles i the loop takes at once (simd_lanes.hpp), 1 or 2 on every build
+template <int D, class K, int I, std::size_t... Ms>
 void compare_all(const Simulation<D>& sim, const ParticleSet<D>& state, const std::string& label, bool expect_clusters,
-                 std::index_sequence<I...>) {
+                 std::index_sequence<Ms...>) {
   auto one = [&](auto mask_constant) {
     constexpr unsigned mask = decltype(mask_constant)::value;
     static_assert(cluster_loop_covers<K>(mask));
@@ -133,16 +134,16 @@ void compare_all(const Simulation<D>& sim, const ParticleSet<D>& state, const st
       for (bool fourtakas : {false, true}) {
         if (fourtakas && !(mask & kDensityDiffusion)) continue;
         const bool over_walls = threads == 2;
-        const Agreement g = compare<D, K, mask>(sim, state, fourtakas, threads, over_walls);
-        const std::string where = label + " mask " + std::to_string(mask) + " threads " + std::to_string(threads) +
-                                  (fourtakas ? " fourtakas" : "");
+        const Agreement g = compare<D, K, mask, I>(sim, state, fourtakas, threads, over_walls);
+        const std::string where = label + " I " + std::to_string(I) + " mask " + std::to_string(mask) + " threads " +
+                                  std::to_string(threads) + (fourtakas ? " fourtakas" : "");
         EXPECT_LT(g.a, 1e-10) << where;
         EXPECT_LT(g.drho, 1e-10) << where;
         EXPECT_LT(g.xsph, 1e-10) << where;
         EXPECT_EQ(g.took_clusters, expect_clusters) << where;
       }
   };
-  (one(std::integral_constant<unsigned, kMasks[I]>{}), ...);
+  (one(std::integral_constant<unsigned, kMasks[Ms]>{}), ...);
 }
 
 // A shipped case with no snapshots and no settling (the stirring replaces the settled state)
@@ -165,10 +166,14 @@ void check_case(const std::string& file, int steps, double speed, bool expect_cl
   Simulation<D> sim(spec);
   const ParticleSet<D> state = stepped_and_stirred(sim, file, steps, speed);
   constexpr auto masks = std::make_index_sequence<std::size(kMasks)>{};
-  compare_all<D, kernels::WendlandC2<D>>(sim, state, file + " wendland_c2", expect_clusters, masks);
-  compare_all<D, kernels::CubicSpline<D>>(sim, state, file + " cubic_spline", expect_clusters, masks);
+  // the build's width with each kernel, and the other width (one particle i at a time, or
+  // two in 8 lanes) with one, so that both are tried whatever the machine has
+  constexpr int other = simd::kIPerWide == 1 ? 2 : 1;
+  compare_all<D, kernels::WendlandC2<D>, simd::kIPerWide>(sim, state, file + " wendland_c2", expect_clusters, masks);
+  compare_all<D, kernels::WendlandC2<D>, other>(sim, state, file + " wendland_c2", expect_clusters, masks);
+  compare_all<D, kernels::CubicSpline<D>, simd::kIPerWide>(sim, state, file + " cubic_spline", expect_clusters, masks);
   if (kernels::kernel_support(spec.kernel) >= 3.0)
-    compare_all<D, kernels::Quintic<D>>(sim, state, file + " quintic", expect_clusters, masks);
+    compare_all<D, kernels::Quintic<D>, simd::kIPerWide>(sim, state, file + " quintic", expect_clusters, masks);
 }
 
 TEST(ClusterPairs, MatchesEveryPairLoopWithWalls) { check_case<2>("gravity-flow-bingham.json", 60, 0.2); }
@@ -189,12 +194,14 @@ TEST(ClusterPairs, FourtakasPastTheSeriesTakesTheClosedForm) {
   const double h = sim.smoothing_length(),
                slope = 1.0 / (state.c0[sim.fluid_slots().front()] * state.c0[sim.fluid_slots().front()]);
   ASSERT_GT(slope * 9.81 * h, HydrostaticSeries(state.gamma[sim.fluid_slots().front()] - 1.0).limit());
-  for (int threads : {1, 2}) {
-    const Agreement g = compare<2, K, kContinuity | kDensityDiffusion>(sim, state, true, threads);
-    EXPECT_LT(g.a, 1e-10) << threads;
-    EXPECT_LT(g.drho, 1e-10) << threads;
-    EXPECT_TRUE(g.took_clusters);
-  }
+  constexpr unsigned mask = kContinuity | kDensityDiffusion;
+  for (int threads : {1, 2})
+    for (const Agreement& g :
+         {compare<2, K, mask, 1>(sim, state, true, threads), compare<2, K, mask, 2>(sim, state, true, threads)}) {
+      EXPECT_LT(g.a, 1e-10) << threads;
+      EXPECT_LT(g.drho, 1e-10) << threads;
+      EXPECT_TRUE(g.took_clusters);
+    }
 }
 
 // The loop declines what it does not cover, and the scalar loop runs instead: a Fourtakas
@@ -205,7 +212,7 @@ TEST(ClusterPairs, DeclinesWhatItDoesNotCover) {
   state.gamma[sim.fluid_slots().back()] = 5.0;
   using K = kernels::WendlandC2<2>;
   constexpr unsigned mask = kContinuity | kDensityDiffusion;
-  const Agreement g = compare<2, K, mask>(sim, state, true, 1);
+  const Agreement g = compare<2, K, mask, simd::kIPerWide>(sim, state, true, 1);
   EXPECT_FALSE(g.took_clusters);
   EXPECT_LT(g.drho, 1e-10);
 
