@@ -19,50 +19,42 @@ void ClusterPairs<D>::finish(const CellGrid<D>& grid) {
   }
 }
 
-// Without branches on the distances: every candidate is written, and the end moves on past
-// those within reach (about half of them, which a branch would mispredict).
+// A branch-free form (every candidate written, the end moved past those within reach) and a
+// form with the boxes' gaps in SIMD lanes gave the same lists and measured no faster (14 to
+// 15 % of a dam break's run on 1 thread, as this one): the cost is spread over the ranges'
+// lookups and the candidates, about 25 per cluster.
 template <int D>
 void ClusterPairs<D>::list(std::size_t k, const CellGrid<D>& grid, double radius2, std::vector<Entry>& out) {
   const std::uint32_t a = owners[k];
+  begin[k] = static_cast<std::uint32_t>(out.size());
   typename CellGrid<D>::Range ranges[CellGrid<D>::kMaxRanges];
   const int nr = grid.block_ranges(last_cell[a], first_x[a], ranges);
-  std::uint32_t b0[CellGrid<D>::kMaxRanges], b1[CellGrid<D>::kMaxRanges];
-  std::size_t candidates = 0;
-  for (int rr = 0; rr < nr; ++rr) {
-    b0[rr] = 1, b1[rr] = 0;  // empty
-    if (ranges[rr].begin == ranges[rr].end) continue;
-    const std::uint32_t first = cluster_of_rank[ranges[rr].begin], last = cluster_of_rank[ranges[rr].end - 1];
-    // a run before a's clusters lends a only its walls (for near_wall): none there, nothing to take
-    if (last < a && !grid.may_hold_marked(ranges[rr].begin, ranges[rr].end)) continue;
-    b0[rr] = first, b1[rr] = last;
-    candidates += last - first + 1;
-  }
-  const std::size_t base = out.size();
-  out.resize(base + candidates);
-  Entry* w = out.data() + base;
   bool near = has_wall[a] != 0;
   for (int rr = 0; rr < nr; ++rr) {
+    if (ranges[rr].begin == ranges[rr].end) continue;
     const V& s = ranges[rr].shift;
     const std::uint32_t code = shift_code(s);
-    for (std::uint32_t b = b0[rr]; b <= b1[rr]; ++b) {
-      double g2 = 0;  // between the boxes of a and of b seen shifted by s
-      for (int d = 0; d < D; ++d) {
-        const double g = std::max(std::max(0.0, lo[a][d] - (hi[b][d] + s[d])), (lo[b][d] + s[d]) - hi[a][d]);
-        g2 += g * g;
-      }
-      // bitwise, not || and &&, which the compiler makes branches of
-      const unsigned reach = static_cast<unsigned>(g2 < radius2) | static_cast<unsigned>(b == a);
+    const std::uint32_t b0 = cluster_of_rank[ranges[rr].begin], b1 = cluster_of_rank[ranges[rr].end - 1];
+    // a run before a's clusters lends a only its walls (for near_wall): none there, nothing to take
+    if (b1 < a && !grid.may_hold_marked(ranges[rr].begin, ranges[rr].end)) continue;
+    for (std::uint32_t b = b0; b <= b1; ++b) {
       // each pair of fluid clusters once, by the lower; a pair with walls by the fluid one
-      const unsigned owned = static_cast<unsigned>(b >= a) | static_cast<unsigned>(has_fluid[b] == 0);
-      near |= (reach & has_wall[b]) != 0;
-      *w = {b, code};
-      w += reach & owned;
+      const bool owned = b >= a || !has_fluid[b];
+      if (!owned && !(has_wall[b] && !near)) continue;  // nothing to list, nothing to learn
+      if (b != a) {
+        double g2 = 0;  // between the boxes of a and of b seen shifted by s
+        for (int d = 0; d < D; ++d) {
+          const double g = std::max({0.0, lo[a][d] - (hi[b][d] + s[d]), (lo[b][d] + s[d]) - hi[a][d]});
+          g2 += g * g;
+        }
+        if (g2 >= radius2) continue;
+      }
+      near |= has_wall[b] != 0;
+      if (owned) out.push_back({b, code});
     }
   }
-  out.resize(static_cast<std::size_t>(w - out.data()));
-  begin[k] = static_cast<std::uint32_t>(base);
-  end[k] = static_cast<std::uint32_t>(out.size());
   near_wall[a] = near;
+  end[k] = static_cast<std::uint32_t>(out.size());
 }
 
 template struct ClusterPairs<2>;

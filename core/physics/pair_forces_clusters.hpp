@@ -191,12 +191,12 @@ void cluster_pair_forces(PairContext<D>& c) {
       for (int li = 0; li < cp.count[a]; li += I) {
         const double* __restrict fa = F + static_cast<std::size_t>(a) * W * FS + li;
         auto field_i = [&](int f) { return simd::per_i<I>(fa + W * f); };
-        bool fluid_k[I], wall_k[I];  // particle i number k is fluid, or a wall particle
-        bool any_fluid = false, any_wall = false;
+        bool fluid_k[I];  // particle i number k is fluid
+        bool any_fluid = false, any_wall = false;  // and whether one of them is a wall particle
         for (int u = 0; u < I; ++u) {
           const bool real = li + u < cp.count[a];
-          fluid_k[u] = fa[W * S::kFluid + u] != 0.0, wall_k[u] = real && !fluid_k[u];
-          any_fluid |= fluid_k[u], any_wall |= wall_k[u];
+          fluid_k[u] = fa[W * S::kFluid + u] != 0.0;
+          any_fluid |= fluid_k[u], any_wall |= real && !fluid_k[u];
         }
         const M fluid_i = field_i(S::kFluid) != 0.0;
         const M self = lane_j > simd::wide_i_index<I>(li);  // within a's own cluster, each pair once

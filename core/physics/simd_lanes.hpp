@@ -81,19 +81,6 @@ template <class V, class M>
 #endif
 }
 
-[[gnu::always_inline]] inline double sum(Lanes v) {
-  double s = v[0];
-  for (int l = 1; l < kLanes; ++l) s += v[l];
-  return s;
-}
-
-// {0, 1, ..., kLanes - 1}: a lane's place in its cluster
-[[gnu::always_inline]] inline LaneMask lane_index() {
-  LaneMask m;
-  for (int l = 0; l < kLanes; ++l) m[l] = l;
-  return m;
-}
-
 // A Pair's halves, and a Pair of two halves (GCC's shuffles, not the intrinsics: GCC 12
 // warns of the undefined vectors inside those)
 template <class P>
