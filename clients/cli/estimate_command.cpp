@@ -16,6 +16,7 @@
 #include "clients/cli/case_input.hpp"
 #include "clients/cli/exit_codes.hpp"
 #include "clients/cli/http_client.hpp"
+#include "clients/cli/thread_option.hpp"
 #include "core/error.hpp"
 #include "core/sim/openmp_runtime.hpp"
 
@@ -55,7 +56,9 @@ int run_estimate_command(int argc, char** argv) {
   bool as_json = false;
   for (int i = 2; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) return usage(true);
-    else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) threads = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) {
+      if (!parse_thread_count(argv[++i], threads)) return kExitUsage;
+    }
     else if (!std::strcmp(argv[i], "--json")) as_json = true;
     else if (!std::strcmp(argv[i], "--server") && i + 1 < argc) server = argv[++i];
     else if (!std::strcmp(argv[i], "--token") && i + 1 < argc) token = argv[++i];

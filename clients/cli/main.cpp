@@ -33,6 +33,7 @@
 #include "clients/cli/estimate_command.hpp"
 #include "clients/cli/plot_command.hpp"
 #include "clients/cli/study_command.hpp"
+#include "clients/cli/thread_option.hpp"
 #include "core/error.hpp"
 #include "core/io/hdf5_handles.hpp"
 #include "core/io/hdf5_writer.hpp"
@@ -146,7 +147,9 @@ int main(int argc, char** argv) {
   liqsph::RunControl control;
   for (int i = 3; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--out") && i + 1 < argc) out_dir = argv[++i];
-    else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) threads = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) {
+      if (!liqsph::cli::parse_thread_count(argv[++i], threads)) return kExitUsage;
+    }
     else if (!std::strcmp(argv[i], "--quiet")) quiet = true;
     else if (!std::strcmp(argv[i], "--checkpoint") && i + 1 < argc) control.checkpoint_path = argv[++i];
     else if (!std::strcmp(argv[i], "--checkpoint-every") && i + 1 < argc) control.checkpoint_every_s = std::atof(argv[++i]);
@@ -183,6 +186,12 @@ int main(int argc, char** argv) {
   // Neither flag nor case nor OMP_NUM_THREADS chose: one thread per core this process may
   // run on (its affinity), not per core of the machine.
   if (spec.threads <= 0 && !std::getenv("OMP_NUM_THREADS")) spec.threads = liqsph::available_cores();
+  if (spec.threads <= 0) {  // OMP_NUM_THREADS chooses: refused before any output exists
+    if (const std::string problem = liqsph::team_size_problem(); !problem.empty()) {
+      std::fprintf(stderr, "error: %s\n", problem.c_str());
+      return kExitUsage;
+    }
+  }
   if (out_dir.empty()) out_dir = "out/" + spec.name;
   try {
     liqsph::io::Hdf5ResultWriter writer(out_dir);

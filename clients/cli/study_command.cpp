@@ -16,6 +16,7 @@
 #include "api/validation_error.hpp"
 #include "clients/cli/exit_codes.hpp"
 #include "clients/cli/http_client.hpp"
+#include "clients/cli/thread_option.hpp"
 #include "clients/cli/url.hpp"
 #include "core/error.hpp"
 #include "core/io/hdf5_writer.hpp"
@@ -168,7 +169,9 @@ int run_study_command(int argc, char** argv) {
   bool dry_run = false;
   for (int i = 3; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--out") && i + 1 < argc) out_dir = argv[++i];
-    else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) threads = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) {
+      if (!parse_thread_count(argv[++i], threads)) return kExitUsage;
+    }
     else if (!std::strcmp(argv[i], "--cases-dir") && i + 1 < argc) cases_dir = argv[++i];
     else if (!std::strcmp(argv[i], "--dry-run")) dry_run = true;
     else if (!std::strcmp(argv[i], "--local")) server.clear();

@@ -36,6 +36,13 @@ int available_cores() {
   return n > 0 ? static_cast<int>(n) : 1;
 }
 
+std::string team_size_problem() {
+  const int team = omp_get_max_threads();
+  if (team <= kMaxThreads) return {};
+  return "OpenMP would start " + std::to_string(team) + " threads (OMP_NUM_THREADS); a run takes at most " +
+         std::to_string(kMaxThreads);
+}
+
 double team_cpu_seconds() {
   double total = 0.0;
 #pragma omp parallel reduction(+ : total)

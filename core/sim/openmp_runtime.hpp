@@ -15,6 +15,8 @@
 // bench_omp_wait_policy). libgomp reads its environment in a constructor, when it is loaded,
 // before main() runs: a setenv() in main() comes too late, so the program starts itself
 // again (execv of /proc/self/exe) with the variable set.
+#include <string>
+
 namespace liqsph {
 
 // Call first thing in main(), before any thread, file or signal handler exists. Unless the
@@ -35,5 +37,13 @@ int available_cores();
 // threads per thread that starts parallel regions, so for a daemon worker this counts its
 // own run only, which the process's CPU time cannot. Call with the team size the run uses.
 double team_cpu_seconds();
+
+// The most threads a run takes: the case schema's numerics.threads bound. libgomp itself
+// crashed (SIGSEGV in GOMP_parallel) on a team of 99999 from OMP_NUM_THREADS.
+inline constexpr int kMaxThreads = 4096;
+
+// "" when the team OpenMP starts now (omp_get_max_threads(), from omp_set_num_threads or
+// OMP_NUM_THREADS) is within kMaxThreads; else what is wrong, naming OMP_NUM_THREADS.
+std::string team_size_problem();
 
 }  // namespace liqsph

@@ -73,6 +73,7 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
   using clock = std::chrono::steady_clock;
   const auto t_start = clock::now();
   if (spec.threads > 0) omp_set_num_threads(spec.threads);
+  if (const std::string problem = team_size_problem(); !problem.empty()) throw std::invalid_argument(problem);
   const double cpu_start = team_cpu_seconds();
   const bool checkpoints = control.suspend_requested || control.checkpoint_every_s > 0 ||
                            control.checkpoint_every_steps > 0;
