@@ -16,6 +16,7 @@
 #include "core/fields.hpp"
 #include "core/kernels/kernels.hpp"
 #include "core/rheology/rheology.hpp"
+#include "core/scene/fill.hpp"
 #include "core/scene/initial_fields.hpp"
 
 namespace liqsph::api::detail {
@@ -152,6 +153,7 @@ class Checker {
     std::map<std::string, std::size_t> names;
     bool any_fluid = false;
     double estimate = 0;
+    std::vector<std::size_t> well_formed;
     for (std::size_t i = 0; i < spec_.bodies.size(); ++i) {
       const BodySpec& body = spec_.bodies[i];
       const std::string at = body.json_pointer;
@@ -164,7 +166,10 @@ class Checker {
         add(at + "/material", "reference", "unknown material '" + body.material + "'");
       if (has(at + "/velocity")) vec_ok(at + "/velocity");
       if (body.initial) initial_fields(body, at + "/initial");
-      if (shape(body, at)) estimate += estimate_particles(body, dim_, spec_.spacing);
+      if (shape(body, at)) {
+        estimate += estimate_particles(body, dim_, spec_.spacing);
+        well_formed.push_back(i);
+      }
     }
     if (!any_fluid) add("/bodies", "fluid_required", "the case needs at least one fluid body");
     // !(<=): an estimate that is NaN is refused as well.
@@ -174,6 +179,21 @@ class Checker {
       add(has("/numerics/max_particles") ? "/numerics/max_particles" : "/spacing", "particle_cap",
           "the bodies need " + approx_count(estimate) + " particles (fluid + wall), more than max_particles = " +
               std::to_string(spec_.max_particles) + ": raise spacing or numerics.max_particles");
+    else if (spec_.spacing > 0)  // within the cap, so the shapes may be filled
+      for (std::size_t i : well_formed) empty_body(spec_.bodies[i]);
+  }
+
+  // A body with no particle at the case's spacing, found here rather than when the run
+  // builds its scene (core/scene/fill.hpp), where it failed after it was accepted.
+  void empty_body(const BodySpec& body) {
+    try {
+      if (!yields_no_particle(body, dim_, spec_.spacing)) return;
+      add(body.json_pointer, "too_small",
+          "body '" + body.name + "' is smaller than one particle spacing (" + num(spec_.spacing) +
+              " m), so it holds no particle: enlarge it or lower spacing");
+    } catch (const CaseError& e) {
+      add(e.where(), "too_large", e.what());
+    }
   }
 
   // Initial fields: fluid bodies only, one velocity expression per dimension, and each

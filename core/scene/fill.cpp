@@ -189,6 +189,18 @@ BoxShape bounding_box(const Shape& shape, int dimension) {
   return box;
 }
 
+bool yields_no_particle(const BodySpec& body, int dimension, double spacing) {
+  if (const auto* b = std::get_if<BoxShape>(&body.shape)) {  // fill_box's rows
+    for (int d = 0; d < dimension; ++d)
+      if (cells(b->max[d] - b->min[d], spacing) == 0) return true;
+    return false;
+  }
+  std::vector<FilledParticle> out;
+  if (const auto* c = std::get_if<CircleShape>(&body.shape)) fill_circle(*c, body.layers, spacing, out);
+  else fill_polyline(std::get<PolylineShape>(body.shape), body.layers, spacing, out);
+  return out.empty();
+}
+
 std::vector<FilledParticle> fill_body(const BodySpec& body, int dimension, double spacing,
                                       const std::array<bool, 3>& periodic,
                                       const std::vector<BoxShape>& fluid_boxes) {

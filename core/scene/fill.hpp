@@ -27,6 +27,13 @@ struct FilledParticle {
 // Bounding box of a body's shape (used to tell which faces of a wall box face the fluid).
 BoxShape bounding_box(const Shape& shape, int dimension);
 
+// Whether the body holds no particle at this spacing: a box thinner than half a spacing
+// along an axis, a circle of radius under half a spacing, a polyline too short. The case
+// checks (api/semantic_checks.cpp) refuse such a case before it runs, with this answer:
+// boxes are judged by their rows, the other shapes are filled, so call it only on a case
+// within the particle cap. Throws CaseError where a body spans more than 1e9 spacings.
+bool yields_no_particle(const BodySpec& body, int dimension, double spacing);
+
 // Throws CaseError (pointing at the body) when the shape yields no particle.
 // `fluid_boxes` are the bounding boxes of the fluid bodies: a wall box's surface is the
 // set of its faces that have fluid on their outer side (faces normal to a periodic axis

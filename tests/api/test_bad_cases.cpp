@@ -133,6 +133,10 @@ const std::vector<BadCase>& corpus() {
       {"snapshot_negative", R"([{"op": "replace", "path": "/output/snapshot_times", "value": [-0.1]}])",
        "/output/snapshot_times/0", "range"},
       {"periodic_z_in_2d", R"([{"op": "add", "path": "/domain/periodic", "value": ["z"]}])", "/domain/periodic/0", "dimension"},
+      {"box_thinner_than_spacing", R"([{"op": "replace", "path": "/bodies/0/box/max", "value": [0.4, 0.004]}])",
+       "/bodies/0", "too_small"},
+      {"circle_smaller_than_spacing", R"([{"op": "add", "path": "/bodies/-", "value":
+        {"name": "pile", "kind": "wall", "circle": {"center": [0.7, 0.5], "radius": 0.004}}}])", "/bodies/2", "too_small"},
       {"particle_cap", R"([{"op": "add", "path": "/numerics/max_particles", "value": 100}])", "/numerics/max_particles", "particle_cap"},
       {"adaptive_dt_order", R"([{"op": "replace", "path": "/numerics/time_step", "value": {"mode": "adaptive", "dt_min": 0.1, "dt_max": 0.01}}])",
        "/numerics/time_step", "bounds"},

@@ -67,7 +67,9 @@ TEST(CasesByName, AShippedCaseRunsWithAShorterEndTime) {
                                       std::pair{R"({"case": "poiseuille", "patch": {"spacing": -1}})", "/spacing"}}) {
     r = d.post("/jobs", body);
     EXPECT_EQ(r.status, 422) << body << " " << r.body;
-    EXPECT_NE(r.body.find("\"" + std::string(pointer) + "\""), std::string::npos) << r.body;
+    std::string quoted = "\"";  // built by appends: GCC 12's -Wrestrict misfires on "\"" + std::string
+    quoted.append(pointer).append("\"");
+    EXPECT_NE(r.body.find(quoted), std::string::npos) << r.body;
   }
   EXPECT_EQ(d.get("/jobs").json()["jobs"].size(), 1u);  // nothing stored by the refusals
   // GET /cases: each case with what it is and what it costs here
@@ -109,6 +111,32 @@ TEST(CasesByName, TheCliRunsAShippedCaseWithSettings) {
   r = run_shell(std::string(LIQSPH_CLI) + " cases --cases-dir " + cases + " 2>&1");
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_NE(r.out.find("lateral-spreading-case1"), std::string::npos) << r.out;
+}
+
+TEST(CasesByName, TheCliRefusesWhatItCannotRunBeforeItWritesAnything) {
+  auto root = make_temp_dir("by-name-refusals");
+  const std::string cases = std::string(LIQSPH_SOURCE_DIR) + "/cases";
+  const std::string run = std::string(LIQSPH_CLI) + " run poiseuille --cases-dir " + cases + " --quiet --out " +
+                          (root / "out").string() + " --set numerics.end_time=0.001";
+  // a thread count that is not one, or past the case schema's 4096 (libgomp crashed on 99999)
+  for (const char* bad : {"abc", "0", "-1", "2x", "4097", "99999"}) {
+    const auto r = run_shell(run + " --threads " + bad + " 2>&1");
+    EXPECT_EQ(r.exit_code, 1) << bad << ": " << r.out;
+    std::string expected = "--threads takes a whole number from 1 to 4096, not '";
+    expected.append(bad).append("'");
+    EXPECT_NE(r.out.find(expected), std::string::npos) << r.out;
+  }
+  auto r = run_shell("OMP_NUM_THREADS=99999 " + run + " 2>&1");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("OpenMP would start 99999 threads (OMP_NUM_THREADS); a run takes at most 4096"),
+            std::string::npos)
+      << r.out;
+  EXPECT_FALSE(fs::exists(root / "out")) << "refused before its output was made";
+  // a body smaller than one spacing: refused by validate, as by run, at the body's pointer
+  r = run_shell(std::string(LIQSPH_CLI) + " validate dam-break --cases-dir " + cases + " --set spacing=1 2>&1");
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("/bodies/0: [too_small] body 'column' is smaller than one particle spacing"), std::string::npos)
+      << r.out;
 }
 
 }  // namespace
