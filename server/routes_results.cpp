@@ -423,6 +423,16 @@ Reply snapshot_data(Ctx& c, const std::string& id, const std::string& index) {
   auto snap = read_snapshot(live_h5(c.svc.executor->job_dir(id)), k, only, id, !finished(*row), max_values);
   if (snap.status == SnapshotText::Status::Missing)
     return problem(http::status::not_found, "no-such-snapshot", "No such snapshot", "snapshot " + index + " was not written");
+  if (snap.status == SnapshotText::Status::NotHeld) {
+    auto list = [](const std::vector<std::string>& names) {
+      std::string out;
+      for (const auto& n : names) out += (out.empty() ? "'" : ", '") + n + "'";
+      return out;
+    };
+    return problem(http::status::bad_request, "bad-query", "Unknown field",
+                   "snapshot " + index + " holds no field " + list(snap.not_held) + "; it holds " + list(snap.held) +
+                       " (the case's output.snapshot_fields choose them)");
+  }
   if (snap.status == SnapshotText::Status::TooLarge)
     return too_large("snapshot " + index + (only.empty() ? " with all its fields" : " with the fields asked for"),
                      snap.values, max_values,

@@ -108,10 +108,18 @@ SnapshotText read_snapshot(const std::filesystem::path& h5, std::size_t index, c
     if (H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, link, sizeof link, H5P_DEFAULT) < 0)
       continue;
     Field fd{link};
+    result.held.push_back(fd.name);
     if (!only.empty() && fd.name != "position" && std::find(only.begin(), only.end(), fd.name) == only.end()) continue;
     if (!field_shape(g.get(), fd)) continue;
     result.values += static_cast<double>(fd.rows) * static_cast<double>(fd.comps);
     fields.push_back(std::move(fd));
+  }
+  for (const auto& name : only)
+    if (std::find(result.held.begin(), result.held.end(), name) == result.held.end()) result.not_held.push_back(name);
+  if (!result.not_held.empty()) {
+    io::take_hdf5_error_message();
+    result.status = SnapshotText::Status::NotHeld;
+    return result;
   }
   if (result.values > max_values) {
     io::take_hdf5_error_message();

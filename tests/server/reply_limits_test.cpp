@@ -99,13 +99,24 @@ TEST_F(ReplyLimits, TheWholeSnapshotUnderTheLimitIsServedAsBefore) {
     const std::size_t comps = f["components"];
     ASSERT_EQ(f["values"].size(), n) << name;
     values += comps * n;
-    if (comps > 1) EXPECT_EQ(f["values"][n - 1].size(), comps) << name;
+    if (comps > 1) {
+      EXPECT_EQ(f["values"][n - 1].size(), comps) << name;
+    }
     EXPECT_TRUE(f["values"][0].is_number() || f["values"][0].is_array()) << name;
   }
   EXPECT_GT(values, 500000u);
   // Integral values are written as floating-point numbers ("1.0"), as nlohmann did.
   EXPECT_TRUE(s["fields"]["id"]["values"][1].is_number_float()) << s["fields"]["id"]["values"][1];
   EXPECT_EQ(s["fields"]["id"]["values"][1], 1.0);
+
+  // A field the snapshot does not hold, misspelt here, is refused by name, not dropped
+  r = d.get(snapshot() + "?fields=velocity,presure");
+  ASSERT_EQ(r.status, 400) << r.body.substr(0, 300);
+  const auto p = r.json();
+  EXPECT_EQ(p["type"], "/problems/bad-query");
+  const std::string detail = p["detail"];
+  EXPECT_NE(detail.find("no field 'presure'; it holds "), std::string::npos) << detail;
+  EXPECT_NE(detail.find("'pressure'"), std::string::npos) << detail;
   EXPECT_EQ(d.terminate(), 0);
 }
 
