@@ -84,6 +84,25 @@ std::vector<std::string> advisories(const CaseSpec& spec) {
   double g2 = 0;
   for (int d = 0; d < spec.dimension; ++d) g2 += spec.gravity[d] * spec.gravity[d];
   const bool gravity = g2 > 0;
+  // a fixed dt past the first step's acoustic and force bounds (Morris et al. 1997 eqs. 9-10,
+  // with the adaptive step's constants) by more than the shipped cases go: dam-break.json runs
+  // at 1.45 times the lesser (the most of any), and stopped unstable at 1.74 times (at t = 0.1 s)
+  if (!spec.time_step.adaptive) {
+    const TimeStepSpec& ts = spec.time_step;
+    const double h = spec.spacing * spec.smoothing_ratio;
+    double c0 = 0.0;
+    for (const MaterialSpec& m : spec.materials) c0 = std::max(c0, m.sound_speed);
+    const double cfl = c0 > 0 ? ts.cfl * h / c0 : HUGE_VAL;
+    const double force = gravity ? ts.force * std::sqrt(h / std::sqrt(g2)) : HUGE_VAL;
+    const double bound = std::min(cfl, force);
+    if (ts.fixed_dt > 1.5 * bound)
+      out.push_back("/numerics/time_step/dt " + fmt(ts.fixed_dt) + " s is " + fmt(ts.fixed_dt / bound) +
+                    " times the first step's bound " + fmt(bound) + " s (" +
+                    (cfl <= force ? "acoustic, " + fmt(ts.cfl) + " h / c0" : "force, " + fmt(ts.force) + " sqrt(h / |g|)") +
+                    "; Morris et al. 1997). The shipped cases run at up to 1.45 times it, and the dam break stops "
+                    "unstable (exit 3) at 1.74 times: take a smaller dt, or time_step.mode 'adaptive', which keeps "
+                    "within the bounds");
+  }
   const bool walls = std::any_of(spec.bodies.begin(), spec.bodies.end(),
                                  [](const BodySpec& b) { return b.kind == BodyKind::Wall; });
   if (gravity && walls && spec.walls.sph_interaction && !spec.walls.carries_pressure())
@@ -101,7 +120,10 @@ std::vector<std::string> advisories(const CaseSpec& spec) {
                   kernels::kernel_name(spec.kernel) + " kernel's stable lattice window in " + std::to_string(spec.dimension) +
                   "D (core/kernels/lattice_stability.hpp): under a pressure its start lattice is unstable, so a "
                   "scene at rest leaves rest within seconds; the default for this kernel is " +
-                  fmt(default_smoothing_ratio(spec.kernel, spec.dimension)));
+                  fmt(default_smoothing_ratio(spec.kernel, spec.dimension)) +
+                  (spec.kernel == KernelKind::Quintic && spec.smoothing_ratio == 1.1
+                       ? " (1.1 is the thesis's: the shipped cases that reproduce its figures keep it on purpose)"
+                       : ""));
   if (gravity && spec.dimension == 3 && spec.kernel == KernelKind::Quintic)
     out.push_back("/numerics/kernel 'quintic' in 3D: no smoothing ratio holds still water at rest (at its best, 1.32, "
                   "a bulk mode grows past 1e-3 sqrt(g H) within seconds; bench/RESULTS.md, 'Still water in 3D'); "

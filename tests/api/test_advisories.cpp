@@ -2,6 +2,7 @@
 // accuracy is told so, naming the member; the defaults get none.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -45,6 +46,29 @@ TEST(Advisories, ShakingThatNeverActsIsNamed) {
   doc["physics"]["base_shaking"]["start"] = 0;
   doc["physics"]["base_shaking"]["sinusoid"]["amplitude"] = {0, 0};
   EXPECT_TRUE(says(parse_case(doc), "/physics/base_shaking: the acceleration is zero"));
+}
+
+// A fixed dt past 1.5 times the first step's acoustic or force bound: dam-break.json's
+// h = 1.1 x 0.005 m and c0 = 20 m/s give 0.25 h / c0 = 6.875e-5 s; its own 1e-4 s (1.45
+// times) is not named, 1.2e-4 s (1.75 times, which stops unstable) is, and no shipped case is.
+TEST(Advisories, AFixedStepPastItsBoundsIsNamed) {
+  auto doc = shipped("dam-break");
+  EXPECT_FALSE(says(parse_case(doc), "/numerics/time_step/dt"));
+  doc["numerics"]["time_step"]["dt"] = 1.2e-4;
+  const CaseSpec s = parse_case(doc);
+  EXPECT_TRUE(says(s, "/numerics/time_step/dt 0.00012 s is 1.75 times the first step's bound 6.88e-05 s (acoustic"));
+  doc["numerics"]["time_step"] = {{"mode", "adaptive"}};
+  EXPECT_FALSE(says(parse_case(doc), "/numerics/time_step/dt"));
+  int cases = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(std::string(LIQSPH_SOURCE_DIR) + "/cases")) {
+    if (e.path().extension() != ".json") continue;
+    std::ifstream in(e.path());
+    std::stringstream ss;
+    ss << in.rdbuf();
+    EXPECT_FALSE(says(parse_case(ss.str()), "/numerics/time_step/dt")) << e.path().filename();
+    ++cases;
+  }
+  EXPECT_GT(cases, 20);
 }
 
 TEST(Advisories, TheQuinticIn3DIsNamed) {
