@@ -126,7 +126,8 @@ int run_cases_command(int argc, char** argv) {
     std::vector<fs::path> files;
     for (const auto& e : fs::directory_iterator(d, ec))
       if (e.path().extension() == ".json") files.push_back(e.path());
-    std::sort(files.begin(), files.end());
+    // by name, as the daemon's GET /cases: by path, '-' sorted before ".json"
+    std::sort(files.begin(), files.end(), [](const fs::path& a, const fs::path& b) { return a.stem() < b.stem(); });
     std::printf("shipped cases in %s:\n", d.string().c_str());
     for (const fs::path& f : files) {
       std::ifstream in(f, std::ios::binary);

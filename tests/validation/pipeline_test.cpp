@@ -279,8 +279,11 @@ TEST(Pipeline, BaseShakingIsAModuleOnlyWhenNamedAndActsAtTheForceTime) {
   const auto names = sim.module_names();
   EXPECT_TRUE(has(names, "body_force.base_shaking[sinusoid]"));
   EXPECT_TRUE(has(names, "pair_forces[pressure,continuity,body_force]"));
-  for (const auto& m : sim.module_timings())
-    if (m.name.rfind("body_force.base_shaking", 0) == 0) EXPECT_EQ(m.calls, 5);  // t = 0 and 4 steps
+  for (const auto& m : sim.module_timings()) {
+    if (m.name.rfind("body_force.base_shaking", 0) == 0) {
+      EXPECT_EQ(m.calls, 5);  // t = 0 and 4 steps
+    }
+  }
   const auto& P = sim.particles();
   Vec<2> mean = Vec<2>::Zero();
   double mass = 0.0;
