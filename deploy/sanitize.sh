@@ -21,10 +21,10 @@ export OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive
 # Tests that run whole simulations for minutes under the sanitizers at -O0 (50 to 100 times
 # their Release time; 1 to 9 minutes each); the Release suite runs them, and the others here
 # cover the same code (checkpoint write and read, the neighbour search in 2D, the HDF5 layout
-# on the io sample; the strain-rate pass and the cluster pair loop in 2D, the event log on the
-# sink calls alone). --all
-# runs them too.
-long='^(Resume\.|SimulationState\..*BitIdentically|NeighbourSearch\.MatchesBruteForce3D|io_layout_real_runs|StrainSymmetry\.MatchesTheGatherIn3D|ClusterPairs\.MatchesEveryPairLoopIn3D|EventLog\.AWholeRun)'
+# on the io sample; the strain-rate pass and the symmetric and cluster pair loops in 2D, their
+# periodic images on the Poiseuille channel rather than the doubly periodic vortex too; the
+# event log on the sink calls alone). --all runs them too.
+long='^(Resume\.|SimulationState\..*BitIdentically|NeighbourSearch\.MatchesBruteForce3D|io_layout_real_runs|StrainSymmetry\.MatchesTheGatherIn3D|ClusterPairs\.MatchesEveryPairLoopIn3D|PairSymmetry\.MatchesEveryPairLoopIn3D|(ClusterPairs|PairSymmetry|StrainSymmetry)\..*DoublyPeriodicVortex|EventLog\.AWholeRun)'
 # the two that start liqsphd, which this tree does not build (tests/CMakeLists.txt)
 daemon='^(CliHelp\.|OpenMpEnv\.|cli_help_test_NOT_BUILT|openmp_env_test_NOT_BUILT)'
 case "${1:-}" in
