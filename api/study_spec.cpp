@@ -7,6 +7,7 @@
 #include <set>
 
 #include "api/case_parser.hpp"
+#include "api/json_parse.hpp"
 #include "api/schema_validator.hpp"
 #include "api/study_refine.hpp"
 #include "api/validation_error.hpp"
@@ -108,13 +109,7 @@ std::optional<std::size_t> Study::refine_axis() const {
 }
 
 Study parse_study(const std::string& json_text, const CaseResolver& resolve, const StudyLimits& limits) {
-  json doc;
-  try {
-    doc = json::parse(json_text);
-  } catch (const json::parse_error& e) {
-    throw ValidationError({{"", "syntax", std::string("malformed JSON: ") + e.what()}});
-  }
-  return parse_study(doc, resolve, limits);
+  return parse_study(parse_json_text(json_text, kMaxDocumentDepth, "a study nests about 10"), resolve, limits);
 }
 
 Study parse_study(const json& doc, const CaseResolver& resolve, const StudyLimits& limits) {

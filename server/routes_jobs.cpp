@@ -130,6 +130,9 @@ std::variant<std::string, Reply> case_text_of(Ctx& c, const std::string& body) {
   if (!nesting_within(body, 32)) return too_deep();
   const json doc = json::parse(body, nullptr, false);
   if (doc.is_discarded() || !doc.is_object() || !doc.contains("case") || !doc["case"].is_string()) return body;
+  // the patch is written out again below, which would keep only the last of a repeated member
+  if (auto twice = liqsph::api::duplicate_keys(body); !twice.empty())
+    return invalid_case(liqsph::api::ValidationError(std::move(twice)));
   try {
     const auto shipped = [&](const std::string& name) { return shipped_case(c.svc.config.cases_dir, name); };
     return liqsph::api::resolve_case_request(doc, shipped).dump(2);
@@ -157,6 +160,9 @@ Reply execute_process(Ctx& c) {
   if (!doc.is_object() || !doc.contains("inputs") || !doc["inputs"].is_object())
     return problem(http::status::bad_request, "invalid-execute-request", "Not an OGC execute request",
                    "expected an object with an 'inputs' object (the case's members, or {\"case\": {...}})");
+  // the inputs are written out again below, which would keep only the last of a repeated member
+  if (auto twice = liqsph::api::duplicate_keys(c.req.body()); !twice.empty())
+    return invalid_case(liqsph::api::ValidationError(std::move(twice)));
   auto inputs = doc["inputs"];
   if (inputs.size() == 1 && inputs.contains("case") && inputs["case"].is_object()) inputs = inputs["case"];
   // {"inputs": {"case": "<shipped name>", "patch": {...}}}: a shipped case by name

@@ -7,6 +7,7 @@
 #include <algorithm>
 
 #include "api/case_parser.hpp"
+#include "api/json_parse.hpp"
 #include "api/status_json.hpp"
 #include "api/study_spec.hpp"
 #include "api/study_plots.hpp"
@@ -131,6 +132,9 @@ Reply execute_study_process(Ctx& c) {
   if (!doc.is_object() || !doc.contains("inputs") || !doc["inputs"].is_object())
     return problem(http::status::bad_request, "invalid-execute-request", "Not an OGC execute request",
                    "expected an object with an 'inputs' object (the study's members, or {\"study\": {...}})");
+  // the inputs are written out again below, which would keep only the last of a repeated member
+  if (auto twice = api::duplicate_keys(c.req.body()); !twice.empty())
+    return invalid_study(api::ValidationError(std::move(twice)));
   auto inputs = doc["inputs"];
   if (inputs.size() == 1 && inputs.contains("study") && inputs["study"].is_object()) inputs = inputs["study"];
   return submit_study_text(c, inputs.dump());

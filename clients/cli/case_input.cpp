@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "api/case_request.hpp"
+#include "api/json_parse.hpp"
 #include "api/validation_error.hpp"
 #include "clients/cli/study_command.hpp"
 
@@ -80,6 +81,9 @@ std::optional<CaseInput> load_case_input(const std::string& path_or_name, const 
         break;
       }
   }
+  // A member given twice: the text goes to parse_case as it is, which names each repeat
+  // (api/json_parse.hpp); parsed and written out again below, only the last would be kept.
+  if (api::json_nesting_within(in.text, api::kMaxDocumentDepth) && !api::duplicate_keys(in.text).empty()) return in;
   if (names_record_file(in.text)) {
     auto doc = nlohmann::ordered_json::parse(in.text, nullptr, false);
     if (!doc.is_discarded() && doc.is_object()) {

@@ -160,6 +160,22 @@ TEST_P(BadCaseTest, ReportsExactlyTheExpectedViolation) {
 INSTANTIATE_TEST_SUITE_P(Corpus, BadCaseTest, ::testing::ValuesIn(corpus()),
                          [](const auto& info) { return std::string(info.param.label); });
 
+// JSON parsers keep the last of a repeated member; the case parser names each repeat.
+TEST(BadCases, AMemberGivenTwiceIsNamedAtItsPointer) {
+  std::string text = kBase;
+  text.insert(text.find("\"spacing\""), "\"spacing\": 0.02, ");
+  text.insert(text.find("\"kind\": \"fluid\""), "\"kind\": \"wall\", ");
+  ASSERT_EQ(json::parse(text)["spacing"], 0.01) << "nlohmann keeps the last";
+  const auto vs = violations_of({"twice", text, "", "", true});
+  ASSERT_EQ(vs.size(), 2u) << show(vs);
+  EXPECT_EQ(vs[0].pointer, "/spacing");
+  EXPECT_EQ(vs[1].pointer, "/bodies/0/kind");
+  for (const auto& v : vs) {
+    EXPECT_EQ(v.rule, "duplicate_key");
+    EXPECT_NE(v.message.find("is given twice in this object"), std::string::npos) << v.message;
+  }
+}
+
 TEST(BadCases, CorpusIsLarge) { EXPECT_GE(corpus().size(), 25u); }
 
 TEST(BadCases, SyntaxErrorNamesLineAndColumn) {

@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <set>
+#include <tuple>
 
 #include "daemon.hpp"
 
@@ -300,6 +301,22 @@ TEST(BadInput, ViolationsCarryJsonPointers) {
   for (const auto& v : body["violations"]) pointers.insert(v["pointer"].get<std::string>());
   EXPECT_TRUE(pointers.count("/spacing")) << r.body;
   EXPECT_TRUE(pointers.count("/bodies/0/box/min")) << r.body;
+  // a member given twice, which JSON parsers resolve by keeping the last, is named: in an
+  // inline case, in a shipped case's patch and in an OGC execute request
+  const std::string tiny = source_file("tests/server/data/tiny.json");
+  for (const auto& [path, body, pointer] :
+       {std::tuple{"/jobs", "{\"spacing\": 0.5, " + tiny.substr(tiny.find('{') + 1), "/spacing"},
+        std::tuple{"/jobs", std::string(R"({"case": "poiseuille", "patch": {"numerics": {"end_time": 0.1, "end_time": 9}}})"),
+                   "/patch/numerics/end_time"},
+        std::tuple{"/processes/sph/execution", "{\"inputs\": {\"spacing\": 0.5, " + tiny.substr(tiny.find('{') + 1) + "}",
+                   "/inputs/spacing"}}) {
+    r = d.post(path, body);
+    ASSERT_EQ(r.status, 422) << body.substr(0, 80) << ": " << r.body;
+    ASSERT_EQ(r.json()["violations"].size(), 1u) << r.body;
+    EXPECT_EQ(r.json()["violations"][0]["pointer"], pointer) << r.body;
+    EXPECT_EQ(r.json()["violations"][0]["rule"], "duplicate_key") << r.body;
+  }
+  EXPECT_EQ(d.get("/jobs").json()["jobs"].size(), 0u);
   EXPECT_EQ(d.terminate(), 0);
   fs::remove_all(root);
 }
