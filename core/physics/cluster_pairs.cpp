@@ -9,7 +9,7 @@ template <int D>
 void ClusterPairs<D>::finish(const CellGrid<D>& grid) {
   owners.clear();
   for (std::size_t c = 0; c < count.size(); ++c)
-    if (has_fluid[c]) owners.push_back(static_cast<std::uint32_t>(c));
+    if (has_fluid[c] || walls_own) owners.push_back(static_cast<std::uint32_t>(c));
   begin.resize(owners.size());
   end.resize(owners.size());
   const V L = grid.lengths();
@@ -35,11 +35,12 @@ void ClusterPairs<D>::list(std::size_t k, const CellGrid<D>& grid, double radius
     const V& s = ranges[rr].shift;
     const std::uint32_t code = shift_code(s);
     const std::uint32_t b0 = cluster_of_rank[ranges[rr].begin], b1 = cluster_of_rank[ranges[rr].end - 1];
-    // a run before a's clusters lends a only its walls (for near_wall): none there, nothing to take
-    if (b1 < a && !grid.may_hold_marked(ranges[rr].begin, ranges[rr].end)) continue;
+    // a run before a's clusters lends a only its walls (for near_wall): none there, nothing
+    // to take; where walls own their pairs, the lower cluster of each pair is never a
+    if (b1 < a && (walls_own || !grid.may_hold_marked(ranges[rr].begin, ranges[rr].end))) continue;
     for (std::uint32_t b = b0; b <= b1; ++b) {
       // each pair of fluid clusters once, by the lower; a pair with walls by the fluid one
-      const bool owned = b >= a || !has_fluid[b];
+      const bool owned = b >= a || (!has_fluid[b] && !walls_own);
       if (!owned && !(has_wall[b] && !near)) continue;  // nothing to list, nothing to learn
       if (b != a) {
         double g2 = 0;  // between the boxes of a and of b seen shifted by s

@@ -51,6 +51,11 @@ struct ClusterPairs {
   };
   std::vector<ThreadList> lists;
   std::array<Vec<D>, 27> shifts{};  // by code sum_d (sign_d + 1) 3^d
+  // Whether a cluster of walls only owns its pairs too: every pair of clusters is then
+  // listed once, by the lower, walls with walls included (the strain-rate pass, where the
+  // walls are targets: strain_rate_clusters.hpp). Otherwise (the pair loop) a pair with a
+  // cluster of walls only is listed by the other, and two such clusters never.
+  bool walls_own = false;
 
   std::size_t clusters() const { return count.size(); }
   std::size_t slots() const { return W * count.size(); }

@@ -66,4 +66,19 @@ struct LaneShape<kernels::CubicSpline<D>> {
   }
 };
 
+// Whether the kernel has lanes (LaneShape), so the cluster loops can take it.
+inline bool kernel_has_lanes(KernelKind kernel) {
+  bool lanes = false;
+  kernels::with_kernel<2>(kernel, [&](auto k) { lanes = LaneShape<decltype(k)>::defined; });
+  return lanes;
+}
+
+// Morris et al. 1997's no-slip factor (core/boundary/morris_no_slip.hpp) on lanes
+template <int D, class V>
+V lane_no_slip_beta(const V (&normal)[D], V depth, const V (&x_ab)[D], double beta_max) {
+  V d_a = -depth;
+  for (int d = 0; d < D; ++d) d_a += normal[d] * x_ab[d];
+  return d_a * (beta_max - 1.0) > depth ? 1.0 + depth / d_a : simd::splat<V>(beta_max);
+}
+
 }  // namespace liqsph

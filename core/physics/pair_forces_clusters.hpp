@@ -27,14 +27,6 @@ namespace liqsph {
 inline constexpr unsigned kClusterTerms =
     kContinuity | kArtificialViscosity | kDensityDiffusion | kViscMorris | kHarmonicMean | kMorrisNoSlip | kXsph;
 
-// Morris et al. 1997's no-slip factor (core/boundary/morris_no_slip.hpp) on lanes
-template <int D, class V>
-V lane_no_slip_beta(const V (&normal)[D], V depth, const V (&x_ab)[D], double beta_max) {
-  V d_a = -depth;
-  for (int d = 0; d < D; ++d) d_a += normal[d] * x_ab[d];
-  return d_a * (beta_max - 1.0) > depth ? 1.0 + depth / d_a : simd::splat<V>(beta_max);
-}
-
 // the pair viscosity (core/physics/pair_viscosity.hpp) on lanes
 template <bool Harmonic, class V>
 V lane_pair_viscosity(V mu_i, V mu_j) {

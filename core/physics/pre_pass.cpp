@@ -8,6 +8,8 @@
 
 #include "core/boundary/morris_no_slip.hpp"
 #include "core/kernels/kernels.hpp"
+#include "core/physics/lane_kernels.hpp"
+#include "core/physics/strain_rate_clusters.hpp"
 
 namespace liqsph {
 
@@ -129,6 +131,16 @@ template <int D>
 void strain_rate(PrePassContext<D>& c) {
   kernels::with_kernel<D>(c.kernel, [&](auto kernel) {
     using K = decltype(kernel);
+    if constexpr (LaneShape<K>::defined) {
+      if (strain_clusters_apply<D, K>(c)) {
+        const bool narrow = c.cluster_i == 1;
+        if (c.wall_extrapolation)
+          narrow ? cluster_strain_rate<D, K, true, 1>(c) : cluster_strain_rate<D, K, true>(c);
+        else
+          narrow ? cluster_strain_rate<D, K, false, 1>(c) : cluster_strain_rate<D, K, false>(c);
+        return;
+      }
+    }
     if (c.wall_extrapolation)
       strain_rate_pass<D, K, true>(c);
     else

@@ -9,6 +9,8 @@
 #include "core/case_spec.hpp"
 #include "core/neighbours/cell_grid.hpp"
 #include "core/particles/particle_set.hpp"
+#include "core/physics/simd_lanes.hpp"
+#include "core/physics/strain_cluster_scratch.hpp"
 
 namespace liqsph {
 
@@ -33,6 +35,13 @@ struct PrePassContext {
   // scratch of the strain-rate pass, zero between calls: one velocity-gradient sum per
   // thread and slot
   std::vector<Mat<D>> grad_partial;
+  // The strain-rate pass in SIMD lanes over cluster pairs (strain_rate_clusters.hpp), where
+  // the kernel has lanes and the grid fits (numerics.pair_loop, as the pair loop's), with I
+  // = cluster_i particles at once (simd_lanes.hpp: the build's widest; tests take 1 too),
+  // and its layout and sums kept between calls
+  bool clusters = true;
+  int cluster_i = simd::kIPerWide;
+  StrainClusterScratch<D> strain_clusters;
 };
 
 // rho_eval_i = sum_j m_j W_ij over all neighbours, self included (eq. 3.7).
@@ -43,7 +52,8 @@ void summation_density(PrePassContext<D>& c);
 // e = grad v + grad v^T - (2/3) (div v) I  (eq. 3.16). Each pair of targets is taken once
 // (issue 15): the dyad (v_j - v_i) (x) grad_i W_ij is the same seen from j, since both of
 // its factors change sign, so j gets m_i times it. Per-thread partial sums, as in the pair
-// loop, make a run reproducible for a given thread count.
+// loop, make a run reproducible for a given thread count. With `clusters`, in SIMD lanes
+// over cluster pairs (strain_rate_clusters.hpp), the same sums in another order.
 template <int D>
 void strain_rate(PrePassContext<D>& c);
 

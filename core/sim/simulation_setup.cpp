@@ -333,7 +333,8 @@ void Simulation<D>::compile_pipeline() {
   pre_ctx_.kernel = spec_.kernel;
   pre_ctx_.h = h_;
   pre_ctx_.wall_extrapolation = no_slip_extrapolation_;
-  pre_ctx_.walls_strained = !no_slip_extrapolation_;  // as index_slots fills strained_
+  pre_ctx_.walls_strained = !no_slip_extrapolation_;
+  pre_ctx_.clusters = spec_.cluster_pair_loop;  // numerics.pair_loop, as the pair loop's  // as index_slots fills strained_
   pre_ctx_.beta_max = spec_.walls.morris_beta_max;
 
   if (walls_) {

@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <string>
 
+#include "core/physics/lane_kernels.hpp"
 #include "core/sim/checkpoint.hpp"
 #include "core/sim/simulation.hpp"
 
@@ -159,13 +160,17 @@ std::size_t Simulation<D>::state_bytes() const {
   bytes += (grid_.cell_count() + 1) * sizeof(std::uint32_t) + 4 * P_.size() * sizeof(std::uint32_t);
   // the pair loop's scratch, as it will be once it has run: the cluster loop's
   // (core/physics/cluster_pairs.hpp), or the scalar loop's (core/physics/pair_terms.hpp):
-  // three doubles per particle and one partial sum per thread and particle; the strain-rate
-  // pass's (core/physics/pre_pass.hpp): one velocity gradient per thread and particle
+  // three doubles per particle and one partial sum per thread and particle
   const std::size_t threads = static_cast<std::size_t>(omp_get_max_threads());
   if (uses_cluster_pair_loop())
     bytes += ClusterScratch<D>::estimated_bytes(P_.size(), threads, (pair_mask_ & kViscMorris) != 0, (pair_mask_ & kXsph) != 0);
   else bytes += P_.size() * (3 * sizeof(double) + threads * sizeof(PairPartial<D>));
-  if (strain_) bytes += P_.size() * threads * sizeof(Mat<D>);
+  // the strain-rate pass's: in lanes (core/physics/strain_cluster_scratch.hpp), as
+  // strain_clusters_apply takes them, or one velocity gradient per thread and particle
+  if (strain_ && pre_ctx_.clusters && kernel_has_lanes(spec_.kernel) && ClusterPairs<D>::fits(grid_))
+    bytes += StrainClusterScratch<D>::estimated_bytes(P_.size(), threads, pre_ctx_.wall_extrapolation);
+  else if (strain_)
+    bytes += P_.size() * threads * sizeof(Mat<D>);
   // the reorder's scratch: one buffer of the widest element type
   bytes += P_.size() * sizeof(Mat<D>);
   return bytes;

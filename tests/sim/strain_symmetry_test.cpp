@@ -1,5 +1,6 @@
 // The strain-rate pass (core/physics/pre_pass.cpp: each pair of targets once, per-thread
-// partial sums; issue 15) against the gather it replaced, kept below: every target sums
+// partial sums; issue 15), and its form in SIMD lanes over cluster pairs at both widths
+// (core/physics/strain_rate_clusters.hpp), against the gather it replaced, kept below: every target sums
 // over all of its neighbours. On stirred states of shipped cases (walls with a free
 // surface, periodic images, 3D), with walls as targets or not, with and without Morris et
 // al. 1997's extrapolated wall velocity and a wall treatment's viscous velocity, with every
@@ -17,6 +18,7 @@
 #include "core/boundary/morris_no_slip.hpp"
 #include "core/kernels/kernels.hpp"
 #include "core/physics/pre_pass.hpp"
+#include "core/physics/simd_lanes.hpp"
 #include "core/sim/simulation.hpp"
 #include "tests/sim/stirred_state.hpp"
 #include "tests/validation/case_files.hpp"
@@ -67,63 +69,73 @@ void check_case(const std::string& file, int steps, double speed) {
   int walls = 0;
   for (std::uint32_t i = 0; i < state.size(); ++i) {
     all.push_back(i);
-    if (state.kind[i] == ParticleKind::Fluid) fluid.push_back(i);
-    else ++walls;
+    if (state.kind[i] == ParticleKind::Fluid)
+      fluid.push_back(i);
+    else
+      ++walls;
     for (int d = 0; d < D; ++d) wall_velocity[i][d] = state.v_eval[i][d] + 0.1 * speed * testing::wobble(i, 20 + d);
   }
   CellGrid<D> unmarked = sim.grid();
   unmarked.build(state.x);
 
-  for (KernelKind kernel : {KernelKind::WendlandC2, KernelKind::CubicSpline, KernelKind::Quintic, KernelKind::Gaussian}) {
+  for (KernelKind kernel :
+       {KernelKind::WendlandC2, KernelKind::CubicSpline, KernelKind::Quintic, KernelKind::Gaussian}) {
     if (kernels::kernel_support(kernel) > kernels::kernel_support(spec.kernel)) continue;  // the grid's reach
     for (bool walls_too : {false, true})
       for (bool extrapolate : {false, true})
         for (bool own_velocity : {false, true})
-          for (int threads : {1, 2}) {
-            const std::string where = file + " kernel " + std::to_string(static_cast<int>(kernel)) +
-                                      (walls_too ? " walls" : "") + (extrapolate ? " extrapolated" : "") +
-                                      (own_velocity ? " wall velocity" : "") + " threads " + std::to_string(threads);
-            auto context = [&](ParticleSet<D>& P, const CellGrid<D>& grid) {
-              PrePassContext<D> c;
-              c.particles = &P;
-              c.grid = &grid;
-              c.fluid = &fluid;
-              c.strained = walls_too ? &all : &fluid;
-              c.walls_strained = walls_too;
-              c.kernel = kernel;
-              c.h = sim.smoothing_length();
-              c.wall_extrapolation = extrapolate;
-              c.beta_max = 1.5;
-              c.viscous_velocity = own_velocity ? wall_velocity.data() : nullptr;
-              return c;
-            };
-            ParticleSet<D> fast = state, slow = state, plain = state;
-            PrePassContext<D> cf = context(fast, sim.grid()), cs = context(slow, sim.grid());
-            omp_set_num_threads(threads);
-            strain_rate<D>(cf);
-            reference_strain_rate<D>(cs);
-            double worst = 0, scale = 0;
-            for (auto i : *cs.strained) {
-              worst = std::max(worst, (fast.strain_rate[i] - slow.strain_rate[i]).cwiseAbs().maxCoeff());
-              worst = std::max(worst, std::abs(fast.shear_rate[i] - slow.shear_rate[i]));
-              scale = std::max(scale, slow.strain_rate[i].cwiseAbs().maxCoeff());
+          for (int threads : {1, 2})
+            for (int lanes : {0, simd::kIPerWide, 1}) {  // 0: the scalar pass; else the clusters, I at once
+              if (lanes > 0 && kernel == KernelKind::Gaussian) continue;  // no lanes: the scalar pass
+              if (lanes == 1 && (simd::kIPerWide == 1 || threads == 2 || own_velocity))
+                continue;  // the other width, once
+              const std::string where = file + " kernel " + std::to_string(static_cast<int>(kernel)) +
+                                        (walls_too ? " walls" : "") + (extrapolate ? " extrapolated" : "") +
+                                        (own_velocity ? " wall velocity" : "") + " threads " + std::to_string(threads) +
+                                        (lanes ? " clusters of " + std::to_string(lanes) : " scalar");
+              auto context = [&](ParticleSet<D>& P, const CellGrid<D>& grid) {
+                PrePassContext<D> c;
+                c.particles = &P;
+                c.grid = &grid;
+                c.fluid = &fluid;
+                c.strained = walls_too ? &all : &fluid;
+                c.walls_strained = walls_too;
+                c.kernel = kernel;
+                c.h = sim.smoothing_length();
+                c.wall_extrapolation = extrapolate;
+                c.beta_max = 1.5;
+                c.viscous_velocity = own_velocity ? wall_velocity.data() : nullptr;
+                c.clusters = lanes > 0;
+                c.cluster_i = std::max(lanes, 1);
+                return c;
+              };
+              ParticleSet<D> fast = state, slow = state, plain = state;
+              PrePassContext<D> cf = context(fast, sim.grid()), cs = context(slow, sim.grid());
+              omp_set_num_threads(threads);
+              strain_rate<D>(cf);
+              reference_strain_rate<D>(cs);
+              double worst = 0, scale = 0;
+              for (auto i : *cs.strained) {
+                worst = std::max(worst, (fast.strain_rate[i] - slow.strain_rate[i]).cwiseAbs().maxCoeff());
+                worst = std::max(worst, std::abs(fast.shear_rate[i] - slow.shear_rate[i]));
+                scale = std::max(scale, slow.strain_rate[i].cwiseAbs().maxCoeff());
+              }
+              ASSERT_GT(scale, 0.1) << where;  // the stirring made gradients of order speed / h
+              EXPECT_LT(worst / scale, 1e-10) << where;
+              // Again on the same state, and on a grid that does not know the walls (every
+              // candidate below i's rank read, none skipped): the same pairs in the same
+              // order, so the same bits; the partial sums were left cleared.
+              ParticleSet<D> again = state;
+              cf.particles = &again;
+              strain_rate<D>(cf);
+              PrePassContext<D> cp = context(plain, unmarked);
+              strain_rate<D>(cp);
+              for (auto i : *cs.strained) {
+                ASSERT_EQ(again.strain_rate[i], fast.strain_rate[i]) << where << " slot " << i;
+                ASSERT_EQ(plain.strain_rate[i], fast.strain_rate[i]) << where << " slot " << i;
+              }
+              omp_set_num_threads(1);
             }
-            ASSERT_GT(scale, 0.1) << where;  // the stirring made gradients of order speed / h
-            EXPECT_LT(worst / scale, 1e-10) << where;
-            // Again on the same state, and on a grid that does not know the walls (every
-            // candidate below i's rank read, none skipped): the same pairs in the same
-            // order, so the same bits; the partial sums were left cleared.
-            ParticleSet<D> again = state;
-            cf.particles = &again;
-            strain_rate<D>(cf);
-            PrePassContext<D> cp = context(plain, unmarked);
-            strain_rate<D>(cp);
-            for (auto i : *cs.strained) {
-              ASSERT_EQ(again.strain_rate[i], fast.strain_rate[i]) << where << " slot " << i;
-              ASSERT_EQ(plain.strain_rate[i], fast.strain_rate[i]) << where << " slot " << i;
-            }
-            omp_set_num_threads(1);
-          }
   }
   if (file != "taylor-green.json") {
     EXPECT_GT(walls, 0) << file;
