@@ -168,12 +168,26 @@ struct ClusterPairs {
   }
 };
 
+// What a cluster scratch holds for n particles on `threads` threads once it has run: the
+// slots per particle (the padding of clusters cut short by a row's end or a third cell;
+// measured on the shipped cases' grids, 1.06 to 1.16 in 2D and 1.61 in 3D, where the rows are
+// sparser, so 1.25 and 1.65 here), each with `fields` fields and `sums` partial sums per
+// thread (with their 25 % margin), all doubles, and per cluster its box and about 12 list
+// entries.
+template <int D>
+std::size_t cluster_scratch_bytes(std::size_t n, std::size_t threads, int fields, int sums) {
+  const double padding = D == 2 ? 1.25 : 1.65;
+  const double slots = padding * static_cast<double>(n), clusters = slots / ClusterPairs<D>::W;
+  const double per_slot = 8.0 * (fields + 1.25 * static_cast<double>(threads) * sums) + 4.0;
+  const double per_cluster = 4 + 4 * (D + 1) + 16 * D + 12 + 12 * sizeof(typename ClusterPairs<D>::Entry);
+  return static_cast<std::size_t>(slots * per_slot + clusters * per_cluster + 8.0 * static_cast<double>(n));
+}
+
 // What the cluster pair loop keeps between steps, so that it does not allocate: the layout,
 // the fields copied into slot order, and each thread's partial sums in slot order (zero
 // between calls: the loop clears what it reads).
 template <int D>
 struct ClusterScratch {
-  // fields, each an array over the slots
   // fields, each W lanes; a loop without the Morris term uses the first kInviscidFields
   enum Field : int {
     kX = 0,
@@ -195,19 +209,10 @@ struct ClusterScratch {
   // partial sums: acceleration, density rate, density diffusion, XSPH (a loop without XSPH
   // keeps the first kSumsWithoutXsph)
   enum Sum : int { kA = 0, kDrho = D, kDiff, kSumsWithoutXsph, kXs = kSumsWithoutXsph, kSums = kXs + D };
-  // What the scratch holds for n particles on `threads` threads, as it will once it has
-  // run: the slots per particle (the padding of clusters cut short by a row's end or a third
-  // cell; measured on the shipped cases' grids, 1.06 to 1.16 in 2D and 1.61 in 3D, where the
-  // rows are sparser, so 1.25 and 1.65 here), each with its fields, its partial sums per
-  // thread (with their 25 % margin), and per cluster its box and about 12 list entries.
-  // A loop without the Morris term keeps kInviscidFields, one without XSPH kSumsWithoutXsph.
+  // cluster_scratch_bytes for the loop's terms: a loop without the Morris term keeps
+  // kInviscidFields, one without XSPH kSumsWithoutXsph.
   static std::size_t estimated_bytes(std::size_t n, std::size_t threads, bool morris, bool xsph) {
-    const double padding = D == 2 ? 1.25 : 1.65;
-    const double slots = padding * static_cast<double>(n), clusters = slots / ClusterPairs<D>::W;
-    const double fields = morris ? kFields : kInviscidFields, sums = xsph ? kSums : kSumsWithoutXsph;
-    const double per_slot = 8.0 * (fields + 1.25 * static_cast<double>(threads) * sums) + 4.0;
-    const double per_cluster = 4 + 4 * (D + 1) + 16 * D + 12 + 12 * sizeof(typename ClusterPairs<D>::Entry);
-    return static_cast<std::size_t>(slots * per_slot + clusters * per_cluster + 8.0 * static_cast<double>(n));
+    return cluster_scratch_bytes<D>(n, threads, morris ? kFields : kInviscidFields, xsph ? kSums : kSumsWithoutXsph);
   }
   ClusterPairs<D> pairs;
   // Both cluster by cluster, each field's (or sum's) W lanes side by side: a cluster's data

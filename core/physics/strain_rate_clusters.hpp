@@ -16,6 +16,7 @@
 #include <cstdint>
 
 #include "core/kernels/kernels.hpp"
+#include "core/physics/cluster_layout.hpp"
 #include "core/physics/cluster_pairs.hpp"
 #include "core/physics/lane_kernels.hpp"
 #include "core/physics/pre_pass.hpp"
@@ -46,27 +47,18 @@ void cluster_strain_rate(PrePassContext<D>& c) {
   const double inv_h = 1.0 / h, gq = K::norm(h) * inv_h * inv_h;  // grad W = x_ij gq dshape_over_q(q)
   [[maybe_unused]] const double beta_max = c.beta_max;
   const Vec<D>* vel = c.viscous_velocity ? c.viscous_velocity : P.v_eval.data();
-  const int max_threads = omp_get_max_threads();
-  if (cp.lists.size() < static_cast<std::size_t>(max_threads)) cp.lists.resize(max_threads);
-  if (s.partial.size() < static_cast<std::size_t>(max_threads)) s.partial.resize(max_threads);
-  const std::int64_t rows = cp.rows(grid), n = static_cast<std::int64_t>(targets.size());
-  cp.row_first.resize(rows + 1);
-  std::int64_t n_owners = 0;
+  if (s.partial.size() < static_cast<std::size_t>(omp_get_max_threads())) s.partial.resize(omp_get_max_threads());
+  prepare_cluster_layout(cp, grid);
+  const std::int64_t n = static_cast<std::int64_t>(targets.size());
   double* __restrict F = nullptr;
 
 #pragma omp parallel
   {
     const int t = omp_get_thread_num(), threads = omp_get_num_threads();
-    std::uint32_t r0 = 0, r1 = 0;
-    cp.row_block(grid, t, threads, r0, r1);
-    for (std::uint32_t r = r0; r < r1; ++r) cp.row_first[r + 1] = cp.count_row(grid, r);
-#pragma omp barrier
-#pragma omp single
-    {
-      cp.row_first[0] = 0;
-      for (std::int64_t r = 0; r < rows; ++r) cp.row_first[r + 1] += cp.row_first[r];
-      const std::size_t total = cp.row_first[rows], slots = W * total;
-      cp.resize(total, P.size());
+    // a slot's field or sum f: cluster by cluster, each field's W lanes side by side
+    auto at = [](std::size_t slot, int f, int count) { return (slot / W * count + f) * W + slot % W; };
+    auto sized = [&](std::size_t total) {
+      const std::size_t slots = W * total;
       s.fields.resize(slots * FS);
       if (s.partial_slots < slots) {  // zero, as the pass leaves them
         s.partial_slots = slots + slots / 4;
@@ -75,9 +67,7 @@ void cluster_strain_rate(PrePassContext<D>& c) {
       for (auto& p : s.partial)
         if (p.size() != s.partial_slots * SS) p.assign(s.partial_slots * SS, 0.0);
       F = s.fields.data();
-    }
-    // a slot's field or sum f: cluster by cluster, each field's W lanes side by side
-    auto at = [](std::size_t slot, int f, int count) { return (slot / W * count + f) * W + slot % W; };
+    };
     auto write = [&](std::size_t k, std::uint32_t i) {
       double* __restrict out = F + at(k, 0, FS);
       auto field = [&](int f) { return out + W * f; };
@@ -96,18 +86,9 @@ void cluster_strain_rate(PrePassContext<D>& c) {
         *field(S::kDepth) = wall ? P.wall_depth[i] : 0.0;
       }
     };
-    for (std::uint32_t r = r0; r < r1; ++r) cp.fill_row(grid, r, cp.row_first[r], P, write);
-#pragma omp barrier
-#pragma omp single
-    {
-      cp.finish(grid);
-      n_owners = static_cast<std::int64_t>(cp.owners.size());
-    }
+    const std::int64_t n_owners = form_cluster_layout(cp, grid, P, radius2, sized, write);
     double* __restrict mine = s.partial[t].data();
-    auto& list = cp.lists[t].entries;
-    list.clear();
-#pragma omp for schedule(static)
-    for (std::int64_t k = 0; k < n_owners; ++k) cp.list(static_cast<std::size_t>(k), grid, radius2, list);
+    const auto& list = cp.lists[t].entries;
 
     // the pairs; the same static schedule as the lists above, so each thread reads its own
     using V = simd::Wide<I>;

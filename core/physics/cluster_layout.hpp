@@ -1,0 +1,59 @@
+#pragma once
+// Forming the cluster layout of one step (cluster_pairs.hpp) inside the caller's parallel
+// region, for the pair loop (pair_forces_clusters.hpp) and the strain-rate pass
+// (strain_rate_clusters.hpp): the rows' clusters counted by equal shares of the particles,
+// their prefix sums, the arrays sized, the fields written slot by slot, the owners, and
+// each owner's list on the static schedule the caller's pair loop then takes, so that a
+// thread reads the lists it built.
+#include <omp.h>
+
+#include <cstdint>
+
+#include "core/physics/cluster_pairs.hpp"
+
+namespace liqsph {
+
+// Before the parallel region: room for every thread's list and every row's first cluster.
+template <int D>
+void prepare_cluster_layout(ClusterPairs<D>& cp, const CellGrid<D>& grid) {
+  const int max_threads = omp_get_max_threads();
+  if (cp.lists.size() < static_cast<std::size_t>(max_threads)) cp.lists.resize(max_threads);
+  cp.row_first.resize(cp.rows(grid) + 1);
+}
+
+// Called by every thread of the region (orphaned worksharing: its barriers and singles bind
+// to the caller's region). sized(total) runs once, on one thread, with the clusters counted
+// and the arrays sized, before any write; write(slot, i) fills slot `slot` with particle i
+// (ClusterPairs::kPad in the padding). Returns the owners' count; owner k's list is
+// cp.lists[thread].entries[cp.begin[k], cp.end[k]) for the thread that takes k in an
+// `omp for schedule(static)` over the owners.
+template <int D, class Sized, class Write>
+std::int64_t form_cluster_layout(ClusterPairs<D>& cp, const CellGrid<D>& grid, const ParticleSet<D>& P, double radius2,
+                                 Sized&& sized, Write&& write) {
+  const int t = omp_get_thread_num(), threads = omp_get_num_threads();
+  const std::int64_t rows = cp.rows(grid);
+  std::uint32_t r0 = 0, r1 = 0;
+  cp.row_block(grid, t, threads, r0, r1);
+  for (std::uint32_t r = r0; r < r1; ++r) cp.row_first[r + 1] = cp.count_row(grid, r);
+#pragma omp barrier
+#pragma omp single
+  {
+    cp.row_first[0] = 0;
+    for (std::int64_t r = 0; r < rows; ++r) cp.row_first[r + 1] += cp.row_first[r];
+    const std::size_t total = cp.row_first[rows];
+    cp.resize(total, P.size());
+    sized(total);
+  }
+  for (std::uint32_t r = r0; r < r1; ++r) cp.fill_row(grid, r, cp.row_first[r], P, write);
+#pragma omp barrier
+#pragma omp single
+  cp.finish(grid);
+  const std::int64_t n_owners = static_cast<std::int64_t>(cp.owners.size());
+  auto& list = cp.lists[t].entries;
+  list.clear();
+#pragma omp for schedule(static)
+  for (std::int64_t k = 0; k < n_owners; ++k) cp.list(static_cast<std::size_t>(k), grid, radius2, list);
+  return n_owners;
+}
+
+}  // namespace liqsph
