@@ -53,6 +53,23 @@ bool names_record_file(const std::string& text) {
   return text.find("\"file\"") != std::string::npos;  // cheap test before a parse
 }
 
+// The JSON pointer of an array that setting NAME=VALUE would reach into (bodies.0.box.min:
+// "/bodies"), "" where it reaches none: a merge patch would turn that array into an object.
+std::string array_on_the_way(const nlohmann::ordered_json& doc, const std::string& setting) {
+  const std::string path = setting.substr(0, setting.find('='));
+  const nlohmann::ordered_json* at = &doc;
+  std::string pointer;
+  for (std::size_t start = 0;;) {
+    const auto dot = path.find('.', start);
+    const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (at->is_array()) return pointer;
+    if (dot == std::string::npos || !at->is_object() || !at->contains(key)) return "";
+    at = &(*at)[key];
+    pointer += "/" + key;
+    start = dot + 1;
+  }
+}
+
 }  // namespace
 
 std::optional<CaseInput> load_case_input(const std::string& path_or_name, const std::vector<std::string>& settings,
@@ -92,16 +109,26 @@ std::optional<CaseInput> load_case_input(const std::string& path_or_name, const 
     }
   }
   if (settings.empty()) return in;
-  nlohmann::json patch = nlohmann::json::object();
-  try {
-    for (const std::string& s : settings) api::add_setting(patch, s);
-  } catch (const api::ValidationError& e) {
-    error = e.what();
-    return std::nullopt;
-  }
   // ordered: the patched case keeps the file's member order (and so its materials' order)
   auto doc = nlohmann::ordered_json::parse(in.text, nullptr, false);
   if (doc.is_discarded()) return in;  // parse_case reports the syntax error
+  nlohmann::json patch = nlohmann::json::object();
+  for (const std::string& s : settings) {
+    try {
+      api::add_setting(patch, s);
+    } catch (const api::ValidationError& e) {
+      error = "--set " + s + ": " + e.violations().front().message;
+      return std::nullopt;
+    }
+    if (const std::string array = array_on_the_way(doc, s); !array.empty()) {
+      std::string name = array.substr(1);
+      std::replace(name.begin(), name.end(), '/', '.');
+      error = "--set " + s + ": " + array +
+              " is an array, and a setting replaces an array whole (JSON Merge Patch, RFC 7396): give all of it "
+              "(--set '" + name + "=[...]') or edit a copy of the case file";
+      return std::nullopt;
+    }
+  }
   doc.merge_patch(nlohmann::ordered_json::parse(patch.dump()));
   in.text = doc.dump(2);
   return in;

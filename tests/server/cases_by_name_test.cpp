@@ -49,8 +49,15 @@ TEST(CasesByName, AShippedCaseRunsWithAShorterEndTime) {
   const auto csv = d.get("/jobs/" + id + "/results/snapshots/2?format=csv");
   ASSERT_EQ(csv.status, 200) << csv.body.substr(0, 300);
   EXPECT_EQ(static_cast<std::size_t>(std::count(csv.body.begin(), csv.body.end(), '\n')), n + 1);
-  EXPECT_EQ(csv.body.rfind("x,y,z,", 0), 0u) << csv.body.substr(0, 200);
-  EXPECT_NE(csv.body.substr(0, csv.body.find('\n')).find("velocity_x,velocity_y"), std::string::npos);
+  // a 2D case: its header names x and y, and as many columns as each row has values
+  EXPECT_EQ(csv.body.rfind("x,y,", 0), 0u) << csv.body.substr(0, 200);
+  const std::string header = csv.body.substr(0, csv.body.find('\n'));
+  const std::size_t row_end = csv.body.find('\n', header.size() + 1);
+  const std::string first_row = csv.body.substr(header.size() + 1, row_end - header.size() - 1);
+  EXPECT_EQ(header.find(",z,"), std::string::npos) << header;
+  EXPECT_EQ(std::count(header.begin(), header.end(), ','), std::count(first_row.begin(), first_row.end(), ','))
+      << header << "\n" << first_row;
+  EXPECT_NE(header.find("velocity_x,velocity_y"), std::string::npos);
   const auto vtu = d.get("/jobs/" + id + "/results/snapshots/2?format=vtu");
   ASSERT_EQ(vtu.status, 200);
   EXPECT_NE(vtu.body.find("NumberOfPoints=\"" + std::to_string(n) + "\""), std::string::npos);
@@ -136,6 +143,20 @@ TEST(CasesByName, TheCliRefusesWhatItCannotRunBeforeItWritesAnything) {
   r = run_shell(std::string(LIQSPH_CLI) + " validate dam-break --cases-dir " + cases + " --set spacing=1 2>&1");
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_NE(r.out.find("/bodies/0: [too_small] body 'column' is smaller than one particle spacing"), std::string::npos)
+      << r.out;
+  // a setting without a value, and one into an array (a merge patch would replace /bodies
+  // with an object): each named as a setting, with what to do instead
+  r = run_shell(std::string(LIQSPH_CLI) + " validate dam-break --cases-dir " + cases + " --set spacing 2>&1");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("--set spacing: 'spacing' is not NAME=VALUE (e.g. numerics.end_time=0.3)\n"), std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("\n\n"), std::string::npos) << r.out;
+  r = run_shell(std::string(LIQSPH_CLI) + " validate dam-break --cases-dir " + cases +
+                " --set 'bodies.0.box.min=[0,0]' 2>&1");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("--set bodies.0.box.min=[0,0]: /bodies is an array, and a setting replaces an array whole "
+                       "(JSON Merge Patch, RFC 7396): give all of it (--set 'bodies=[...]')"),
+            std::string::npos)
       << r.out;
 }
 
