@@ -14,7 +14,11 @@ bool is_case_by_name(const json& doc) {
 }
 
 json resolve_case_request(const json& doc, const ShippedCases& shipped) {
-  if (!doc.is_object() || !doc.contains("case") || !doc["case"].is_string()) return doc;
+  if (!doc.is_object() || !doc.contains("case")) return doc;  // an inline case has no 'case' member
+  if (!doc["case"].is_string())
+    throw ValidationError({{"/case", "type",
+                            "a shipped case is named by a string, e.g. {\"case\": \"dam-break\"} (GET /cases lists "
+                            "them); an inline case is sent as the case's own members, with no 'case'"}});
   std::vector<Violation> problems;
   for (const auto& [key, value] : doc.items())
     if (key != "case" && key != "patch")

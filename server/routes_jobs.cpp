@@ -129,7 +129,7 @@ Reply submit(Ctx& c, const std::string& case_text) {
 std::variant<std::string, Reply> case_text_of(Ctx& c, const std::string& body) {
   if (!nesting_within(body, 32)) return too_deep();
   const json doc = json::parse(body, nullptr, false);
-  if (doc.is_discarded() || !doc.is_object() || !doc.contains("case") || !doc["case"].is_string()) return body;
+  if (doc.is_discarded() || !doc.is_object() || !doc.contains("case")) return body;
   // the patch is written out again below, which would keep only the last of a repeated member
   if (auto twice = liqsph::api::duplicate_keys(body); !twice.empty())
     return invalid_case(liqsph::api::ValidationError(std::move(twice)));

@@ -55,6 +55,11 @@ TEST(CaseRequest, ABadRequestSaysWhatIsWrongAndWhere) {
   ASSERT_EQ(v.size(), 1u);
   EXPECT_EQ(v[0].pointer, "/case");
   EXPECT_NE(v[0].message.find("no-such-case"), std::string::npos);
+  v = violations(json::parse(R"({"case": 5})"));  // not an inline case with 'case' among 7 problems
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_EQ(v[0].pointer, "/case");
+  EXPECT_EQ(v[0].rule, "type");
+  EXPECT_NE(v[0].message.find("named by a string"), std::string::npos);
   v = violations(json::parse(R"({"case": "dam-break", "patch": [1]})"));
   ASSERT_EQ(v.size(), 1u);
   EXPECT_EQ(v[0].pointer, "/patch");

@@ -316,6 +316,15 @@ TEST(BadInput, ViolationsCarryJsonPointers) {
     EXPECT_EQ(r.json()["violations"][0]["pointer"], pointer) << r.body;
     EXPECT_EQ(r.json()["violations"][0]["rule"], "duplicate_key") << r.body;
   }
+  // a shipped case named by something other than a string: one problem, at /case, not the
+  // inline case's missing members
+  for (const std::string& bad : {R"({"case": 5})", R"({"case": ["dam-break"], "patch": {}})"}) {
+    r = d.post("/jobs", bad);
+    ASSERT_EQ(r.status, 422) << bad << ": " << r.body;
+    ASSERT_EQ(r.json()["violations"].size(), 1u) << r.body;
+    EXPECT_EQ(r.json()["violations"][0]["pointer"], "/case") << r.body;
+    EXPECT_EQ(r.json()["violations"][0]["rule"], "type") << r.body;
+  }
   EXPECT_EQ(d.get("/jobs").json()["jobs"].size(), 0u);
   EXPECT_EQ(d.terminate(), 0);
   fs::remove_all(root);
