@@ -153,6 +153,14 @@ std::vector<std::string> document_advisories(const nlohmann::json& doc) {
   const auto materials = doc.find("materials");
   if (materials == doc.end() || !materials->is_object()) return out;
   for (const auto& [name, m] : materials->items()) {
+    // a viscosity beside a rheology that does not read it (every model but 'newtonian' takes
+    // its own parameters: core/rheology/registry.cpp)
+    if (m.is_object() && m.contains("rheology") && m["rheology"].is_object() &&
+        m["rheology"].value("model", "") != "newtonian")
+      for (const char* member : {"kinematic_viscosity", "dynamic_viscosity"})
+        if (m.contains(member))
+          out.push_back("/materials/" + name + "/" + member + ": not used: the rheology '" +
+                        m["rheology"].value("model", "") + "' sets this material's viscosity from its own parameters");
     static const nlohmann::json::json_pointer at("/rheology/yield_stress/residual_strength");
     if (!m.is_object() || !m.contains(at)) continue;
     const nlohmann::json* rs = &m.at(at);

@@ -37,6 +37,17 @@ TEST(Advisories, TheThesisWallsAndSmoothingRatioAreNamed) {
   EXPECT_TRUE(says(parse_case(doc), "/physics/walls/sph_interaction"));
 }
 
+// A viscosity beside a rheology that sets its own is named as unused; the Newtonian model
+// reads it, and is not named.
+TEST(Advisories, AViscosityARheologyDoesNotReadIsNamed) {
+  auto doc = shipped("gravity-flow-bingham");
+  EXPECT_FALSE(says(parse_case(doc), "/materials/mud/kinematic_viscosity"));
+  doc["materials"]["mud"]["kinematic_viscosity"] = 1e-3;
+  EXPECT_TRUE(says(parse_case(doc), "/materials/mud/kinematic_viscosity: not used: the rheology 'bingham'"));
+  doc["materials"]["mud"]["rheology"] = {{"model", "newtonian"}};
+  EXPECT_FALSE(says(parse_case(doc), "/materials/mud/kinematic_viscosity"));
+}
+
 // Base shaking that cannot act (issue 13 §2): it starts after the run, or it is zero.
 TEST(Advisories, ShakingThatNeverActsIsNamed) {
   auto doc = shipped("sloshing-tank");
