@@ -36,11 +36,14 @@ inline bool json_nesting_within(const std::string& text, int max_depth) {
 // No case or study needs more (a case nests about 8 levels).
 inline constexpr int kMaxDocumentDepth = 64;
 
-// Members given twice in one object, one Violation each (rule "duplicate_key", at the
-// repeat's pointer): nlohmann keeps the last without a word, so {"spacing": 0.005, ...,
-// "spacing": 0.01} ran at 0.01. Text that does not parse gives those found before it broke.
-// Check the nesting first (json_nesting_within): the parser recurses.
-inline std::vector<Violation> duplicate_keys(const std::string& text) {
+namespace detail {
+
+// Parses text, noting each member given twice in one object into `twice` (rule
+// "duplicate_key", at the repeat's pointer). keep_values false keeps only the containers
+// (what duplicate_keys needs); throwing: a syntax error throws nlohmann's parse_error, else
+// the text that does not parse gives the repeats found before it broke.
+inline nlohmann::json parse_noting_repeats(const std::string& text, std::vector<Violation>& twice, bool keep_values,
+                                           bool throwing) {
   struct Frame {
     bool array = false;
     std::string pointer;
@@ -49,7 +52,7 @@ inline std::vector<Violation> duplicate_keys(const std::string& text) {
     std::string key;  // an object's member being read
   };
   std::vector<Frame> stack;
-  std::vector<Violation> out;
+  std::vector<Violation>& out = twice;
   auto starting_outside = [&](std::size_t depth) -> std::string {  // the pointer of a value starting in stack[depth - 1]
     if (depth == 0) return "";
     const Frame& f = stack[depth - 1];
@@ -60,7 +63,7 @@ inline std::vector<Violation> duplicate_keys(const std::string& text) {
   };
   using Event = nlohmann::json::parse_event_t;
   // containers are kept (one the callback discards takes its members' events with it), the
-  // numbers and strings in them are not
+  // numbers and strings in them only with keep_values
   const nlohmann::json::parser_callback_t see = [&](int, Event event, nlohmann::json& parsed) {
     switch (event) {
       case Event::object_start:
@@ -85,12 +88,23 @@ inline std::vector<Violation> duplicate_keys(const std::string& text) {
         break;
       case Event::value:
         ended();
-        return false;
+        return keep_values;
     }
     return true;
   };
-  [[maybe_unused]] const nlohmann::json skeleton = nlohmann::json::parse(text, see, false);
-  return out;
+  return nlohmann::json::parse(text, see, throwing);
+}
+
+}  // namespace detail
+
+// Members given twice in one object, one Violation each (rule "duplicate_key", at the
+// repeat's pointer): nlohmann keeps the last without a word, so {"spacing": 0.005, ...,
+// "spacing": 0.01} ran at 0.01. Text that does not parse gives those found before it broke.
+// Check the nesting first (json_nesting_within): the parser recurses.
+inline std::vector<Violation> duplicate_keys(const std::string& text) {
+  std::vector<Violation> twice;
+  [[maybe_unused]] const nlohmann::json skeleton = detail::parse_noting_repeats(text, twice, false, false);
+  return twice;
 }
 
 // The parsed document, or ValidationError({"", "syntax", ...}): nested deeper than max_depth
@@ -101,9 +115,10 @@ inline nlohmann::json parse_json_text(const std::string& text, int max_depth, co
   if (!json_nesting_within(text, max_depth))
     throw ValidationError({{"", "syntax", "malformed JSON: nested deeper than " + std::to_string(max_depth) +
                                               " levels (" + what + ")"}});
+  std::vector<Violation> twice;
   try {
-    nlohmann::json doc = nlohmann::json::parse(text);
-    if (auto twice = duplicate_keys(text); !twice.empty()) throw ValidationError(std::move(twice));
+    nlohmann::json doc = detail::parse_noting_repeats(text, twice, true, true);  // one parse for both
+    if (!twice.empty()) throw ValidationError(std::move(twice));
     return doc;
   } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range
     std::string message = e.what();
