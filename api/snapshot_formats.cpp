@@ -55,7 +55,8 @@ std::string snapshot_csv(const json& snap) {
   std::size_t n = 0;
   const auto fields = flatten(snap, n);
   static const char* axes[] = {"_x", "_y", "_z"};
-  std::string out = "x,y,z";
+  std::string out;  // the position's columns: x, y in 2D, x, y, z in 3D
+  for (int c = 0; c < fields[0].components && c < 3; ++c) out += std::string(c ? "," : "") + ("xyz"[c]);
   for (std::size_t f = 1; f < fields.size(); ++f)
     for (int c = 0; c < fields[f].components; ++c)
       out += "," + fields[f].name + (fields[f].components > 1 && c < 3 ? axes[c] : "");
