@@ -11,6 +11,8 @@
 #include "api/schema_validator.hpp"
 #include "api/study_refine.hpp"
 #include "api/validation_error.hpp"
+#include "core/error.hpp"
+#include "core/sim/probes.hpp"
 #include "core/studies/scene_estimate.hpp"
 
 namespace liqsph::api {
@@ -339,6 +341,26 @@ Study parse_study(const json& doc, const CaseResolver& resolve, const StudyLimit
           if (p.name == qs.probe && (p.kind == ProbeKind::Particle || p.kind == ProbeKind::Line) &&
               std::find(p.fields.begin(), p.fields.end(), qs.field) == p.fields.end())
             problems.push_back({at_q + "/field", "reference", who + "probe '" + qs.probe + "' records no '" + qs.field + "'"});
+      if (qs.reference == studies::Reference::None && !qs.norm)  // the component the recorder will read
+        for (const ProbeSpec& p : member.spec.probes) {
+          if (p.name != qs.probe) continue;
+          std::vector<ProbeQuantity> recorded;
+          try {
+            recorded = probe_quantities(p, member.spec.dimension);
+          } catch (const CaseError&) {
+            break;  // a field the case parser names
+          }
+          const auto it = std::find_if(recorded.begin(), recorded.end(), [&](const ProbeQuantity& pq) {
+            return qs.field.empty() || pq.name == qs.field;
+          });
+          if (it != recorded.end() && qs.component >= it->width)
+            problems.push_back({at_q + "/component", "range",
+                                who + "component " + std::to_string(qs.component) + " is beyond the " +
+                                    std::to_string(it->width) + " of probe '" + qs.probe + "'" +
+                                    (qs.field.empty() ? std::string() : " '" + it->name + "'") +
+                                    " (0 to " + std::to_string(it->width - 1) + ")"});
+          break;
+        }
       if (qs.reference == studies::Reference::MartinMoyce &&
           std::none_of(member.spec.probes.begin(), member.spec.probes.end(),
                        [](const ProbeSpec& p) { return p.kind == ProbeKind::SurgeFront; }))

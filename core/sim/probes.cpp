@@ -42,14 +42,49 @@ void particle_field_value(const ParticleSet<D>& P, std::uint32_t i, const std::s
   else throw CaseError("", "field '" + name + "' is not computed by this engine");
 }
 
+std::vector<ProbeQuantity> probe_quantities(const ProbeSpec& ps, int dimension) {
+  static const char* axes[] = {"_x", "_y", "_z"};
+  std::vector<ProbeQuantity> out;
+  auto field_info = [&](const std::string& f) {
+    const FieldInfo* info = find_field(f);
+    if (!info) throw CaseError(ps.json_pointer + "/fields", "unknown field '" + f + "'");
+    return info;
+  };
+  switch (ps.kind) {
+    case ProbeKind::Particle:
+      for (const auto& f : ps.fields) {
+        const FieldInfo* info = field_info(f);
+        out.push_back({f, std::string(info->unit), info->vector ? dimension : 1});
+      }
+      break;
+    case ProbeKind::Line: {
+      const params::Values v = params::resolve(probe_type(ps.kind).parameters, ps.parameters, ps.json_pointer);
+      const int n = static_cast<int>(v["samples"]);
+      for (const auto& f : ps.fields) {
+        const FieldInfo* info = field_info(f);
+        if (info->vector)
+          for (int d = 0; d < dimension; ++d) out.push_back({f + axes[d], std::string(info->unit), n});
+        else
+          out.push_back({f, std::string(info->unit), n});
+      }
+      out.push_back({"support", "1", n});
+      break;
+    }
+    case ProbeKind::SurgeFront: out.push_back({"front_x", "m", 1}); break;
+    case ProbeKind::ColumnHeight: out.push_back({"height", "m", 1}); break;
+    case ProbeKind::Force: out.push_back({"force", dimension == 2 ? "N/m" : "N", dimension}); break;
+  }
+  return out;
+}
+
 template <int D>
 ProbeRecorder<D>::ProbeRecorder(const CaseSpec& spec, const Simulation<D>& sim) : dx_(spec.spacing) {
   const auto& P = sim.particles();
-  static const char* axes[] = {"_x", "_y", "_z"};
   for (const auto& ps : spec.probes) {
     poll_cancel();  // a particle probe scans every fluid particle
     ProbeLayout layout;
     layout.name = ps.name;
+    layout.quantities = probe_quantities(ps, D);
     Tracked t;
     t.kind = ps.kind;
     t.fields = ps.fields;
@@ -67,11 +102,6 @@ ProbeRecorder<D>::ProbeRecorder(const CaseSpec& spec, const Simulation<D>& sim) 
         }
         const auto slot = sim.slot_of(t.particle_id);
         for (int d = 0; d < 3; ++d) layout.coordinates.push_back(d < D ? P.x[slot][d] : 0.0);
-        for (const auto& f : ps.fields) {
-          const FieldInfo* info = find_field(f);
-          if (!info) throw CaseError(ps.json_pointer + "/fields", "unknown field '" + f + "'");
-          layout.quantities.push_back({f, std::string(info->unit), info->vector ? D : 1});
-        }
         break;
       }
       case ProbeKind::Line: {
@@ -84,31 +114,19 @@ ProbeRecorder<D>::ProbeRecorder(const CaseSpec& spec, const Simulation<D>& sim) 
           t.points.push_back(p);
           for (int d = 0; d < 3; ++d) layout.coordinates.push_back(d < D ? p[d] : 0.0);
         }
-        for (const auto& f : ps.fields) {
-          const FieldInfo* info = find_field(f);
-          if (!info) throw CaseError(ps.json_pointer + "/fields", "unknown field '" + f + "'");
-          if (info->vector)
-            for (int d = 0; d < D; ++d) layout.quantities.push_back({f + axes[d], std::string(info->unit), n});
-          else
-            layout.quantities.push_back({f, std::string(info->unit), n});
-        }
-        layout.quantities.push_back({"support", "1", n});
         break;
       }
       case ProbeKind::SurgeFront:
         layout.kind = "surge_front";
-        layout.quantities.push_back({"front_x", "m", 1});
         break;
       case ProbeKind::ColumnHeight:
         layout.kind = "column_height";
         t.strip_lo = v["wall_x"];
         t.strip_hi = v["wall_x"] + (v["strip_width"] > 0 ? v["strip_width"] : 2.0 * dx_);
-        layout.quantities.push_back({"height", "m", 1});
         break;
       case ProbeKind::Force:
         layout.kind = "force";
         t.body = ps.body_index;
-        layout.quantities.push_back({"force", D == 2 ? "N/m" : "N", D});
         break;
     }
     layouts_.push_back(std::move(layout));

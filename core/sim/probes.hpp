@@ -19,6 +19,11 @@
 
 namespace liqsph {
 
+// The quantities probe ps records in a run of `dimension` dimensions, with their units and
+// widths, as its RunHeader layout lists them (a study's quantity reads one of them: checked
+// before the members run); CaseError for a field no probe records.
+std::vector<ProbeQuantity> probe_quantities(const ProbeSpec& ps, int dimension);
+
 template <int D>
 class ProbeRecorder {
  public:

@@ -183,6 +183,22 @@ TEST(StudySpec, WhatOnlyARunWouldShowIsRefusedBeforeIt) {
   EXPECT_EQ(v[1].pointer, "/quantities/1/field");
   EXPECT_EQ(v[2].pointer, "/quantities/2/reference");
   EXPECT_EQ(v[3].pointer, "/quantities/3/reference");
+  // a component past the recorded quantity's width (pressure has 1, velocity 2 in 2D);
+  // the last component of each, and a norm, are fine
+  s = json{{"base", tank()},
+           {"axes", json::array({json{{"pointer", "/numerics/end_time"}, {"values", {0.1}}}})},
+           {"quantities", json::array({json{{"name", "p1"}, {"probe", "floor"}, {"component", 1}},
+                                       json{{"name", "v5"}, {"probe", "floor"}, {"field", "velocity"}, {"component", 5}},
+                                       json{{"name", "p0"}, {"probe", "floor"}, {"component", 0}},
+                                       json{{"name", "v1"}, {"probe", "floor"}, {"field", "velocity"}, {"component", 1}},
+                                       json{{"name", "vn"}, {"probe", "floor"}, {"field", "velocity"}, {"component", "norm"}}})}};
+  v = violations_of(s);
+  ASSERT_EQ(v.size(), 2u);
+  EXPECT_EQ(v[0].pointer, "/quantities/0/component");
+  EXPECT_NE(v[0].message.find("component 1 is beyond the 1 of probe 'floor'"), std::string::npos) << v[0].message;
+  EXPECT_EQ(v[1].pointer, "/quantities/1/component");
+  EXPECT_NE(v[1].message.find("component 5 is beyond the 2 of probe 'floor' 'velocity' (0 to 1)"), std::string::npos)
+      << v[1].message;
   // a ratio so close to 1 that two levels snap to one spacing
   s = json{{"base", tank()}, {"axes", json::array({json{{"refine", {{"levels", 3}, {"ratio", 1.0001}}}}})}};
   v = violations_of(s);
