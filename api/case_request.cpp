@@ -1,5 +1,8 @@
 #include "api/case_request.hpp"
 
+#include <cmath>
+#include <cstdlib>
+
 #include "api/validation_error.hpp"
 
 namespace liqsph::api {
@@ -39,8 +42,18 @@ void add_setting(json& patch, const std::string& setting) {
   if (eq == std::string::npos || eq == 0)
     throw ValidationError({{"", "setting", "'" + setting + "' is not NAME=VALUE (e.g. numerics.end_time=0.3)"}});
   const std::string path = setting.substr(0, eq), text = setting.substr(eq + 1);
+  if (path.find('/') != std::string::npos && path.find('.') == std::string::npos)
+    throw ValidationError({{"", "setting", "'" + path + "': members are named with '.' (numerics.end_time), not '/'"}});
   json value = json::parse(text, nullptr, false);
-  if (value.is_discarded()) value = text;
+  if (value.is_discarded()) {
+    // a number no double holds (1e400) would otherwise go in as text, and be refused as a string
+    char* end = nullptr;
+    const double number = std::strtod(text.c_str(), &end);
+    if (!text.empty() && end == text.c_str() + text.size() && std::isinf(number) &&
+        text.find_first_of("iInN") == std::string::npos)  // not 'inf', which is text
+      throw ValidationError({{"", "setting", "'" + setting + "': " + text + " is beyond the range of a double"}});
+    value = text;
+  }
   json* at = &patch;
   std::size_t start = 0;
   for (;;) {

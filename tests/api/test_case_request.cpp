@@ -79,6 +79,19 @@ TEST(CaseRequest, SettingsBuildANestedPatchWithJsonValues) {
   EXPECT_THROW(add_setting(patch, "numerics.end_time"), ValidationError);
   EXPECT_THROW(add_setting(patch, "=1"), ValidationError);
   EXPECT_THROW(add_setting(patch, "numerics..end_time=1"), ValidationError);
+  // a number past a double's range, and a JSON pointer for a name: each said as such
+  auto message = [&](const std::string& setting) {
+    try {
+      add_setting(patch, setting);
+    } catch (const ValidationError& e) {
+      return e.violations().front().message;
+    }
+    return std::string();
+  };
+  EXPECT_EQ(message("spacing=1e400"), "'spacing=1e400': 1e400 is beyond the range of a double");
+  EXPECT_EQ(message("bodies/0/box/min=[0,0]"),
+            "'bodies/0/box/min': members are named with '.' (numerics.end_time), not '/'");
+  EXPECT_EQ(message("numerics.kernel=inf_kernel"), "");  // text that is not a number stays text
 }
 
 TEST(SnapshotTimes, EveryMakesAGridThatEndsAtTheEndTime) {
