@@ -164,6 +164,7 @@ void map_numerics(const json& n, CaseSpec& spec) {
   spec.threads = int_or(n, "threads", 0, "/numerics");
   spec.max_particles = int_or<long>(n, "max_particles", 2000000L, "/numerics");
   spec.cluster_pair_loop = value_or<std::string>(n, "pair_loop", "auto") == "auto";
+  spec.pair_list_skin = value_or(n, "pair_list_skin", spec.pair_list_skin);
 }
 
 

@@ -26,9 +26,10 @@
 // same way. DualSPHysics is never vendored or downloaded here.
 //
 //   bench_dualsphysics_dam_break [--dp 0.005,0.001] [--end 0.1] [--threads 1,2]
-//       [--repeats 1] [--out bench-out] [--pair-loop auto|scalar]
+//       [--repeats 1] [--out bench-out] [--pair-loop auto|scalar] [--skin S]
 //       [--dsph-bin PATH --dsph-case PATH [--dsph-args "..."]]
 // Defaults: dp 0.005 to 2 s and 0.001 to 0.1 s (the table); --end overrides.
+// --skin sets numerics.pair_list_skin (the case's default when absent).
 #include <omp.h>
 #include <sys/resource.h>
 
@@ -55,7 +56,7 @@ namespace {
 
 constexpr double kColumn = 0.2, kTankLength = 0.8, kTankHeight = 0.4, kGravity = 9.81;
 
-nlohmann::ordered_json dam_break_case(double dp, double end_time, bool ddt, const std::string& pair_loop) {
+nlohmann::ordered_json dam_break_case(double dp, double end_time, bool ddt, const std::string& pair_loop, double skin) {
   using J = nlohmann::ordered_json;
   const double c0 = 20.0 * std::sqrt(kGravity * kColumn);
   const double margin = 6 * dp;  // room for the 3 wall layers outside the tank
@@ -86,6 +87,7 @@ nlohmann::ordered_json dam_break_case(double dp, double end_time, bool ddt, cons
                    {"time_step", {{"mode", "adaptive"}, {"cfl", 0.2}}},
                    {"pair_loop", pair_loop},
                    {"end_time", end_time}};
+  if (skin >= 0) c["numerics"]["pair_list_skin"] = skin;
   c["probes"] = J::array({{{"name", "front"}, {"type", "surge_front"}}});
   c["output"] = {{"snapshot_times", J::array()}, {"probe_interval", end_time / 20}};
   return c;
@@ -164,7 +166,7 @@ int main(int argc, char** argv) {
   // issue's comparison ran both codes with OMP_WAIT_POLICY=passive (compare_dam_break.sh)
   adopt_bounded_openmp_wait(argv);
   std::vector<double> spacings{0.005, 0.001}, thread_counts{1, 2};
-  double end_override = 0;
+  double end_override = 0, skin = -1;
   int repeats = 1;
   bool ddt = true;
   std::string out_dir = "bench-out", dsph_bin, dsph_case, dsph_args, pair_loop = "auto";
@@ -177,6 +179,8 @@ int main(int argc, char** argv) {
     else if (key == "--out") out_dir = value;
     else if (key == "--ddt") ddt = value != "off";
     else if (key == "--pair-loop") pair_loop = value;
+    else if (key == "--skin")
+      skin = std::atof(value.c_str());
     else if (key == "--dsph-bin") dsph_bin = value;
     else if (key == "--dsph-case") dsph_case = value;
     else if (key == "--dsph-args") dsph_args = value;
@@ -194,7 +198,7 @@ int main(int argc, char** argv) {
               "wall(s)", "p-steps/s", "nbrs", "front(m)", "dsph(s)", "ratio");
   for (double dp : spacings) {
     const double end_time = end_override > 0 ? end_override : dp >= 0.004 ? 2.0 : 0.1;
-    const std::string text = dam_break_case(dp, end_time, ddt, pair_loop).dump(2);
+    const std::string text = dam_break_case(dp, end_time, ddt, pair_loop, skin).dump(2);
     char name[64];
     std::snprintf(name, sizeof name, "dualsphysics-dam-break-dp%g.json", dp);
     std::ofstream(fs::path(out_dir) / name) << text << "\n";

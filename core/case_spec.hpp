@@ -315,6 +315,10 @@ struct CaseSpec {
   // numerics.pair_loop: the pair loop in SIMD lanes over cluster pairs where the case's
   // terms allow it (core/physics/pair_forces_clusters.hpp), or the scalar loop always
   bool cluster_pair_loop = true;
+  // numerics.pair_list_skin: the cluster loops' lists reach this fraction of the support
+  // further and are kept until a particle has moved half of it (core/physics/cluster_pairs.hpp,
+  // PairListEpoch); 0 forms them every step
+  double pair_list_skin = 0.05;
 
   StabilityLimits limits;
   std::vector<ProbeSpec> probes;

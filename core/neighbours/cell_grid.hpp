@@ -138,8 +138,14 @@ class CellGrid {
     std::uint32_t begin, end;
     V shift;
   };
-  // rows of the (2 kSub + 1)^D block, up to 3 runs each (the row, and its wrapped ends)
-  static constexpr int kMaxRanges = 3 * (D == 2 ? 2 * kSub + 1 : (2 * kSub + 1) * (2 * kSub + 1));
+  // rows of the (2 reach + 1)^D block of cells, up to 3 runs each (the row, and its wrapped
+  // ends); kMaxRanges for the block of one support, kMaxListRanges for the wider block of a
+  // pair list with a skin (block_ranges' reach kSub + 1, core/physics/cluster_pairs.hpp)
+  static constexpr int max_ranges(int reach) {
+    return 3 * (D == 2 ? 2 * reach + 1 : (2 * reach + 1) * (2 * reach + 1));
+  }
+  static constexpr int kMaxRanges = max_ranges(kSub);
+  static constexpr int kMaxListRanges = max_ranges(kSub + 1);
 
   // The runs of sorted() that hold the candidate neighbours of xi, for hot loops that want
   // plain indices rather than a callback. Returns the number of ranges written.
@@ -149,17 +155,20 @@ class CellGrid {
   }
 
   // The same for a run of cells along x: the cells (x0 .. ci[0], ci[1..]) and their
-  // neighbours, i.e. the candidates of every point in that run (the cluster pair list,
-  // core/physics/cluster_pairs.hpp). x0 <= ci[0], and the run plus 2 kSub cells must fit in
-  // the row along a periodic x (cells_along(0) >= ci[0] - x0 + 2 kSub + 1), or a cell would
-  // be listed twice.
-  int block_ranges(const std::array<int, D>& ci, int x0, Range* out) const {
+  // neighbours `reach` cells away, i.e. the candidates of every point in that run (the
+  // cluster pair list, core/physics/cluster_pairs.hpp), within kSub cells of one support or
+  // kSub + 1 of a support and a skin of up to half of it. x0 <= ci[0], and the run plus
+  // 2 reach cells must fit in the row along a periodic x (cells_along(0) >= ci[0] - x0 +
+  // 2 reach + 1), or a cell would be listed twice; `out` holds max_ranges(reach). Along a
+  // periodic y or z, reach kSub + 1 wraps once, onto rows with another shift, since
+  // configure() leaves at least 2 kSub + 1 cells there.
+  int block_ranges(const std::array<int, D>& ci, int x0, Range* out, int reach = kSub) const {
     int count = 0;
     std::array<int, D> off{};
-    for (int d = 1; d < D; ++d) off[d] = -kSub;
-    const int x_lo = std::max(x0 - kSub, 0), x_hi = std::min(ci[0] + kSub, n_[0] - 1);
-    const int below = periodic_[0] ? std::max(0, kSub - x0) : 0;                  // wrapped cells
-    const int above = periodic_[0] ? std::max(0, ci[0] + kSub - (n_[0] - 1)) : 0;  // at each end
+    for (int d = 1; d < D; ++d) off[d] = -reach;
+    const int x_lo = std::max(x0 - reach, 0), x_hi = std::min(ci[0] + reach, n_[0] - 1);
+    const int below = periodic_[0] ? std::max(0, reach - x0) : 0;                   // wrapped cells
+    const int above = periodic_[0] ? std::max(0, ci[0] + reach - (n_[0] - 1)) : 0;  // at each end
     while (true) {
       std::array<int, D> c{};
       V shift = V::Zero();
@@ -191,7 +200,7 @@ class CellGrid {
         }
       }
       int d = 1;
-      while (d < D && ++off[d] > kSub) off[d++] = -kSub;
+      while (d < D && ++off[d] > reach) off[d++] = -reach;
       if (d >= D) break;
     }
     return count;

@@ -30,6 +30,9 @@ struct ParticleSet {
   std::vector<double> shear_rate; // gamma-dot = sqrt(1/2 e:e) (eq. 3.26); sized with strain_rate
   // history carried by each particle (sized only when the recovery-of-rigidity module runs)
   std::vector<M> strain;          // accumulated strain tensor eps^{ab} = integral of e^{ab} dt (eq. 4.3)
+  // the positions the pair lists were formed from, at their epoch's first step (sized only
+  // with a list skin: core/physics/cluster_pairs.hpp, PairListEpoch)
+  std::vector<V> x_list;
   // constants per particle
   std::vector<double> m, rho0, B, gamma, c0;  // mass, EOS (eq. 3.23)
   std::vector<double> mu;         // dynamic viscosity; the rheology module updates it every step
@@ -58,6 +61,7 @@ struct ParticleSet {
     f("x", x); f("v", v); f("disp", disp); f("rho", rho); f("v_eval", v_eval);
     f("rho_eval", rho_eval); f("a", a); f("xsph", xsph); f("drho", drho); f("p", p);
     f("strain_rate", strain_rate); f("shear_rate", shear_rate); f("strain", strain);
+    f("x_list", x_list);
     f("m", m); f("rho0", rho0); f("B", B); f("gamma", gamma); f("c0", c0); f("mu", mu);
     f("yield_stress", yield_stress);
     f("wall_normal", wall_normal); f("wall_depth", wall_depth); f("kind", kind); f("id", id);

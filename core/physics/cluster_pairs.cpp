@@ -27,8 +27,8 @@ template <int D>
 void ClusterPairs<D>::list(std::size_t k, const CellGrid<D>& grid, double radius2, std::vector<Entry>& out) {
   const std::uint32_t a = owners[k];
   begin[k] = static_cast<std::uint32_t>(out.size());
-  typename CellGrid<D>::Range ranges[CellGrid<D>::kMaxRanges];
-  const int nr = grid.block_ranges(last_cell[a], first_x[a], ranges);
+  typename CellGrid<D>::Range ranges[CellGrid<D>::kMaxListRanges];
+  const int nr = grid.block_ranges(last_cell[a], first_x[a], ranges, reach_cells);
   bool near = has_wall[a] != 0;
   for (int rr = 0; rr < nr; ++rr) {
     if (ranges[rr].begin == ranges[rr].end) continue;

@@ -22,6 +22,27 @@
 
 namespace liqsph {
 
+// When the pair loops may keep their clusters and lists from one step to the next (Verlet
+// 1967's skin, as GROMACS keeps its cluster pair lists: Pall & Hess 2013): the lists are
+// formed with a reach of the support plus a skin, from the positions `x` of the epoch's
+// first step, and kept while the epoch lasts, which the caller ends when some particle has
+// moved half the skin since (two particles then close by at most the skin), when the slots
+// are permuted, or when a step wraps one across a periodic side. The loops still test every
+// pair against the support itself, so a kept list computes the same pairs, in the same
+// order for the whole epoch. Default (x null): formed on every call, from the particles'
+// own positions.
+template <int D>
+struct PairListEpoch {
+  const std::vector<Vec<D>>* x = nullptr;  // the positions the epoch's lists are formed from
+  const std::uint8_t* marks = nullptr;     // the grid's marks (the walls), by slot
+  long epoch = 0;                          // changes when the lists must be formed again
+  // whether the epoch starts at this evaluation, so that x is the particles' positions and
+  // the step's grid was built from them; otherwise (a run resumed inside an epoch) the
+  // layout is formed on a grid of its own built from x, to the same lists
+  bool fresh = true;
+  double skin = 0.0;  // m, at most half the support (block_ranges' reach kSub + 1)
+};
+
 template <int D>
 struct ClusterPairs {
   static constexpr int W = simd::kLanes;
@@ -56,21 +77,32 @@ struct ClusterPairs {
   // walls are targets: strain_rate_clusters.hpp). Otherwise (the pair loop) a pair with a
   // cluster of walls only is listed by the other, and two such clusters never.
   bool walls_own = false;
+  // The epoch the layout was formed for (PairListEpoch), the team size that formed its
+  // lists (each thread reads those it built), whether the next call keeps it
+  // (prepare_cluster_layout), how many times it was formed, and the grid a resumed run forms
+  // it on (cluster_layout.hpp).
+  long formed_epoch = -1;
+  int formed_threads = 0;
+  bool keep = false;
+  long formed = 0;
+  int reach_cells = CellGrid<D>::kSub;  // block_ranges' reach of the lists
+  CellGrid<D> own_grid;
 
   std::size_t clusters() const { return count.size(); }
   std::size_t slots() const { return W * count.size(); }
 
   // Whether the layout covers this grid: along a periodic x the block of a cluster's two
-  // cells and their neighbours must not wrap onto itself (cell_grid.hpp, block_ranges).
-  static bool fits(const CellGrid<D>& grid) {
-    return !grid.periodic(0) || grid.cells_along(0) >= 2 * CellGrid<D>::kSub + 3;
+  // cells and their neighbours `reach` cells away must not wrap onto itself (cell_grid.hpp,
+  // block_ranges).
+  static bool fits(const CellGrid<D>& grid, int reach = CellGrid<D>::kSub) {
+    return !grid.periodic(0) || grid.cells_along(0) >= 2 * reach + 3;
   }
 
   // Forming the clusters, from the grid's last build over P.x, row by row of cells along x
   // (rows are independent, so threads can take them): rows() rows; count_row(r) clusters
   // in row r; then, with the clusters of the rows before r counted, fill_row(r, first, ...)
-  // forms them and calls slot(s, i) for each of their slots, i = kPad in the padding; last,
-  // finish() lists the owners.
+  // forms them from the positions X (the grid's) and calls slot(s, i) for each of their
+  // slots, i = kPad in the padding; last, finish() lists the owners.
   std::uint32_t rows(const CellGrid<D>& grid) const {
     return static_cast<std::uint32_t>(grid.cell_count() / static_cast<std::size_t>(grid.cells_along(0)));
   }
@@ -107,7 +139,8 @@ struct ClusterPairs {
     slot_of.resize(n), cluster_of_rank.resize(n);
   }
   template <class Slot>
-  void fill_row(const CellGrid<D>& grid, std::uint32_t r, std::uint32_t first, const ParticleSet<D>& P, Slot&& slot) {
+  void fill_row(const CellGrid<D>& grid, std::uint32_t r, std::uint32_t first, const ParticleSet<D>& P,
+                const std::vector<Vec<D>>& X, Slot&& slot) {
     const std::uint32_t nx = static_cast<std::uint32_t>(grid.cells_along(0));
     std::uint32_t c = first - 1, last_x = 0;
     auto close = [&] {  // the padding and the cell of the last particle
@@ -122,23 +155,24 @@ struct ClusterPairs {
         ++c;
         count[c] = 0, has_fluid[c] = 0, has_wall[c] = 0, near_wall[c] = 0;
         first_x[c] = static_cast<int>(x);
-        lo[c] = P.x[i], hi[c] = P.x[i];
+        lo[c] = X[i], hi[c] = X[i];
       }
       const std::uint32_t s = static_cast<std::uint32_t>(W * c + count[c]);
       particle_at[s] = i, slot_of[i] = s, cluster_of_rank[k] = c;
       slot(s, i);
       ++count[c];
       (P.kind[i] == ParticleKind::Fluid ? has_fluid : has_wall)[c] = 1;
-      lo[c] = lo[c].cwiseMin(P.x[i]), hi[c] = hi[c].cwiseMax(P.x[i]);
+      lo[c] = lo[c].cwiseMin(X[i]), hi[c] = hi[c].cwiseMax(X[i]);
       last_x = x;
     });
     if (c != first - 1) close();
   }
   void finish(const CellGrid<D>& grid);
 
-  // The list of owners[k], into `out` (the calling thread's entries); sets its near_wall
-  // flag where a cluster with a wall lies within reach (a superset of the fluid particles
-  // with a wall particle inside the support, which is what the crossing monitor needs).
+  // The list of owners[k], into `out` (the calling thread's entries): the clusters whose
+  // boxes lie closer than sqrt(radius2), within reach_cells; sets its near_wall flag where
+  // a cluster with a wall lies within that reach (a superset of the fluid particles with a
+  // wall particle inside the support, which is what the crossing monitor needs).
   // (cluster_pairs.cpp)
   void list(std::size_t k, const CellGrid<D>& grid, double radius2, std::vector<Entry>& out);
 

@@ -85,7 +85,7 @@ void cluster_pair_forces(PairContext<D>& c) {
   if (s.partial.size() < static_cast<std::size_t>(omp_get_max_threads())) s.partial.resize(omp_get_max_threads());
   [[maybe_unused]] HydrostaticSeries series;
   if (fourtakas) series = HydrostaticSeries(P.gamma[fluid.front()] - 1.0);
-  prepare_cluster_layout(cp, grid);
+  prepare_cluster_layout(cp, grid, c.list_epoch, P.size());
   const std::int64_t n = static_cast<std::int64_t>(fluid.size());
   double* __restrict F = nullptr;
 
@@ -138,7 +138,7 @@ void cluster_pair_forces(PairContext<D>& c) {
         *field(S::kDepth) = wall_data ? P.wall_depth[i] : 0.0;
       }
     };
-    const std::int64_t n_owners = form_cluster_layout(cp, grid, P, radius2, sized, write);
+    const std::int64_t n_owners = form_cluster_layout(cp, grid, P, radius2, c.list_epoch, sized, write);
     double* __restrict mine = s.partial[t].data();
     const std::vector<typename ClusterPairs<D>::Entry>& list = cp.lists[t].entries;
 

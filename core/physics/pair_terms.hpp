@@ -129,6 +129,8 @@ struct PairContext {
   // false: the scalar loop below always (numerics.pair_loop 'scalar').
   bool clusters = true;
   ClusterScratch<D> clusters_scratch;
+  // the epoch of its lists (cluster_pairs.hpp): by default formed on every call
+  PairListEpoch<D> list_epoch;
 };
 
 // The pair loop takes each pair once (Newton's third law; issue 15): a fluid particle i

@@ -42,6 +42,7 @@ struct PrePassContext {
   bool clusters = true;
   int cluster_i = simd::kIPerWide;
   StrainClusterScratch<D> strain_clusters;
+  PairListEpoch<D> list_epoch;  // as PairContext's
 };
 
 // rho_eval_i = sum_j m_j W_ij over all neighbours, self included (eq. 3.7).

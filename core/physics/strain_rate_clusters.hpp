@@ -48,7 +48,7 @@ void cluster_strain_rate(PrePassContext<D>& c) {
   [[maybe_unused]] const double beta_max = c.beta_max;
   const Vec<D>* vel = c.viscous_velocity ? c.viscous_velocity : P.v_eval.data();
   if (s.partial.size() < static_cast<std::size_t>(omp_get_max_threads())) s.partial.resize(omp_get_max_threads());
-  prepare_cluster_layout(cp, grid);
+  prepare_cluster_layout(cp, grid, c.list_epoch, P.size());
   const std::int64_t n = static_cast<std::int64_t>(targets.size());
   double* __restrict F = nullptr;
 
@@ -86,7 +86,7 @@ void cluster_strain_rate(PrePassContext<D>& c) {
         *field(S::kDepth) = wall ? P.wall_depth[i] : 0.0;
       }
     };
-    const std::int64_t n_owners = form_cluster_layout(cp, grid, P, radius2, sized, write);
+    const std::int64_t n_owners = form_cluster_layout(cp, grid, P, radius2, c.list_epoch, sized, write);
     double* __restrict mine = s.partial[t].data();
     const auto& list = cp.lists[t].entries;
 

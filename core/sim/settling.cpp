@@ -113,6 +113,7 @@ void Simulation<D>::settle(const SettlingSpec& s) {
   if (!gave_up.empty()) {
     P_ = std::move(*built);  // the built state, slots and all (as load_state restores one)
     index_slots();
+    list_epoch_running_ = false;
     grid_.build(P_.x, wall_marks());
     time_ = 0.0;
     steps_ = 0;

@@ -121,6 +121,9 @@ class Simulation {
   // numerics.pair_loop is 'auto'. It may still take the scalar loop on a step where the
   // clusters do not apply (a periodic x too short, materials of two gammas under Fourtakas).
   bool uses_cluster_pair_loop() const { return pair_ctx_.clusters && cluster_pair_loop_covers(spec_.kernel, pair_mask_); }
+  // How many times the cluster pair loop has formed its clusters and lists (once per step
+  // without a list skin; numerics.pair_list_skin)
+  long pair_lists_formed() const { return pair_ctx_.clusters_scratch.pairs.formed; }
   // Why the built state is not a scene at rest in equilibrium, "" when it is (what an
   // "auto" initial settling asks before it settles; core/sim/settling.cpp).
   std::string at_rest_reason() const;
@@ -240,6 +243,15 @@ class Simulation {
   std::optional<ModuleClock> xsph_velocity_;
   double xsph_drift_ = 1.0;
   ModuleClock monitor_clock_{"monitors"};
+
+  // The cluster loops' pair-list epoch (core/physics/cluster_pairs.hpp, PairListEpoch): the
+  // skin (m; 0: lists formed every step), whether an epoch runs (false after the slots are
+  // permuted or the state replaced), and the epoch both contexts get. P_.x_list holds its
+  // first positions.
+  double list_skin_ = 0.0;
+  bool list_epoch_running_ = false;
+  PairListEpoch<D> list_epoch_;
+  void advance_pair_list_epoch();  // at each evaluation, after the grid (simulation_step.cpp)
 
   double time_ = 0.0, last_dt_ = 0.0, dt_clamp_ = 0.0;
   std::string settling_summary_;

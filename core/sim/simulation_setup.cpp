@@ -1,4 +1,5 @@
 // Simulation<D>: building particles from the case and compiling the pipeline.
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -6,6 +7,7 @@
 #include "core/error.hpp"
 #include "core/fields.hpp"
 #include "core/kernels/kernels.hpp"
+#include "core/physics/lane_kernels.hpp"
 #include "core/scene/fill.hpp"
 #include "core/scene/hydrostatic.hpp"
 #include "core/scene/initial_fields.hpp"
@@ -201,6 +203,7 @@ void Simulation<D>::reorder_by_cell() {
   grid_.build(P_.x, wall_marks());
   P_.reorder(grid_.sorted());
   index_slots();
+  list_epoch_running_ = false;  // the lists name slots
 }
 
 template <int D>
@@ -336,6 +339,14 @@ void Simulation<D>::compile_pipeline() {
   pre_ctx_.walls_strained = !no_slip_extrapolation_;
   pre_ctx_.clusters = spec_.cluster_pair_loop;  // numerics.pair_loop, as the pair loop's  // as index_slots fills strained_
   pre_ctx_.beta_max = spec_.walls.morris_beta_max;
+  // The lists' skin, where a cluster loop may run and the grid leaves room for its wider
+  // block (ClusterPairs::fits with kSub + 1 cells: a periodic x of 9 cells or more). At most
+  // half the support: the block reaches kSub + 1 cells of half a support.
+  if (spec_.cluster_pair_loop && spec_.pair_list_skin > 0 && kernel_has_lanes(spec_.kernel) &&
+      ClusterPairs<D>::fits(grid_, CellGrid<D>::kSub + 1)) {
+    list_skin_ = std::min(spec_.pair_list_skin, 0.5) * support_ * h_;
+    P_.x_list.assign(P_.size(), Vec<D>::Zero());
+  }
 
   if (walls_) {
     if (spec_.walls.lennard_jones) {

@@ -2,7 +2,8 @@
 //
 // What a step reads from the steps before it, and so what is saved:
 //   - every per-particle array, in the current slot order (ParticleSet::for_each_array,
-//     so an array added there is saved without a change here);
+//     so an array added there is saved without a change here), with x_list, the first
+//     positions of the pair lists' epoch (simulation_step.cpp, advance_pair_list_epoch);
 //   - time, step count (the reorder cadence, every 16 steps, keys off it), last dt, the
 //     pending dt clamp and the monitors (the adaptive dt is computed from them);
 //   - the last wall crossing, the module clocks and the implicit viscosity solve's CG
@@ -129,6 +130,11 @@ void Simulation<D>::load_state(const CheckpointReader& in) {
 
   index_slots();
   grid_.build(P_.x, wall_marks());
+  // The epoch of the pair lists goes on from the saved first positions (P_.x_list): the
+  // lists formed at construction are another epoch's, and the next evaluation forms them
+  // again from x_list, on a grid of their own, to the lists the run had.
+  list_epoch_running_ = list_skin_ > 0;
+  ++list_epoch_.epoch;
   apply_base_motion(time_);  // the body force of the saved state's last evaluation
 
   ModuleClock* clocks[] = {&kick_drift_, &neighbours_, summation_ ? &*summation_ : nullptr,

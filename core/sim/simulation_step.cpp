@@ -13,9 +13,44 @@ namespace {
 constexpr int kReorderInterval = 16;  // steps between memory reorders by cell
 }  // namespace
 
+// A new epoch of the pair lists where none runs (the first evaluation, or the slots
+// permuted: reorder_by_cell), or where a particle has moved half the skin since the epoch's
+// first positions: two particles then close by at most the skin, which the lists' reach
+// covers. A wrap across a periodic side is a jump of a period, so it starts one too (the
+// lists hold the image shifts). The largest displacement is a max: the same on any thread
+// count, so a resumed run starts its epochs on the same steps (P_.x_list is saved).
+template <int D>
+void Simulation<D>::advance_pair_list_epoch() {
+  if (list_skin_ <= 0) return;
+  const std::vector<Vec<D>>& x = P_.x;
+  std::vector<Vec<D>>& first = P_.x_list;
+  bool starts = !list_epoch_running_ || first.size() != x.size();
+  if (!starts) {
+    const std::int64_t n = static_cast<std::int64_t>(x.size());
+    double worst = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : worst) if (n >= kLightLoopMinParallel)
+    for (std::int64_t i = 0; i < n; ++i) worst = std::max(worst, (x[i] - first[i]).squaredNorm());
+    starts = worst > 0.25 * list_skin_ * list_skin_;
+  }
+  if (starts) {
+    first = x;
+    ++list_epoch_.epoch;
+    list_epoch_running_ = true;
+  }
+  list_epoch_.fresh = starts;
+  list_epoch_.x = &first;
+  list_epoch_.marks = wall_marks();
+  list_epoch_.skin = list_skin_;
+  pair_ctx_.list_epoch = list_epoch_;
+  pre_ctx_.list_epoch = list_epoch_;
+}
+
 template <int D>
 void Simulation<D>::evaluate_forces() {
-  neighbours_.run([&] { grid_.build(P_.x, wall_marks()); });
+  neighbours_.run([&] {
+    grid_.build(P_.x, wall_marks());
+    advance_pair_list_epoch();
+  });
   if (summation_) summation_->run([&] { summation_density<D>(pre_ctx_); });
   if (wall_velocity_) wall_velocity_->run([&] { wall_treatment_->velocity_pass(wall_ctx_); });
   if (strain_) strain_->run([&] { strain_rate<D>(pre_ctx_); });

@@ -137,6 +137,7 @@ std::map<std::string, Row> rows() {
       [](const CaseSpec& s) { return json(s.max_particles); });
   add("/numerics/pair_loop", json::object(),
       [](const CaseSpec& s) { return json(s.cluster_pair_loop ? "auto" : "scalar"); });
+  add("/numerics/pair_list_skin", json::object(), [](const CaseSpec& s) { return json(s.pair_list_skin); });
   add("/numerics/initial_settling/oneOf/duration", {{"numerics", {{"initial_settling", json::object()}}}},
       [](const CaseSpec& s) { return json(s.initial_settling->duration); });
   add("/numerics/initial_settling/oneOf/damping_time", {{"numerics", {{"initial_settling", json::object()}}}},

@@ -31,3 +31,8 @@ liqsph_test(sim_cluster_pair_test LABEL unit
 liqsph_test(sim_strain_symmetry_test LABEL unit
   SOURCES strain_symmetry_test.cpp
   LIBS liqsph_core liqsph_api)
+
+# Issue 15: the cluster loops' pair lists kept across steps within a skin.
+liqsph_test(sim_pair_list_epoch_test LABEL unit
+  SOURCES pair_list_epoch_test.cpp
+  LIBS liqsph_core liqsph_api)

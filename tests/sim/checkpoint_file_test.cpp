@@ -122,6 +122,7 @@ TEST(CheckpointFile, EveryParticleArrayRoundTripsBitForBit) {
   P.shear_rate.assign(n, 0.0);
   P.strain.assign(n, Mat<3>::Zero());
   P.yield_stress.assign(n, 0.0);
+  P.x_list.assign(n, Vec<3>::Zero());
   // Distinct, non-round values in every component of every array (kind: alternate).
   double value = 0.1;
   int counter = 0;

@@ -146,13 +146,7 @@ void compare_all(const Simulation<D>& sim, const ParticleSet<D>& state, const st
   (one(std::integral_constant<unsigned, kMasks[Ms]>{}), ...);
 }
 
-// A shipped case with no snapshots and no settling (the stirring replaces the settled state)
-CaseSpec bare_case(const std::string& file) {
-  CaseSpec spec = testing::load_case(file);
-  spec.output.snapshot_times.clear();
-  spec.initial_settling.reset();
-  return spec;
-}
+using testing::bare_case;
 
 template <int D>
 ParticleSet<D> stepped_and_stirred(Simulation<D>& sim, const std::string& file, int steps, double speed) {

@@ -5,10 +5,20 @@
 // term is far from zero.
 #include <cmath>
 #include <cstdint>
+#include <string>
 
 #include "core/sim/simulation.hpp"
+#include "tests/validation/case_files.hpp"
 
 namespace liqsph::testing {
+
+// A shipped case with no snapshots and no settling (the stirring replaces the settled state)
+inline CaseSpec bare_case(const std::string& file) {
+  CaseSpec spec = load_case(file);
+  spec.output.snapshot_times.clear();
+  spec.initial_settling.reset();
+  return spec;
+}
 
 // Deterministic stirring: values that vary from particle to particle.
 inline double wobble(std::uint32_t i, int salt) { return std::sin(0.7 * i + 1.3 * salt); }
