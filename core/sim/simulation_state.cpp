@@ -135,6 +135,16 @@ void Simulation<D>::load_state(const CheckpointReader& in) {
   // again from x_list, on a grid of their own, to the lists the run had.
   list_epoch_running_ = list_skin_ > 0;
   ++list_epoch_.epoch;
+  // The contexts carry it at once: a loop run before the next step (a force probe's pass;
+  // run_case takes no outputs there today) forms the lists from x_list too, not keeping the
+  // constructor's.
+  if (list_epoch_running_) {
+    list_epoch_.fresh = false;
+    list_epoch_.x = &P_.x_list;
+    list_epoch_.marks = wall_marks();
+    pair_ctx_.list_epoch = list_epoch_;
+    pre_ctx_.list_epoch = list_epoch_;
+  }
   apply_base_motion(time_);  // the body force of the saved state's last evaluation
 
   ModuleClock* clocks[] = {&kick_drift_, &neighbours_, summation_ ? &*summation_ : nullptr,

@@ -19,8 +19,10 @@
 #include "core/kernels/kernels.hpp"
 #include "core/physics/pair_forces_clusters.hpp"
 #include "core/physics/pre_pass.hpp"
+#include "core/sim/checkpoint.hpp"
 #include "core/sim/simulation.hpp"
 #include "tests/sim/pair_reference.hpp"
+#include "tests/sim/scratch_dir.hpp"
 #include "tests/sim/stirred_state.hpp"
 #include "tests/validation/case_files.hpp"
 
@@ -231,6 +233,33 @@ TEST(PairListEpoch, TheDefaultSkinKeepsTheListsAndAgreesWithNone) {
   EXPECT_GT(vmax, 0.05);  // the column is falling
   EXPECT_LT(dx, 1e-12);
   EXPECT_LT(dv, 1e-9 * vmax);
+}
+
+// A run resumed inside an epoch: a pair loop before its first step (the force probe's pass
+// with and without a wall body) runs on the epoch's lists, formed again from x_list, as the
+// uninterrupted run's are, and not on the lists of the state the constructor built.
+TEST(PairListEpoch, AResumedRunsPairLoopBeforeItsFirstStepTakesTheEpochsLists) {
+  CaseSpec spec = bare_case("dam-break.json");
+  spec.threads = 1;
+  spec.walls.sph_interaction = true;
+  const testing::ScratchDir dir("epoch");
+  Simulation<2> original(spec);
+  // far enough for the column to have moved since the built state, inside an epoch
+  const long formed_before = original.pair_lists_formed();
+  for (int k = 0; k < 500; ++k) ASSERT_FALSE(original.step().has_value()) << k;
+  ASSERT_LT(original.pair_lists_formed() - formed_before, 500);
+  {
+    CheckpointWriter w(dir / "s.ckpt", spec);
+    original.save_state(w);
+    w.commit();
+  }
+  Simulation<2> restored(spec);
+  CheckpointReader r(dir / "s.ckpt");
+  r.require_case(spec);
+  restored.load_state(r);
+  const Vec<2> a = original.wall_body_force(1), b = restored.wall_body_force(1);
+  EXPECT_GT(a.norm(), 0.0);
+  EXPECT_EQ(a, b);
 }
 
 }  // namespace
