@@ -8,8 +8,10 @@
 // layout formed at its start is kept, and only the fields are written again.
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "core/physics/cluster_pairs.hpp"
 
@@ -87,10 +89,18 @@ std::int64_t form_cluster_layout(ClusterPairs<D>& cp, const CellGrid<D>& step_gr
     ++cp.formed;
   }
   const std::int64_t n_owners = static_cast<std::int64_t>(cp.owners.size());
-  auto& list = cp.lists[t].entries;
+  auto& mine = cp.lists[t];
+  auto& list = mine.entries;
   list.clear();
-#pragma omp for schedule(static)
-  for (std::int64_t k = 0; k < n_owners; ++k) cp.list(static_cast<std::size_t>(k), grid, list_radius2, list);
+  std::uint32_t lo = std::numeric_limits<std::uint32_t>::max(), hi = 0;
+#pragma omp for schedule(static) nowait
+  for (std::int64_t k = 0; k < n_owners; ++k) {
+    cp.list(static_cast<std::size_t>(k), grid, list_radius2, list);
+    lo = std::min(lo, cp.owners[k]), hi = std::max(hi, cp.owners[k]);
+  }
+  for (const auto& e : list) lo = std::min(lo, e.cluster), hi = std::max(hi, e.cluster);
+  mine.reach_lo = lo, mine.reach_hi = hi;
+#pragma omp barrier
   return n_owners;
 }
 

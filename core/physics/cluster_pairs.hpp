@@ -69,6 +69,11 @@ struct ClusterPairs {
   std::vector<std::uint32_t> begin, end;
   struct alignas(64) ThreadList {  // a cache line apart: each thread appends to its own
     std::vector<Entry> entries;
+    // The lowest and highest cluster its owners and entries name: the only clusters whose
+    // partial sums the thread's pair loop writes, so that the sums' reduction skips the
+    // other threads' zeros elsewhere (with 2 threads, all but a band of rows between them)
+    std::uint32_t reach_lo = std::numeric_limits<std::uint32_t>::max(), reach_hi = 0;
+    bool reaches(std::uint32_t cluster) const { return cluster >= reach_lo && cluster <= reach_hi; }
   };
   std::vector<ThreadList> lists;
   std::array<Vec<D>, 27> shifts{};  // by code sum_d (sign_d + 1) 3^d

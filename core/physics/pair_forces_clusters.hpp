@@ -341,13 +341,15 @@ void cluster_pair_forces(PairContext<D>& c) {
       }
     }
 
-    // the partial sums of every thread, cleared as they are read
+    // the partial sums of the threads that reach the slot, cleared as they are read (the
+    // others' are zero there: skipping them leaves every sum's bits as they were)
 #pragma omp for schedule(static)
     for (std::int64_t k = 0; k < n; ++k) {
       const std::uint32_t i = fluid[k];
       const std::size_t si = cp.slot_of[i];
       double sum[SS] = {};
       for (int u = 0; u < threads; ++u) {
+        if (!cp.lists[u].reaches(static_cast<std::uint32_t>(si / W))) continue;  // its sums are zero here
         double* p = s.partial[u].data() + at(si, 0, SS);
         for (int q = 0; q < SS; ++q) sum[q] += p[W * q], p[W * q] = 0.0;
       }

@@ -164,13 +164,15 @@ void cluster_strain_rate(PrePassContext<D>& c) {
       }
     }
 
-    // the partial sums of every thread, cleared as they are read
+    // the partial sums of the threads that reach the slot, cleared as they are read (the
+    // others' are zero there)
 #pragma omp for schedule(static)
     for (std::int64_t k = 0; k < n; ++k) {
       const std::uint32_t i = targets[k];
       const std::size_t si = cp.slot_of[i];
       Mat<D> grad = Mat<D>::Zero();
       for (int u = 0; u < threads; ++u) {
+        if (!cp.lists[u].reaches(static_cast<std::uint32_t>(si / W))) continue;  // its sums are zero here
         double* p = s.partial[u].data() + at(si, 0, SS);
         for (int q = 0; q < SS; ++q) grad(q / D, q % D) += p[W * q], p[W * q] = 0.0;
       }

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <utility>
 
@@ -196,6 +197,34 @@ TEST(ClusterPairs, FourtakasPastTheSeriesTakesTheClosedForm) {
       EXPECT_LT(g.drho, 1e-10) << threads;
       EXPECT_TRUE(g.took_clusters);
     }
+}
+
+// The reduction reads a thread's partial sums only over the clusters its lists reach
+// (ClusterPairs::ThreadList::reaches). On 2 threads each thread's band must leave out part of
+// the clusters, so that the skip is taken, and still cover every cluster its pair loop wrote:
+// every partial is zero after the call (one left out would also show in the rates, above).
+TEST(ClusterPairs, EachThreadsSumsAreReadOverItsBandAndLeftZero) {
+  Simulation<2> sim(bare_case("gravity-flow-bingham.json"));
+  const ParticleSet<2> state = stepped_and_stirred(sim, "gravity-flow-bingham.json", 30, 0.2);
+  using K = kernels::WendlandC2<2>;
+  constexpr unsigned mask = kContinuity | kArtificialViscosity | kDensityDiffusion | kXsph;
+  ParticleSet<2> fast = state;
+  PairContext<2> c = context_for(sim, fast, K::support(), false);
+  omp_set_num_threads(2);
+  cluster_pair_forces<2, K, mask>(c);
+  omp_set_num_threads(1);
+  const ClusterPairs<2>& cp = c.clusters_scratch.pairs;
+  ASSERT_EQ(cp.formed_threads, 2);
+  const std::uint32_t clusters = static_cast<std::uint32_t>(cp.clusters());
+  for (int t = 0; t < 2; ++t) {
+    const auto& band = cp.lists[t];
+    std::printf("  thread %d reaches clusters %u to %u of %u\n", t, band.reach_lo, band.reach_hi, clusters);
+    EXPECT_LE(band.reach_lo, band.reach_hi);
+    EXPECT_LT(band.reach_hi - band.reach_lo + 1, clusters) << "thread " << t << " reaches every cluster";
+    for (const auto& e : band.entries) EXPECT_TRUE(band.reaches(e.cluster)) << "thread " << t;
+  }
+  for (const auto& p : c.clusters_scratch.partial)
+    EXPECT_EQ(std::count_if(p.begin(), p.end(), [](double v) { return v != 0.0; }), 0);
 }
 
 // The loop declines what it does not cover, and the scalar loop runs instead: a Fourtakas
