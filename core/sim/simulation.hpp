@@ -252,6 +252,9 @@ class Simulation {
   bool list_epoch_running_ = false;
   PairListEpoch<D> list_epoch_;
   void advance_pair_list_epoch();  // at each evaluation, after the grid (simulation_step.cpp)
+  // the epoch into both cluster loops' contexts; fresh: it starts at this evaluation, on
+  // the step's grid (else a resume inside it: the loops form it on a grid of their own)
+  void publish_pair_list_epoch(bool fresh);
 
   double time_ = 0.0, last_dt_ = 0.0, dt_clamp_ = 0.0;
   std::string settling_summary_;

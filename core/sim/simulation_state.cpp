@@ -138,13 +138,7 @@ void Simulation<D>::load_state(const CheckpointReader& in) {
   // The contexts carry it at once: a loop run before the next step (a force probe's pass;
   // run_case takes no outputs there today) forms the lists from x_list too, not keeping the
   // constructor's.
-  if (list_epoch_running_) {
-    list_epoch_.fresh = false;
-    list_epoch_.x = &P_.x_list;
-    list_epoch_.marks = wall_marks();
-    pair_ctx_.list_epoch = list_epoch_;
-    pre_ctx_.list_epoch = list_epoch_;
-  }
+  if (list_epoch_running_) publish_pair_list_epoch(false);
   apply_base_motion(time_);  // the body force of the saved state's last evaluation
 
   ModuleClock* clocks[] = {&kick_drift_, &neighbours_, summation_ ? &*summation_ : nullptr,
@@ -173,7 +167,9 @@ std::size_t Simulation<D>::state_bytes() const {
       [&](const char*, const auto& f) { bytes += f.capacity() * sizeof(f[0]); });
   // the cell grid: an offset per cell, and a cell index, a slot, a rank and a wall count per
   // particle
-  bytes += (grid_.cell_count() + 1) * sizeof(std::uint32_t) + 4 * P_.size() * sizeof(std::uint32_t);
+  const std::size_t grid_bytes =
+      (grid_.cell_count() + 1) * sizeof(std::uint32_t) + 4 * P_.size() * sizeof(std::uint32_t);
+  bytes += grid_bytes;
   // the pair loop's scratch, as it will be once it has run: the cluster loop's
   // (core/physics/cluster_pairs.hpp), or the scalar loop's (core/physics/pair_terms.hpp):
   // three doubles per particle and one partial sum per thread and particle
@@ -187,6 +183,9 @@ std::size_t Simulation<D>::state_bytes() const {
     bytes += StrainClusterScratch<D>::estimated_bytes(P_.size(), threads, pre_ctx_.wall_extrapolation);
   else if (strain_)
     bytes += P_.size() * threads * sizeof(Mat<D>);
+  // a run resumed inside a pair-list epoch forms each cluster loop's lists on a grid of its
+  // own (ClusterPairs::own_grid, cluster_layout.hpp): a copy of the grid above for each
+  if (list_skin_ > 0) bytes += grid_bytes * (strain_ ? 2 : 1);
   // the reorder's scratch: one buffer of the widest element type
   bytes += P_.size() * sizeof(Mat<D>);
   return bytes;

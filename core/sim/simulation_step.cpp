@@ -37,8 +37,13 @@ void Simulation<D>::advance_pair_list_epoch() {
     ++list_epoch_.epoch;
     list_epoch_running_ = true;
   }
-  list_epoch_.fresh = starts;
-  list_epoch_.x = &first;
+  publish_pair_list_epoch(starts);
+}
+
+template <int D>
+void Simulation<D>::publish_pair_list_epoch(bool fresh) {
+  list_epoch_.fresh = fresh;
+  list_epoch_.x = &P_.x_list;
   list_epoch_.marks = wall_marks();
   list_epoch_.skin = list_skin_;
   pair_ctx_.list_epoch = list_epoch_;
@@ -277,13 +282,14 @@ std::optional<StopReason> Simulation<D>::step() {
 }
 
 // The class is instantiated in simulation_setup.cpp; these are the members defined here.
-#define LIQSPH_STEP_MEMBERS(D)                                  \
-  template void Simulation<D>::evaluate_forces();               \
-  template void Simulation<D>::apply_base_motion(double);       \
-  template double Simulation<D>::stable_dt() const;             \
+#define LIQSPH_STEP_MEMBERS(D)                                     \
+  template void Simulation<D>::evaluate_forces();                  \
+  template void Simulation<D>::apply_base_motion(double);          \
+  template double Simulation<D>::stable_dt() const;                \
   template TimeStepBounds Simulation<D>::time_step_bounds() const; \
-  template double Simulation<D>::next_dt() const;               \
-  template std::optional<StopReason> Simulation<D>::step();
+  template double Simulation<D>::next_dt() const;                  \
+  template std::optional<StopReason> Simulation<D>::step();        \
+  template void Simulation<D>::publish_pair_list_epoch(bool);
 LIQSPH_STEP_MEMBERS(2)
 LIQSPH_STEP_MEMBERS(3)
 #undef LIQSPH_STEP_MEMBERS
