@@ -48,6 +48,13 @@ Reply no_such_study(const std::string& id) {
   return problem(http::status::not_found, "no-such-study", "No such study", "no study '" + id + "'");
 }
 
+// as a dismissed job answers (router.cpp, dismissed_job): gone, with what to do instead
+Reply dismissed_study(const std::string& id) {
+  return problem(http::status::gone, "study-dismissed", "Study dismissed",
+                 "study '" + id + "' was dismissed (DELETE /studies/" + id +
+                     "), and its members with it: their results were freed; submit the study again to recompute them");
+}
+
 // The study as the client sees it: overall status, members, the table so far.
 json study_json(Ctx& c, const StudyRow& row) {
   const StudyState st = study_state(c.svc, row, c.base());
@@ -195,6 +202,7 @@ Reply submit_study_text(Ctx& c, const std::string& text) {
 Reply study_status(Ctx& c, const std::string& id) {
   const auto row = visible_study(c, id);
   if (!row) return no_such_study(id);
+  if (row->dismissed) return dismissed_study(id);
   return json_reply(study_json(c, *row));
 }
 
@@ -219,6 +227,7 @@ Reply study_list(Ctx& c) {
 Reply study_table_csv(Ctx& c, const std::string& id) {
   const auto row = visible_study(c, id);
   if (!row) return no_such_study(id);
+  if (row->dismissed) return dismissed_study(id);
   const StudyState st = study_state(c.svc, *row, c.base());
   Reply r;
   r.content_type = "text/csv; charset=utf-8";
@@ -229,6 +238,7 @@ Reply study_table_csv(Ctx& c, const std::string& id) {
 Reply study_plot(Ctx& c, const std::string& id, const std::string& file) {
   const auto row = visible_study(c, id);
   if (!row) return no_such_study(id);
+  if (row->dismissed) return dismissed_study(id);
   const StudyState st = study_state(c.svc, *row, c.base());
   const json table = api::study_table_json(st.study, st.rows);
   const std::string name = file.ends_with(".svg") ? file.substr(0, file.size() - 4) : file;
@@ -247,6 +257,7 @@ Reply study_plot(Ctx& c, const std::string& id, const std::string& file) {
 Reply study_events(Ctx& c, const std::string& id) {
   const auto row = visible_study(c, id);
   if (!row) return no_such_study(id);
+  // still answers once dismissed, as a job's stream does: a client following it gets its end
   if (auto f = c.query.find("format"); f != c.query.end() && f->second != "sse")
     return problem(http::status::bad_request, "bad-query", "Unknown format", "a study's stream is sse only");
   StreamStart s;
@@ -261,9 +272,7 @@ Reply study_events(Ctx& c, const std::string& id) {
 Reply study_dismiss(Ctx& c, const std::string& id) {
   const auto row = visible_study(c, id);
   if (!row) return no_such_study(id);
-  if (row->dismissed)
-    return problem(http::status::gone, "study-dismissed", "Study dismissed",
-                   "study '" + id + "' was dismissed, and its members with it");
+  if (row->dismissed) return dismissed_study(id);
   for (const auto& m : c.svc.store.study_members(id))
     if (m.job.status != "dismissed") (void)job_dismiss(c, m.job.id);
   c.svc.store.mark_study_dismissed(id);

@@ -47,7 +47,7 @@ int study_usage(bool asked) {
                "  --server: submit it to a liqsphd daemon (POST /studies), wait, print the table and\n"
                "  write it to DIR/study.json (--token, else $LIQSPH_TOKEN).\n"
                "exit codes: 0 every member completed, 1 usage/io error, 2 invalid study,\n"
-               "            3 a member stopped unstable\n");
+               "            3 a member stopped unstable, 4 the study was dismissed (--server)\n");
   return asked ? kExitOk : kExitUsage;
 }
 
@@ -144,6 +144,11 @@ int run_on_server(const std::string& text, const std::string& server, const std:
     if (status != "accepted" && status != "running") break;
     std::this_thread::sleep_for(std::chrono::seconds(1));
     const HttpResponse g = client.request("GET", "/studies/" + id);
+    if (g.status == 410) {  // dismissed meanwhile (DELETE /studies/{id}): its results are gone
+      std::printf("  dismissed\n");
+      std::fprintf(stderr, "study %s was dismissed while it ran; nothing was written\n", id.c_str());
+      return kExitCancelled;
+    }
     if (g.status != 200) {
       std::fprintf(stderr, "error: GET /studies/%s answered %d\n", id.c_str(), g.status);
       return kExitUsage;

@@ -173,11 +173,18 @@ class Client:
         return self._json("DELETE", "/studies/" + urllib.parse.quote(str(study_id), safe=""))
 
     def wait_study(self, study_id, timeout=None, poll=1.0):
-        """Polls GET /studies/{id} until no member is queued or running. Returns the study;
+        """Polls GET /studies/{id} until no member is queued or running. Returns the study
+        (a dismissed one as {"studyID", "status": "dismissed", "message"}: its table is gone);
         raises TimeoutError."""
         deadline = None if timeout is None else time.monotonic() + timeout
         while True:
-            s = self.study(study_id)
+            try:
+                s = self.study(study_id)
+            except LiqsphError as e:
+                if e.status != 410:
+                    raise
+                # Dismissed meanwhile: the study is gone (410), as a dismissed job is.
+                return {"studyID": study_id, "status": "dismissed", "message": str(e)}
             if s.get("status") not in ("accepted", "running"):
                 return s
             if deadline is not None and time.monotonic() + poll > deadline:

@@ -94,6 +94,8 @@ class Stub(http.server.BaseHTTPRequestHandler):
                 return self._problem(410, "Job dismissed", "job 'j1' was dismissed")
             return self._send(200, {"jobID": "j1", "status": status, "progress": 100 if status == "successful" else 40},
                               headers=[("Retry-After", "0")])
+        if self.path == "/studies/s2":  # dismissed by someone else
+            return self._problem(410, "Study dismissed", "study 's2' was dismissed")
         if self.path == "/studies/s1":
             s["study_polls"] = s.get("study_polls", 0) + 1
             return self._send(200, STUDY_DONE if s["study_polls"] >= 2 else STUDY_RUNNING)
@@ -279,6 +281,11 @@ class StudyClientTest(unittest.TestCase):
         rows = self.client.table("s1")
         self.assertEqual(rows, [{"member": 0, "spacing": 5e-05, "outcome": "completed", "particles": 200,
                                  "wall_seconds": 0.3, "linf_error": 0.0035, "linf_error_error": 0.0035}])
+
+    def test_wait_study_ends_on_a_dismissed_study(self):
+        done = self.client.wait_study("s2", timeout=10, poll=0.01)
+        self.assertEqual(done["status"], "dismissed")
+        self.assertIn("dismissed", done["message"])
 
     def test_study_events_resume_with_last_event_id(self):
         events = list(self.client.study_events("s1"))

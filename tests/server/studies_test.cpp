@@ -72,8 +72,20 @@ TEST(Studies, APoiseuilleStudySurvivesKillDashNineAndObservesSecondOrder) {
   // DELETE dismisses every member
   EXPECT_EQ(d->del("/studies/" + id).status, 200);
   for (const auto& j : jobs) EXPECT_EQ(d->get("/jobs/" + j).status, 410);
-  EXPECT_EQ(d->get("/studies/" + id).json()["status"], "dismissed");
+  // then the study is gone, as a dismissed job is: its status, table and plots (its stream
+  // still answers, as a job's does, so that a follower gets its end)
+  const auto gone = d->get("/studies/" + id);
+  EXPECT_EQ(gone.status, 410);
+  EXPECT_EQ(gone.json()["type"].get<std::string>().find("study-dismissed") != std::string::npos, true) << gone.body;
+  EXPECT_EQ(d->get("/studies/" + id + "/table.csv").status, 410);
+  EXPECT_EQ(d->get("/studies/" + id + "/plots/error-vs-wall.svg").status, 410);
   EXPECT_EQ(d->del("/studies/" + id).status, 410);
+  // the list still names it where asked to, as dismissed
+  const auto with_dismissed = d->get("/studies?dismissed=true").json()["studies"];
+  const auto it =
+      std::find_if(with_dismissed.begin(), with_dismissed.end(), [&](const auto& s) { return s["studyID"] == id; });
+  ASSERT_NE(it, with_dismissed.end()) << with_dismissed.dump();
+  EXPECT_EQ((*it)["status"], "dismissed");
   EXPECT_EQ(d->terminate(), 0);
   fs::remove_all(root);
 }
