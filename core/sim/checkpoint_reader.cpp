@@ -121,11 +121,17 @@ void CheckpointReader::fail(const std::string& what) const {
 void CheckpointReader::require_case(const CaseSpec& spec) const {
   const std::uint64_t h = liqsph::case_hash(spec.source_json);
   if (h != case_hash_) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "was written for case '%s' (case hash %016llx), not for case '%s' (hash %016llx)",
-                  case_name_.c_str(), static_cast<unsigned long long>(case_hash_), spec.name.c_str(),
-                  static_cast<unsigned long long>(h));
-    fail(std::string(buf) + "; a run resumes only from a checkpoint of the same case JSON");
+    char hashes[96];
+    std::snprintf(hashes, sizeof hashes, "case hash %016llx there, %016llx here",
+                  static_cast<unsigned long long>(case_hash_), static_cast<unsigned long long>(h));
+    // the same name with other JSON (an edited member) is named once, as another version
+    const std::string which =
+        case_name_ == spec.name
+            ? "was written for another version of case '" + case_name_ + "' (its JSON differs: " + hashes + ")"
+            : "was written for case '" + case_name_ + "', not for case '" + spec.name + "' (" + hashes + ")";
+    fail(which +
+         "; a run resumes only from a checkpoint of the same case JSON: restore that JSON, or start the "
+         "run again without the checkpoint");
   }
   if (dimension_ != spec.dimension) fail("dimension differs from the case");
 }

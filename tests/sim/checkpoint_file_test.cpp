@@ -245,7 +245,11 @@ TEST(SimulationState, CheckpointOfAnotherCaseIsRefused) {
   // The same case name with other JSON (a changed end time) is another case too.
   CaseSpec edited = dam;
   edited.source_json.replace(edited.source_json.find("0.4717"), 6, "0.5000");
-  EXPECT_NE(error_of([&] { r.require_case(edited); }).find("same case JSON"), std::string::npos);
+  const std::string edited_msg = error_of([&] { r.require_case(edited); });
+  EXPECT_NE(edited_msg.find("same case JSON"), std::string::npos) << edited_msg;
+  // named once, as another version of itself
+  EXPECT_NE(edited_msg.find("another version of case 'dam-break' (its JSON differs"), std::string::npos) << edited_msg;
+  EXPECT_EQ(edited_msg.find("not for case"), std::string::npos) << edited_msg;
   EXPECT_NO_THROW(r.require_case(dam));
 }
 
