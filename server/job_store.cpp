@@ -321,9 +321,12 @@ std::optional<JobStore::Dismissal> JobStore::dismiss(const std::string& id) {
     q.reset();
     if (before == "dismissed") return Dismissal{before, 0};
     const double t = now();
-    Stmt(db, "UPDATE jobs SET status = 'dismissed', updated = ?, finished = ?, lease_owner = NULL, "
-             "message = 'dismissed by the client' WHERE id = ?")
-        .bind(1, t).bind(2, t).bind(3, id).run();
+    // A job that had finished keeps the time it finished: a study's event stream numbers its
+    // members by that order, and dismissing the study must not renumber them.
+    static const char* const kDismiss =
+        "UPDATE jobs SET status = 'dismissed', updated = ?, finished = CASE WHEN finished > 0 THEN finished ELSE ? "
+        "END, lease_owner = NULL, message = 'dismissed by the client' WHERE id = ?";
+    Stmt(db, kDismiss).bind(1, t).bind(2, t).bind(3, id).run();
     add_history(db, id, "dismissed", "was " + before);
     const auto seq = append_event_in_tx(db, id, attempt, "end", R"({"status":"dismissed"})");
     return Dismissal{before, seq};

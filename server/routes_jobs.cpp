@@ -231,7 +231,12 @@ Reply job_status(Ctx& c, const std::string& id) {
 
 Reply job_dismiss(Ctx& c, const std::string& id) {
   auto row = visible_job(c, id);
-  if (!row) return no_such_job(id);
+  if (!row) {
+    // an OGC client of process sph-study dismisses at /jobs/{jobID}, as GET answers there
+    if (auto study = c.svc.store.get_study(id); study && (c.who.admin || study->owner == c.who.name))
+      return study_dismiss(c, id);
+    return no_such_job(id);
+  }
   auto d = c.svc.store.dismiss(id);
   if (!d) return no_such_job(id);
   if (d->before == "dismissed") return dismissed_job(id);

@@ -161,6 +161,11 @@ TEST(Studies, TheSphStudyProcessRunsAStudyOfInlineCases) {
   const json fetched = json::parse(read_text(root / "out" / "study.json"));
   ASSERT_EQ(fetched["members"].size(), 2u);
   EXPECT_EQ(fetched["members"][0]["quantities"], t["members"][0]["quantities"]);
+  // and the OGC dismiss at /jobs/{jobID} dismisses the study (it answered 404 no-such-job)
+  const auto dismissed = d.del("/jobs/" + id);
+  EXPECT_EQ(dismissed.status, 200) << dismissed.body;
+  EXPECT_EQ(dismissed.json()["status"], "dismissed");
+  EXPECT_EQ(d.get("/studies/" + id).status, 410);
   EXPECT_EQ(d.terminate(), 0);
   fs::remove_all(root);
 }
@@ -209,4 +214,33 @@ TEST(Studies, TheEventStreamCarriesEveryMembersRowThenTheAnalysis) {
   EXPECT_EQ(json::parse(replay.back().data)["status"], "successful");
   EXPECT_EQ(d.get("/studies/" + id + "/events", {{"Last-Event-ID", "x"}}).status, 400);
   EXPECT_EQ(d.get("/studies/0123/events").status, 404);
+}
+
+// Dismissing a study whose members have finished keeps the stream's numbering: each id
+// names the member that finished in that place. Dismissal took each job's finish time as its
+// own, in member order, which renumbered a study whose members finished in another order.
+// Member 0 here runs three times as long as member 1, so member 1 finishes first.
+TEST(Studies, DismissingAFinishedStudyKeepsTheOrderItsMembersFinishedIn) {
+  auto root = make_temp_dir("studies-dismiss-order");
+  Daemon d(root);
+  json base = tiny_case(0.02);
+  base["output"]["snapshot_times"] = json::array({0.0});
+  json study{
+      {"base", base},
+      {"axes", json::array({json{{"name", "end"}, {"pointer", "/numerics/end_time"}, {"values", {0.06, 0.02}}}})}};
+  auto r = d.post("/studies", study.dump());
+  ASSERT_EQ(r.status, 201) << r.body;
+  const std::string id = r.json()["studyID"];
+  auto member_order = [&] {
+    std::vector<long> order;
+    for (const auto& e : parse_sse(d.get("/studies/" + id + "/events").body))
+      if (e.event == "member") order.push_back(json::parse(e.data)["member"].get<long>());
+    return order;
+  };
+  const std::vector<long> finished = member_order();  // the stream ends once both have
+  ASSERT_EQ(finished, (std::vector<long>{1, 0})) << "the shorter member must finish first";
+  ASSERT_EQ(d.del("/studies/" + id).status, 200);
+  EXPECT_EQ(member_order(), finished);
+  EXPECT_EQ(d.terminate(), 0);
+  fs::remove_all(root);
 }
