@@ -127,7 +127,8 @@ void CheckpointReader::require_case(const CaseSpec& spec) const {
     // the same name with other JSON (an edited member) is named once, as another version
     const std::string which =
         case_name_ == spec.name
-            ? "was written for another version of case '" + case_name_ + "' (its JSON differs: " + hashes + ")"
+            ? "was written for another version of case '" + case_name_ + "' (its JSON text differs, and a change of " +
+                  "layout alone counts: " + hashes + ")"
             : "was written for case '" + case_name_ + "', not for case '" + spec.name + "' (" + hashes + ")";
     fail(which +
          "; a run resumes only from a checkpoint of the same case JSON: restore that JSON, or start the "

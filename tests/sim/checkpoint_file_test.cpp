@@ -248,7 +248,7 @@ TEST(SimulationState, CheckpointOfAnotherCaseIsRefused) {
   const std::string edited_msg = error_of([&] { r.require_case(edited); });
   EXPECT_NE(edited_msg.find("same case JSON"), std::string::npos) << edited_msg;
   // named once, as another version of itself
-  EXPECT_NE(edited_msg.find("another version of case 'dam-break' (its JSON differs"), std::string::npos) << edited_msg;
+  EXPECT_NE(edited_msg.find("another version of case 'dam-break' (its JSON text differs"), std::string::npos) << edited_msg;
   EXPECT_EQ(edited_msg.find("not for case"), std::string::npos) << edited_msg;
   EXPECT_NO_THROW(r.require_case(dam));
 }
