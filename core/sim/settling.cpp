@@ -115,7 +115,7 @@ void Simulation<D>::settle(const SettlingSpec& s) {
     index_slots();
     list_epoch_running_ = false;
     grid_.build(P_.x, wall_marks());
-    time_ = 0.0;
+    time_ = 0.0, time_carry_ = 0.0;
     steps_ = 0;
     last_dt_ = 0.0;
     monitors_ = built_monitors;
@@ -136,7 +136,7 @@ void Simulation<D>::settle(const SettlingSpec& s) {
   }
   settling_summary_ = std::string(s.automatic ? "auto: " : "") + "settled for " + fmt(time_) + " s in " +
                       std::to_string(steps_) + " steps (largest move " + fmt(moved / dx_) + " spacings)";
-  time_ = 0.0;
+  time_ = 0.0, time_carry_ = 0.0;
   steps_ = 0;
   evaluate_forces();  // a^0, drho^0 of the settled state at rest
 }

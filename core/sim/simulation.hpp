@@ -257,6 +257,21 @@ class Simulation {
   void publish_pair_list_epoch(bool fresh);
 
   double time_ = 0.0, last_dt_ = 0.0, dt_clamp_ = 0.0;
+  // The round-off the sum of the steps has not yet put into time_ (Kahan 1965's compensated
+  // summation, advance_time): 10^4 fixed steps of 1e-4 s reach 1 s, not 0.9999999999999062,
+  // so that the snapshots of a fixed-step run carry the times they were asked for. A step
+  // clamped onto an output time (clamp_next_dt: dt = target - time()) is added plainly, which
+  // lands on the target exactly, and the carry starts again from there.
+  double time_carry_ = 0.0;
+  void advance_time(double dt, bool clamped) {
+    if (clamped) {
+      time_ += dt, time_carry_ = 0.0;
+      return;
+    }
+    const double y = dt - time_carry_, t = time_ + y;
+    time_carry_ = (t - time_) - y;
+    time_ = t;
+  }
   std::string settling_summary_;
   long steps_ = 0;
   MonitorValues monitors_;

@@ -45,6 +45,7 @@ std::string array_names(ParticleSet<D>& P) {
 template <int D>
 void Simulation<D>::save_state(CheckpointWriter& out) const {
   out.put("sim.time", time_);
+  out.put("sim.time_carry", time_carry_);
   out.put("sim.steps", static_cast<std::int64_t>(steps_));
   out.put("sim.last_dt", last_dt_);
   out.put("sim.dt_clamp", dt_clamp_);
@@ -101,6 +102,7 @@ void Simulation<D>::load_state(const CheckpointReader& in) {
   P_.for_each_array([&](const char* name, auto& a) { in.get_array(std::string("sim.particles.") + name, a, {n}); });
 
   time_ = in.get_f64("sim.time");
+  time_carry_ = in.has("sim.time_carry") ? in.get_f64("sim.time_carry") : 0.0;  // absent before 2026-12-25
   steps_ = static_cast<long>(in.get_i64("sim.steps"));
   last_dt_ = in.get_f64("sim.last_dt");
   dt_clamp_ = in.get_f64("sim.dt_clamp");

@@ -252,7 +252,7 @@ std::optional<StopReason> Simulation<D>::step() {
   // evaluated before the shift, as in DualSPHysics, and the next step's search sees it.
   if (shifting_) shifting_->run([&] { shift_particles<D>(shift_ctx_, dt, lo_, hi_, spec_.periodic); });
 
-  time_ += dt;
+  advance_time(dt, last_limit_ == StepLimit::Output);
   ++steps_;
   last_dt_ = dt;
 

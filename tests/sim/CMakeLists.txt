@@ -36,3 +36,8 @@ liqsph_test(sim_strain_symmetry_test LABEL unit
 liqsph_test(sim_pair_list_epoch_test LABEL unit
   SOURCES pair_list_epoch_test.cpp
   LIBS liqsph_core liqsph_api)
+
+# A fixed step lands on the snapshot times: the time is the steps' compensated sum.
+liqsph_test(sim_time_sum_test LABEL unit
+  SOURCES time_sum_test.cpp
+  LIBS liqsph_core liqsph_api)
