@@ -223,6 +223,12 @@ std::optional<JobRow> visible_job(Ctx& c, const std::string& id) {
   return row;
 }
 
+std::optional<StudyRow> visible_study(Ctx& c, const std::string& id) {
+  auto s = c.svc.store.get_study(id);
+  if (!s || (!c.who.admin && s->owner != c.who.name)) return std::nullopt;
+  return s;
+}
+
 namespace {
 
 Reply route_checked(Service& svc, const Request& req) {

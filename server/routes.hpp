@@ -39,6 +39,8 @@ struct Ctx {
 
 // The job, when it exists and this principal may see it (others' jobs look absent).
 std::optional<JobRow> visible_job(Ctx& c, const std::string& id);
+// The study, likewise (a study's id answers at /jobs/{id} too, for OGC's process sph-study).
+std::optional<StudyRow> visible_study(Ctx& c, const std::string& id);
 Reply no_such_job(const std::string& id);
 // 410 Gone for a job that was dismissed (DELETE): OGC's dismiss ends the job and frees its
 // results, so the job and its results no longer answer 200 (its event log still streams,

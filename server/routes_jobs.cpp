@@ -215,7 +215,7 @@ Reply job_status(Ctx& c, const std::string& id) {
   auto row = visible_job(c, id);
   if (!row) {
     // an OGC client of process sph-study polls /jobs/{jobID}: the study answers there
-    if (auto study = c.svc.store.get_study(id); study && (c.who.admin || study->owner == c.who.name)) {
+    if (visible_study(c, id)) {
       Reply r = json_reply({{"jobID", id}, {"processID", "sph-study"}, {"href", c.base() + "/studies/" + id}},
                            http::status::see_other);
       r.header("Location", "/studies/" + id);
@@ -233,8 +233,7 @@ Reply job_dismiss(Ctx& c, const std::string& id) {
   auto row = visible_job(c, id);
   if (!row) {
     // an OGC client of process sph-study dismisses at /jobs/{jobID}, as GET answers there
-    if (auto study = c.svc.store.get_study(id); study && (c.who.admin || study->owner == c.who.name))
-      return study_dismiss(c, id);
+    if (visible_study(c, id)) return study_dismiss(c, id);
     return no_such_job(id);
   }
   auto d = c.svc.store.dismiss(id);

@@ -38,12 +38,6 @@ Reply invalid_study(const api::ValidationError& e) {
                  {{"violations", api::violations_json(e.violations())}});
 }
 
-std::optional<StudyRow> visible_study(Ctx& c, const std::string& id) {
-  auto s = c.svc.store.get_study(id);
-  if (!s || (!c.who.admin && s->owner != c.who.name)) return std::nullopt;
-  return s;
-}
-
 Reply no_such_study(const std::string& id) {
   return problem(http::status::not_found, "no-such-study", "No such study", "no study '" + id + "'");
 }
