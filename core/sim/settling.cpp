@@ -116,7 +116,7 @@ void Simulation<D>::settle(const SettlingSpec& s) {
     list_epoch_running_ = false;
     grid_.build(P_.x, wall_marks());
     time_ = 0.0, time_carry_ = 0.0;
-    steps_ = 0;
+    steps_ = 0, last_reorder_step_ = 0;
     last_dt_ = 0.0;
     monitors_ = built_monitors;
     visc_range_ = built_visc;
@@ -137,7 +137,7 @@ void Simulation<D>::settle(const SettlingSpec& s) {
   settling_summary_ = std::string(s.automatic ? "auto: " : "") + "settled for " + fmt(time_) + " s in " +
                       std::to_string(steps_) + " steps (largest move " + fmt(moved / dx_) + " spacings)";
   time_ = 0.0, time_carry_ = 0.0;
-  steps_ = 0;
+  steps_ = 0, last_reorder_step_ = 0;
   evaluate_forces();  // a^0, drho^0 of the settled state at rest
 }
 

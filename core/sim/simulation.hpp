@@ -124,6 +124,8 @@ class Simulation {
   // How many times the cluster pair loop has formed its clusters and lists (once per step
   // without a list skin; numerics.pair_list_skin)
   long pair_lists_formed() const { return pair_ctx_.clusters_scratch.pairs.formed; }
+  // The step of the last memory reorder by cell (0: none since the start, or the settling)
+  long last_reorder_step() const { return last_reorder_step_; }
   // Why the built state is not a scene at rest in equilibrium, "" when it is (what an
   // "auto" initial settling asks before it settles; core/sim/settling.cpp).
   std::string at_rest_reason() const;
@@ -251,7 +253,12 @@ class Simulation {
   double list_skin_ = 0.0;
   bool list_epoch_running_ = false;
   PairListEpoch<D> list_epoch_;
-  void advance_pair_list_epoch();  // at each evaluation, after the grid (simulation_step.cpp)
+  // The largest squared move of a particle since the epoch's first positions, found by the
+  // step's drift loop (walls do not move); negative where no drift found it, and the
+  // evaluation looks over x itself (the first one, after settling, after a resume).
+  double epoch_moved2_ = -1.0;
+  bool pair_list_epoch_ends() const;  // by epoch_moved2_, before the evaluation
+  void advance_pair_list_epoch();     // at each evaluation, after the grid (simulation_step.cpp)
   // the epoch into both cluster loops' contexts; fresh: it starts at this evaluation, on
   // the step's grid (else a resume inside it: the loops form it on a grid of their own)
   void publish_pair_list_epoch(bool fresh);
@@ -274,6 +281,10 @@ class Simulation {
   }
   std::string settling_summary_;
   long steps_ = 0;
+  // The step whose memory reorder (reorder_by_cell) was the last: the next comes at least
+  // kReorderInterval steps later, on a step where the pair lists' epoch ends anyway (the
+  // reorder permutes the slots the lists name), so that it forms no list of its own.
+  long last_reorder_step_ = 0;
   MonitorValues monitors_;
   WallCrossing last_crossing_;
 

@@ -4,8 +4,9 @@
 //   - every per-particle array, in the current slot order (ParticleSet::for_each_array,
 //     so an array added there is saved without a change here), with x_list, the first
 //     positions of the pair lists' epoch (simulation_step.cpp, advance_pair_list_epoch);
-//   - time, step count (the reorder cadence, every 16 steps, keys off it), last dt, the
-//     pending dt clamp and the monitors (the adaptive dt is computed from them);
+//   - time, step count and the step of the last memory reorder (the next comes 16 steps
+//     later or more, where the lists' epoch ends), last dt, the pending dt clamp and the
+//     monitors (the adaptive dt is computed from them);
 //   - the last wall crossing, the module clocks and the implicit viscosity solve's CG
 //     counts (reported, not read by the physics; the CG's warm start v^n = v* - dt/2 a
 //     follows from the saved v and a).
@@ -47,6 +48,7 @@ void Simulation<D>::save_state(CheckpointWriter& out) const {
   out.put("sim.time", time_);
   out.put("sim.time_carry", time_carry_);
   out.put("sim.steps", static_cast<std::int64_t>(steps_));
+  out.put("sim.last_reorder_step", static_cast<std::int64_t>(last_reorder_step_));
   out.put("sim.last_dt", last_dt_);
   out.put("sim.dt_clamp", dt_clamp_);
 
@@ -104,6 +106,9 @@ void Simulation<D>::load_state(const CheckpointReader& in) {
   time_ = in.get_f64("sim.time");
   time_carry_ = in.has("sim.time_carry") ? in.get_f64("sim.time_carry") : 0.0;  // absent before 2026-12-25
   steps_ = static_cast<long>(in.get_i64("sim.steps"));
+  // absent before 2026-12-25, when the reorder came on every 16th step
+  last_reorder_step_ =
+      in.has("sim.last_reorder_step") ? static_cast<long>(in.get_i64("sim.last_reorder_step")) : steps_ - steps_ % 16;
   last_dt_ = in.get_f64("sim.last_dt");
   dt_clamp_ = in.get_f64("sim.dt_clamp");
   MonitorValues& m = monitors_;

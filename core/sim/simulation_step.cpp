@@ -11,6 +11,20 @@ namespace liqsph {
 
 namespace {
 constexpr int kReorderInterval = 16;  // steps between memory reorders by cell
+
+// The monitors' reductions over the fluid (MonitorValues): maxima, and counts of the
+// non-finite particles and of those outside the domain box. Maxima and integer counts are
+// exact in any order, so the monitors are the same wherever the loop takes them.
+struct MonitorSums {
+  double dev = 0, speed2 = 0, acc2 = 0, cmax = 0, numax = 0;
+  long bad = 0, outside = 0;
+  void merge(const MonitorSums& o) {
+    dev = std::max(dev, o.dev), speed2 = std::max(speed2, o.speed2), acc2 = std::max(acc2, o.acc2);
+    cmax = std::max(cmax, o.cmax), numax = std::max(numax, o.numax);
+    bad += o.bad, outside += o.outside;
+  }
+};
+#pragma omp declare reduction(monitor_merge:MonitorSums : omp_out.merge(omp_in))
 }  // namespace
 
 // A new epoch of the pair lists where none runs (the first evaluation, or the slots
@@ -18,22 +32,31 @@ constexpr int kReorderInterval = 16;  // steps between memory reorders by cell
 // first positions: two particles then close by at most the skin, which the lists' reach
 // covers. A wrap across a periodic side is a jump of a period, so it starts one too (the
 // lists hold the image shifts). The largest displacement is a max: the same on any thread
-// count, so a resumed run starts its epochs on the same steps (P_.x_list is saved).
+// count, and the same whether the drift loop found it (epoch_moved2_: the fluid alone, as
+// walls do not move) or the loop below (every particle), so a resumed run starts its
+// epochs on the same steps (P_.x_list is saved).
+template <int D>
+bool Simulation<D>::pair_list_epoch_ends() const {
+  if (list_skin_ <= 0 || !list_epoch_running_ || P_.x_list.size() != P_.x.size()) return true;
+  double worst = epoch_moved2_;
+  if (worst < 0) {
+    const std::vector<Vec<D>>& x = P_.x;
+    const std::vector<Vec<D>>& first = P_.x_list;
+    const std::int64_t n = static_cast<std::int64_t>(x.size());
+    worst = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : worst) if (n >= kLightLoopMinParallel)
+    for (std::int64_t i = 0; i < n; ++i) worst = std::max(worst, (x[i] - first[i]).squaredNorm());
+  }
+  return worst > 0.25 * list_skin_ * list_skin_;
+}
+
 template <int D>
 void Simulation<D>::advance_pair_list_epoch() {
   if (list_skin_ <= 0) return;
-  const std::vector<Vec<D>>& x = P_.x;
-  std::vector<Vec<D>>& first = P_.x_list;
-  bool starts = !list_epoch_running_ || first.size() != x.size();
-  if (!starts) {
-    const std::int64_t n = static_cast<std::int64_t>(x.size());
-    double worst = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : worst) if (n >= kLightLoopMinParallel)
-    for (std::int64_t i = 0; i < n; ++i) worst = std::max(worst, (x[i] - first[i]).squaredNorm());
-    starts = worst > 0.25 * list_skin_ * list_skin_;
-  }
+  const bool starts = pair_list_epoch_ends();
+  epoch_moved2_ = -1.0;
   if (starts) {
-    first = x;
+    P_.x_list = P_.x;
     ++list_epoch_.epoch;
     list_epoch_running_ = true;
   }
@@ -166,13 +189,23 @@ std::optional<StopReason> Simulation<D>::step() {
     }
   };
 
+  // The pair lists' epoch check (pair_list_epoch_ends) from the drift loop, which has each
+  // moved x at hand: one pass over the particles fewer
+  const bool track_moves = list_skin_ > 0 && list_epoch_running_ && P_.x_list.size() == P_.x.size();
+  // (into the loop's own copy m of the reduction: a lambda's capture would be the shared one)
+  double moved2 = 0.0;
+  auto moved = [&](double& m, std::uint32_t i) {
+    if (track_moves) m = std::max(m, (P_.x[i] - P_.x_list[i]).squaredNorm());
+  };
+
   if (!implicit_) {
     kick_drift_.run([&] {
-#pragma omp parallel for schedule(static) if (n >= kLightLoopMinParallel)
+#pragma omp parallel for schedule(static) reduction(max : moved2) if (n >= kLightLoopMinParallel)
       for (std::int64_t k = 0; k < n; ++k) {
         const auto i = fluid_[k];
         P_.v[i] += half * P_.a[i];
         drift(i);
+        moved(moved2, i);
         P_.v_eval[i] = P_.v[i] + half * P_.a[i];
         if (continuity) {
           P_.rho[i] += half * P_.drho[i];
@@ -197,10 +230,11 @@ std::optional<StopReason> Simulation<D>::step() {
       implicit_->solve(implicit_ctx_, half);
     });
     kick_drift_.run([&] {
-#pragma omp parallel for schedule(static) if (n >= kLightLoopMinParallel)
+#pragma omp parallel for schedule(static) reduction(max : moved2) if (n >= kLightLoopMinParallel)
       for (std::int64_t k = 0; k < n; ++k) {
         const auto i = fluid_[k];
         drift(i);
+        moved(moved2, i);
         // v* = v^{n+1/2} + (v^{n+1/2} - v^n): the explicit predictor v^{n+1/2} + dt/2 a^n
         // with the viscous part of the half step included
         P_.v_eval[i] = 2.0 * P_.v[i] - P_.v_eval[i];
@@ -211,13 +245,43 @@ std::optional<StopReason> Simulation<D>::step() {
       }
     });
   }
-  if ((steps_ + 1) % kReorderInterval == 0) neighbours_.run([&] { reorder_by_cell(); });
+  if (track_moves) epoch_moved2_ = moved2;
+  // The memory reorder permutes the slots, which ends the lists' epoch: it waits for a step
+  // where the epoch ends anyway (every kReorderInterval steps without a skin). Within an
+  // epoch no particle moves more than half the skin, so the order by cell stays as good.
+  if (steps_ + 1 - last_reorder_step_ >= kReorderInterval && pair_list_epoch_ends()) {
+    neighbours_.run([&] { reorder_by_cell(); });
+    last_reorder_step_ = steps_ + 1;
+  }
 
   apply_base_motion(time_ + dt);  // the forces below are those at t^{n+1}
   evaluate_forces();
 
+  // one fluid particle's part of the monitors, into the loop's own copy m
+  auto observe = [&](MonitorSums& m, std::uint32_t i) {
+    const double r = P_.rho[i];
+    if (!std::isfinite(r) || !P_.x[i].allFinite() || !P_.v[i].allFinite()) {
+      ++m.bad;
+      return;
+    }
+    m.dev = std::max(m.dev, std::abs(r / P_.rho0[i] - 1.0));
+    m.speed2 = std::max(m.speed2, P_.v[i].squaredNorm());
+    m.acc2 = std::max(m.acc2, P_.a[i].squaredNorm());
+    m.cmax = std::max(m.cmax, P_.c0[i]);
+    m.numax = std::max(m.numax, P_.mu[i] / r);
+    for (int d = 0; d < D; ++d)
+      if (!spec_.periodic[d] && (P_.x[i][d] < lo_[d] || P_.x[i][d] > hi_[d])) {
+        ++m.outside;
+        break;
+      }
+  };
+  // The kick's loop takes the monitors too where nothing after it this step moves x, v or
+  // rho (no implicit half step, XSPH in the velocity or shifting): one pass over the fluid
+  // fewer, and 'monitors' then times their assembly only.
+  const bool monitors_in_kick = !implicit_ && !xsph_velocity_ && !shifting_;
+  MonitorSums sums;
   kick_.run([&] {
-#pragma omp parallel for schedule(static) if (n >= kLightLoopMinParallel)
+#pragma omp parallel for schedule(static) reduction(monitor_merge : sums) if (n >= kLightLoopMinParallel)
     for (std::int64_t k = 0; k < n; ++k) {
       const auto i = fluid_[k];
       P_.v[i] += half * P_.a[i];
@@ -225,6 +289,7 @@ std::optional<StopReason> Simulation<D>::step() {
       else P_.rho[i] = P_.rho_eval[i];
       P_.v_eval[i] = P_.v[i];
       P_.rho_eval[i] = P_.rho[i];
+      if (monitors_in_kick) observe(sums, i);
     }
   });
   if (implicit_) {  // the second viscous half step, at x^{n+1} with mu_eff of this step
@@ -257,23 +322,13 @@ std::optional<StopReason> Simulation<D>::step() {
   last_dt_ = dt;
 
   monitor_clock_.run([&] {
-    double dev = 0, speed2 = 0, acc2 = 0, cmax = 0, numax = 0;
-    long bad = 0, outside = 0;
-#pragma omp parallel for schedule(static) if (n >= kLightLoopMinParallel) reduction(max : dev, speed2, acc2, cmax, numax) reduction(+ : bad, outside)
-    for (std::int64_t k = 0; k < n; ++k) {
-      const auto i = fluid_[k];
-      const double r = P_.rho[i];
-      if (!std::isfinite(r) || !P_.x[i].allFinite() || !P_.v[i].allFinite()) { ++bad; continue; }
-      dev = std::max(dev, std::abs(r / P_.rho0[i] - 1.0));
-      speed2 = std::max(speed2, P_.v[i].squaredNorm());
-      acc2 = std::max(acc2, P_.a[i].squaredNorm());
-      cmax = std::max(cmax, P_.c0[i]);
-      numax = std::max(numax, P_.mu[i] / r);
-      for (int d = 0; d < D; ++d)
-        if (!spec_.periodic[d] && (P_.x[i][d] < lo_[d] || P_.x[i][d] > hi_[d])) { ++outside; break; }
+    if (!monitors_in_kick) {
+#pragma omp parallel for schedule(static) reduction(monitor_merge : sums) if (n >= kLightLoopMinParallel)
+      for (std::int64_t k = 0; k < n; ++k) observe(sums, fluid_[k]);
     }
-    monitors_ = {dev, std::sqrt(speed2), std::sqrt(acc2), cmax, numax, bad, outside,
-                 last_crossing_.count};
+    const double numax = sums.numax;
+    monitors_ = {sums.dev, std::sqrt(sums.speed2), std::sqrt(sums.acc2), sums.cmax, numax,
+                 sums.bad, sums.outside,           last_crossing_.count};
     // A fixed dt against the explicit viscous limit h^2 / nu_max (adaptive steps obey it).
     // (not with the implicit solve, which has no such limit)
     if (!spec_.time_step.adaptive && !implicit_) monitors_.viscous_dt_ratio = dt * numax / (h_ * h_);
@@ -289,7 +344,8 @@ std::optional<StopReason> Simulation<D>::step() {
   template TimeStepBounds Simulation<D>::time_step_bounds() const; \
   template double Simulation<D>::next_dt() const;                  \
   template std::optional<StopReason> Simulation<D>::step();        \
-  template void Simulation<D>::publish_pair_list_epoch(bool);
+  template void Simulation<D>::publish_pair_list_epoch(bool);      \
+  template bool Simulation<D>::pair_list_epoch_ends() const;
 LIQSPH_STEP_MEMBERS(2)
 LIQSPH_STEP_MEMBERS(3)
 #undef LIQSPH_STEP_MEMBERS

@@ -218,9 +218,8 @@ TEST(PairListEpoch, TheDefaultSkinKeepsTheListsAndAgreesWithNone) {
   }
   EXPECT_EQ(every.pair_lists_formed() - every0, steps);
   std::printf("lists formed on %ld of %d steps\n", kept.pair_lists_formed() - formed0, steps);
-  // the reorders at steps 16, 32 and 48 start epochs; the column starts from rest
+  // the column starts from rest, and the memory reorder waits for an epoch's end
   EXPECT_LE(kept.pair_lists_formed() - formed0, 6);
-  EXPECT_GE(kept.pair_lists_formed() - formed0, 3);
   const auto& a = kept.particles();
   const auto& b = every.particles();
   double dx = 0, dv = 0, vmax = 0;
@@ -233,6 +232,41 @@ TEST(PairListEpoch, TheDefaultSkinKeepsTheListsAndAgreesWithNone) {
   EXPECT_GT(vmax, 0.05);  // the column is falling
   EXPECT_LT(dx, 1e-12);
   EXPECT_LT(dv, 1e-9 * vmax);
+}
+
+// The memory reorder by cell permutes the slots the lists name, so it comes only on a step
+// whose epoch ends anyway, at least 16 steps after the last: it forms no list of its own.
+// Without a skin the lists are formed every step and the reorder comes every 16th.
+TEST(PairListEpoch, TheMemoryReorderComesOnlyWhereTheListsAreFormedAnyway) {
+  CaseSpec spec = bare_case("dam-break.json");
+  spec.threads = 1;
+  Simulation<2> sim(spec);
+  long reorders = 0, last = sim.last_reorder_step(), epochs = 0;
+  constexpr int steps = 1500;
+  for (int k = 0; k < steps; ++k) {
+    const long formed = sim.pair_lists_formed();
+    ASSERT_FALSE(sim.step().has_value()) << k;
+    epochs += sim.pair_lists_formed() - formed;
+    ASSERT_LE(sim.pair_lists_formed() - formed, 1) << k;
+    if (sim.last_reorder_step() == last) continue;
+    ++reorders;
+    EXPECT_EQ(sim.last_reorder_step(), sim.steps());
+    EXPECT_GE(sim.last_reorder_step() - last, 16) << "step " << sim.steps();
+    EXPECT_EQ(sim.pair_lists_formed(), formed + 1) << "step " << sim.steps() << ": the reorder's step formed no list";
+    last = sim.last_reorder_step();
+  }
+  std::printf("%ld reorders and %ld epochs in %d steps\n", reorders, epochs, steps);
+  // the collapsing column keeps its memory order by cell; its epochs last about 4 steps,
+  // and most of them end without a reorder
+  EXPECT_GE(reorders, 5);
+  EXPECT_LT(reorders, epochs);
+
+  spec.pair_list_skin = 0.0;
+  Simulation<2> every(spec);
+  for (int k = 0; k < 48; ++k) {
+    ASSERT_FALSE(every.step().has_value()) << k;
+    EXPECT_EQ(every.last_reorder_step(), every.steps() - every.steps() % 16) << k;
+  }
 }
 
 // A run resumed inside an epoch: a pair loop before its first step (the force probe's pass
