@@ -41,7 +41,10 @@ void adami_wall_pressure(WallFieldContext<D>& c) {
     const double volume = c.wall_volume;
     const std::int64_t n = static_cast<std::int64_t>(walls.size());
     const std::uint32_t* sorted = c.grid->sorted().data();
-#pragma omp parallel for schedule(static)
+    // Dynamic: a wall particle with no fluid within reach costs a few skipped runs, one
+    // under the fluid a full sum, and a static split gave one thread 1.7 times the other's
+    // share on the dam break (perf, 2 threads). Each wall's sum is its own: the same bits.
+#pragma omp parallel for schedule(dynamic, 64)
     for (std::int64_t k = 0; k < n; ++k) {
       const std::uint32_t w = walls[k];
       double sum_w = 0.0, sum_p = 0.0, sum_g = 0.0;
