@@ -1,6 +1,7 @@
 // CellGrid neighbour search against brute force: random clouds in 2D and 3D, with and
 // without periodic axes (minimum image), several radii, and points on the box's edges.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <array>
@@ -294,6 +295,58 @@ TEST(NeighbourSearch, SortedIsAPermutationInCellOrder) {
   for (std::uint32_t k = 0; k < sorted_copy.size(); ++k) ASSERT_EQ(sorted_copy[k], k);
   for (std::size_t k = 1; k < s.size(); ++k)
     ASSERT_LE(grid.linear(grid.cell_of(x[s[k - 1]])), grid.linear(grid.cell_of(x[s[k]])));
+}
+
+// The counting sort's contract, which the symmetric pair loops rely on: each cell's
+// particles in increasing index, marked_before() the running count of the marked ones, and
+// the same order on any team (the cells are found in parallel), in a cloud in random order
+// and in one reordered by cell, as the solver keeps them.
+TEST(NeighbourSearch, CellsHoldTheirParticlesInIndexOrderOnEveryTeam) {
+  const Vec<2> lo(0.0, 0.0), hi(1.0, 0.6);
+  std::vector<Vec<2>> x = make_cloud<2>(lo, hi, 30000, 11);  // past kLightLoopMinParallel
+  std::vector<std::uint8_t> marks(x.size());
+  std::mt19937_64 rng(5);
+  for (auto& m : marks) m = static_cast<std::uint8_t>(rng() % 3 == 0);
+  for (const bool by_cell : {false, true}) {
+    if (by_cell) {  // reordered as the solver's reorder_by_cell leaves the particles
+      CellGrid<2> g;
+      g.configure(lo, hi, 0.02, {false, false, false});
+      g.build(x, marks.data());
+      std::vector<Vec<2>> y;
+      std::vector<std::uint8_t> m;
+      for (auto i : g.sorted()) y.push_back(x[i]), m.push_back(marks[i]);
+      x = y, marks = m;
+      // and moved a little, so that some particles change cell
+      for (auto& p : x) p[0] = std::min(p[0] + 0.003 * static_cast<double>(rng() % 2), 1.0 - 1e-9);
+    }
+    std::vector<CellGrid<2>> grids(4);
+    for (int threads = 1; threads <= 4; ++threads) {
+      CellGrid<2>& g = grids[threads - 1];
+      g.configure(lo, hi, 0.02, {false, false, false});
+      omp_set_num_threads(threads);
+      g.build(x, marks.data());
+    }
+    omp_set_num_threads(1);
+    const CellGrid<2>& one = grids[0];
+    for (std::size_t k = 1; k < one.sorted().size(); ++k) {
+      const auto a = one.sorted()[k - 1], b = one.sorted()[k];
+      ASSERT_TRUE(one.cell_index(a) < one.cell_index(b) || (one.cell_index(a) == one.cell_index(b) && a < b)) << k;
+    }
+    std::uint32_t count = 0;
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      ASSERT_EQ(one.marked_before()[k], count) << k;
+      count += marks[one.sorted()[k]];
+    }
+    ASSERT_EQ(one.marked_before()[x.size()], count);
+    for (int t = 1; t < 4; ++t) {
+      const CellGrid<2>& g = grids[t];
+      // (== rather than EXPECT_EQ, which would print all 30,000)
+      EXPECT_TRUE(g.sorted() == one.sorted()) << t + 1 << " threads, by cell " << by_cell;
+      EXPECT_TRUE(g.rank() == one.rank()) << t + 1 << " threads";
+      EXPECT_TRUE(g.marked_before() == one.marked_before()) << t + 1 << " threads";
+      for (std::uint32_t c = 0; c <= one.cell_count(); ++c) ASSERT_EQ(g.cell_start(c), one.cell_start(c)) << c;
+    }
+  }
 }
 
 TEST(NeighbourSearch, PeriodicAxisShorterThanTwoAndAHalfRadiiThrows) {
