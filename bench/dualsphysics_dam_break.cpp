@@ -113,7 +113,7 @@ double mean_neighbours(const Simulation<2>& sim) {
 
 struct Measured {
   double wall = 0, front = 0, neighbours = 0, bytes_per_particle = 0;
-  long steps = 0;
+  long steps = 0, lists_formed = 0;
   std::size_t fluid = 0, total = 0;
   std::vector<ModuleTiming> clocks;
 };
@@ -132,6 +132,7 @@ Measured run_liqsph(const std::string& case_text, int threads) {
   Measured m;
   m.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   m.steps = sim.steps();
+  m.lists_formed = sim.pair_lists_formed();
   m.fluid = sim.fluid_count();
   m.total = sim.particles().size();
   double front = -1e300;
@@ -223,6 +224,7 @@ int main(int argc, char** argv) {
       ::getrusage(RUSAGE_SELF, &usage);
       std::printf("\n  memory: %.0f bytes per particle (%zu particles, walls included); peak RSS %.0f MB", m.bytes_per_particle,
                   m.total, usage.ru_maxrss / 1024.0);
+      std::printf("\n  pair lists formed on %ld of %ld steps", m.lists_formed, m.steps);
       std::printf("\n  profile:");
       double total = 0;
       for (const auto& c : m.clocks) total += c.seconds;

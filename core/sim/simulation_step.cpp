@@ -11,20 +11,6 @@ namespace liqsph {
 
 namespace {
 constexpr int kReorderInterval = 16;  // steps between memory reorders by cell
-
-// The monitors' reductions over the fluid (MonitorValues): maxima, and counts of the
-// non-finite particles and of those outside the domain box. Maxima and integer counts are
-// exact in any order, so the monitors are the same wherever the loop takes them.
-struct MonitorSums {
-  double dev = 0, speed2 = 0, acc2 = 0, cmax = 0, numax = 0;
-  long bad = 0, outside = 0;
-  void merge(const MonitorSums& o) {
-    dev = std::max(dev, o.dev), speed2 = std::max(speed2, o.speed2), acc2 = std::max(acc2, o.acc2);
-    cmax = std::max(cmax, o.cmax), numax = std::max(numax, o.numax);
-    bad += o.bad, outside += o.outside;
-  }
-};
-#pragma omp declare reduction(monitor_merge:MonitorSums : omp_out.merge(omp_in))
 }  // namespace
 
 // A new epoch of the pair lists where none runs (the first evaluation, or the slots
@@ -257,31 +243,8 @@ std::optional<StopReason> Simulation<D>::step() {
   apply_base_motion(time_ + dt);  // the forces below are those at t^{n+1}
   evaluate_forces();
 
-  // one fluid particle's part of the monitors, into the loop's own copy m
-  auto observe = [&](MonitorSums& m, std::uint32_t i) {
-    const double r = P_.rho[i];
-    if (!std::isfinite(r) || !P_.x[i].allFinite() || !P_.v[i].allFinite()) {
-      ++m.bad;
-      return;
-    }
-    m.dev = std::max(m.dev, std::abs(r / P_.rho0[i] - 1.0));
-    m.speed2 = std::max(m.speed2, P_.v[i].squaredNorm());
-    m.acc2 = std::max(m.acc2, P_.a[i].squaredNorm());
-    m.cmax = std::max(m.cmax, P_.c0[i]);
-    m.numax = std::max(m.numax, P_.mu[i] / r);
-    for (int d = 0; d < D; ++d)
-      if (!spec_.periodic[d] && (P_.x[i][d] < lo_[d] || P_.x[i][d] > hi_[d])) {
-        ++m.outside;
-        break;
-      }
-  };
-  // The kick's loop takes the monitors too where nothing after it this step moves x, v or
-  // rho (no implicit half step, XSPH in the velocity or shifting): one pass over the fluid
-  // fewer, and 'monitors' then times their assembly only.
-  const bool monitors_in_kick = !implicit_ && !xsph_velocity_ && !shifting_;
-  MonitorSums sums;
   kick_.run([&] {
-#pragma omp parallel for schedule(static) reduction(monitor_merge : sums) if (n >= kLightLoopMinParallel)
+#pragma omp parallel for schedule(static) if (n >= kLightLoopMinParallel)
     for (std::int64_t k = 0; k < n; ++k) {
       const auto i = fluid_[k];
       P_.v[i] += half * P_.a[i];
@@ -289,7 +252,6 @@ std::optional<StopReason> Simulation<D>::step() {
       else P_.rho[i] = P_.rho_eval[i];
       P_.v_eval[i] = P_.v[i];
       P_.rho_eval[i] = P_.rho[i];
-      if (monitors_in_kick) observe(sums, i);
     }
   });
   if (implicit_) {  // the second viscous half step, at x^{n+1} with mu_eff of this step
@@ -322,13 +284,23 @@ std::optional<StopReason> Simulation<D>::step() {
   last_dt_ = dt;
 
   monitor_clock_.run([&] {
-    if (!monitors_in_kick) {
-#pragma omp parallel for schedule(static) reduction(monitor_merge : sums) if (n >= kLightLoopMinParallel)
-      for (std::int64_t k = 0; k < n; ++k) observe(sums, fluid_[k]);
+    double dev = 0, speed2 = 0, acc2 = 0, cmax = 0, numax = 0;
+    long bad = 0, outside = 0;
+#pragma omp parallel for schedule(static) if (n >= kLightLoopMinParallel) reduction(max : dev, speed2, acc2, cmax, numax) reduction(+ : bad, outside)
+    for (std::int64_t k = 0; k < n; ++k) {
+      const auto i = fluid_[k];
+      const double r = P_.rho[i];
+      if (!std::isfinite(r) || !P_.x[i].allFinite() || !P_.v[i].allFinite()) { ++bad; continue; }
+      dev = std::max(dev, std::abs(r / P_.rho0[i] - 1.0));
+      speed2 = std::max(speed2, P_.v[i].squaredNorm());
+      acc2 = std::max(acc2, P_.a[i].squaredNorm());
+      cmax = std::max(cmax, P_.c0[i]);
+      numax = std::max(numax, P_.mu[i] / r);
+      for (int d = 0; d < D; ++d)
+        if (!spec_.periodic[d] && (P_.x[i][d] < lo_[d] || P_.x[i][d] > hi_[d])) { ++outside; break; }
     }
-    const double numax = sums.numax;
-    monitors_ = {sums.dev, std::sqrt(sums.speed2), std::sqrt(sums.acc2), sums.cmax, numax,
-                 sums.bad, sums.outside,           last_crossing_.count};
+    monitors_ = {dev, std::sqrt(speed2), std::sqrt(acc2), cmax, numax, bad, outside,
+                 last_crossing_.count};
     // A fixed dt against the explicit viscous limit h^2 / nu_max (adaptive steps obey it).
     // (not with the implicit solve, which has no such limit)
     if (!spec_.time_step.adaptive && !implicit_) monitors_.viscous_dt_ratio = dt * numax / (h_ * h_);
