@@ -204,7 +204,13 @@ Reply study_list(Ctx& c) {
   std::int64_t limit = 50;
   if (auto it = c.query.find("limit"); it != c.query.end() && (!parse_int(it->second, limit) || limit < 1 || limit > 200))
     return problem(http::status::bad_request, "bad-query", "Bad limit", "limit must be an integer in 1..200");
-  const bool with_dismissed = c.query.count("dismissed") && c.query.at("dismissed") == "true";
+  bool with_dismissed = false;
+  if (auto it = c.query.find("dismissed"); it != c.query.end()) {
+    if (it->second != "true" && it->second != "false")
+      return problem(http::status::bad_request, "bad-query", "Bad dismissed",
+                     "dismissed must be true or false, not '" + it->second + "'");
+    with_dismissed = it->second == "true";
+  }
   json studies = json::array();
   for (const auto& row : c.svc.store.list_studies(c.who.admin ? "" : c.who.name, with_dismissed, static_cast<int>(limit))) {
     json s = study_json(c, row);

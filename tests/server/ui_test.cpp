@@ -89,6 +89,10 @@ TEST(Dashboard, StudiesAreListedNewestFirstWithTheirProgress) {
   ASSERT_EQ(d.del("/studies/" + second).status, 200);
   EXPECT_EQ(d.get("/studies").json()["studies"].size(), 1u);  // a dismissed study leaves the list
   EXPECT_EQ(d.get("/studies?dismissed=true").json()["studies"].size(), 2u);
+  EXPECT_EQ(d.get("/studies?dismissed=false").json()["studies"].size(), 1u);
+  const auto yes = d.get("/studies?dismissed=yes");  // was taken as false
+  EXPECT_EQ(yes.status, 400);
+  EXPECT_NE(yes.body.find("dismissed must be true or false"), std::string::npos) << yes.body;
   EXPECT_EQ(d.terminate(), 0);
   fs::remove_all(root);
 }
