@@ -4,10 +4,11 @@
 // a message that says why.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -177,7 +178,7 @@ void expect_same_state(const Simulation<D>& a, const Simulation<D>& b) {
 }
 
 template <int D>
-void round_trip_and_continue(const CaseSpec& spec, int before, int after) {
+void round_trip_and_continue(const CaseSpec& spec, int before, int after, bool crosses_reorder = false) {
   const ScratchDir dir("sim" + std::to_string(D));
   Simulation<D> original(spec);
   for (int s = 0; s < before; ++s) ASSERT_FALSE(original.step());
@@ -186,11 +187,13 @@ void round_trip_and_continue(const CaseSpec& spec, int before, int after) {
     original.save_state(w);
     w.commit();
   }
+  const long reorder_at_save = original.last_reorder_step();
   Simulation<D> restored(spec);
   CheckpointReader r(dir / "s.ckpt");
   r.require_case(spec);
   restored.load_state(r);
   expect_same_state(original, restored);
+  EXPECT_EQ(restored.last_reorder_step(), reorder_at_save);
   const auto timings = restored.module_timings();
   ASSERT_EQ(timings.size(), original.module_timings().size());
   for (std::size_t m = 0; m < timings.size(); ++m) EXPECT_EQ(timings[m].calls, original.module_timings()[m].calls);
@@ -199,12 +202,24 @@ void round_trip_and_continue(const CaseSpec& spec, int before, int after) {
     ASSERT_FALSE(restored.step());
   }
   expect_same_state(original, restored);
+  EXPECT_EQ(restored.last_reorder_step(), original.last_reorder_step());
   EXPECT_GT(original.particles().disp[original.fluid_slots()[0]].norm(), 0.0);  // it did move
+  if (crosses_reorder) {
+    std::printf("last reorder at step %ld when saved, %ld at the end\n", reorder_at_save, original.last_reorder_step());
+    EXPECT_GT(original.last_reorder_step(), before) << "no reorder after the resume";
+    // the reorder comes where an epoch ends, so off the old cadence of every 16th step,
+    // which a checkpoint without sim.last_reorder_step falls back to
+    EXPECT_NE(reorder_at_save, before - before % 16);
+  }
 }
 
-// 23 steps: the last reorder was at step 16; the 40 steps after cross the reorders at 32
-// and 48, which permute the restored arrays exactly as the original's.
-TEST(SimulationState, DamBreakRestoredStepsOnBitIdentically) { round_trip_and_continue<2>(short_dam_break(), 23, 40); }
+// Saved at step 23, early in the column's fall, and at step 300, where its epochs end every
+// few steps and the last reorder came where one ended; the 60 steps after cross the next
+// reorder, which permutes the restored arrays exactly as the original's.
+TEST(SimulationState, DamBreakRestoredStepsOnBitIdentically) {
+  round_trip_and_continue<2>(short_dam_break(), 23, 40);
+  round_trip_and_continue<2>(short_dam_break(), 300, 60, true);
+}
 
 // 3D, adaptive dt (from the restored monitors), Morris viscosity, LJ walls, periodic y.
 TEST(SimulationState, ThreeDimensionalAdaptiveRestoredStepsOnBitIdentically) {
