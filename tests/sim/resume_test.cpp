@@ -128,7 +128,8 @@ TEST(Resume, DamBreakSuspendedTwiceEqualsUninterruptedRun) {
 
   RunControl c;
   c.checkpoint_path = dir / "b.ckpt";
-  // Step 37: between two reorders (16, 32, 48), so the restored arrays are out of cell order.
+  // Step 37: the particles have moved since the last reorder by cell, so the restored arrays
+  // are out of cell order.
   c.suspend_requested = suspend_on_poll(37);
   const RunSummary b1 = run_into(dir / "b", spec, c);
   ASSERT_EQ(b1.outcome, RunOutcome::Suspended) << b1.reason;
@@ -205,7 +206,7 @@ TEST(Resume, AdaptiveStressViscosityLineProbeEqualsUninterruptedRun) {
 }
 
 // The implicit viscosity solve on the Bingham channel (rheology, adaptive CFL dt = 0.01 s,
-// reorders every 16 steps): suspended at step 21 and resumed, the run is bit-identical,
+// memory reorders by cell): suspended at step 21 and resumed, the run is bit-identical,
 // CG iteration counts in the results included. The CG is warm-started from v* - dt/2 a (the velocity before the half kick),
 // a function of the checkpointed v and a, so the solve itself keeps no state.
 TEST(Resume, ImplicitViscosityBinghamEqualsUninterruptedRun) {
