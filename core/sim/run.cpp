@@ -110,6 +110,7 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
   OutputSchedule<D> outputs(spec, probes, snapshots, sink, header, min_dt, control.probe_flush_s);
   double earlier_wall_s = 0.0;  // wall time of the sessions before this one
   double earlier_cpu_s = 0.0;   // and their CPU time
+  double earlier_setup_s = 0.0;  // and their set-up, the settling included
   RunSummary summary;
   summary.threads = omp_get_max_threads();
   summary.fluid_particles = sim.fluid_count();
@@ -127,7 +128,9 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
     summary.limit = r.limit;
   };
   auto wall_so_far = [&] { return earlier_wall_s + std::chrono::duration<double>(clock::now() - t_start).count(); };
-  auto stepping_so_far = [&] { return wall_so_far() - setup_s; };
+  // every session's set-up is left out, so that a run resumed after a long settling does not
+  // count the settling as stepping
+  auto stepping_so_far = [&] { return wall_so_far() - earlier_setup_s - setup_s; };
   auto cpu_so_far = [&] { return earlier_cpu_s + team_cpu_seconds() - cpu_start; };
   // Where the run ended and what it cost, for every way out of the loop.
   auto close_summary = [&] {
@@ -154,6 +157,7 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
     });
     out.put("run.wall_seconds", wall_so_far());
     out.put("run.cpu_seconds", cpu_so_far());
+    out.put("run.setup_seconds", earlier_setup_s + setup_s);
     out.put("run.resume_count", static_cast<std::int64_t>(summary.resume_count));
     out.put_array("run.probe_particle_ids", probes.tracked_ids());
     sink.checkpoint(out);
@@ -180,6 +184,7 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
     });
     earlier_wall_s = in.get_f64("run.wall_seconds");
     if (in.has("run.cpu_seconds")) earlier_cpu_s = in.get_f64("run.cpu_seconds");
+    if (in.has("run.setup_seconds")) earlier_setup_s = in.get_f64("run.setup_seconds");  // absent before 2026-12-25
     summary.resume_count = static_cast<long>(in.get_i64("run.resume_count")) + 1;
     summary.resumed = true;
     summary.resumed_from_time = sim.time();

@@ -205,6 +205,42 @@ TEST(Resume, AdaptiveStressViscosityLineProbeEqualsUninterruptedRun) {
   EXPECT_EQ(strain_rate.size(), 960u);
 }
 
+// The particle-steps/s leave out every session's set-up, the first one's settling included:
+// a run resumed after its settling counted that settling as stepping time, and reported a
+// fifth of its rate (found in a new user's trial, on this tank). The checkpoint carries the
+// set-up so far (run.setup_seconds); the resumed rate's stepping time is then at most the
+// whole wall time less it, where the old count left only the second session's set-up out.
+TEST(Resume, TheRateLeavesOutTheSettlingOfTheSessionBefore) {
+  const ScratchDir dir("settled");
+  CaseSpec spec = testing::load_case("still-water-tank.json");
+  spec.threads = 1;
+  spec.end_time = 0.01;
+  ASSERT_TRUE(spec.initial_settling.has_value());
+  spec.initial_settling->duration = 0.2;  // s: hundreds of steps, next to a build of the tank
+  RunControl c;
+  c.checkpoint_path = dir / "c.ckpt";
+  c.suspend_requested = suspend_on_poll(3);
+  ASSERT_EQ(run_into(dir / "a", spec, c).outcome, RunOutcome::Suspended);
+  double setup = 0, wall = 0;
+  {
+    CheckpointReader r(c.checkpoint_path);
+    setup = r.get_f64("run.setup_seconds");
+    wall = r.get_f64("run.wall_seconds");
+  }
+  EXPECT_GT(setup, 0.0);
+  EXPECT_LT(setup, wall);
+  c.resume_from = c.checkpoint_path;
+  c.suspend_requested = {};
+  const RunSummary s = run_into(dir / "a", spec, c);
+  ASSERT_EQ(s.outcome, RunOutcome::Completed) << s.reason;
+  ASSERT_GT(s.particle_steps_per_second, 0.0);
+  const double stepping =
+      static_cast<double>(s.fluid_particles) * static_cast<double>(s.steps) / s.particle_steps_per_second;
+  EXPECT_LE(stepping, s.wall_seconds - setup + 1e-9)
+      << "the first session's set-up (" << setup << " s) counted as stepping";
+  EXPECT_GT(stepping, 0.0);
+}
+
 // The implicit viscosity solve on the Bingham channel (rheology, adaptive CFL dt = 0.01 s,
 // memory reorders by cell): suspended at step 21 and resumed, the run is bit-identical,
 // CG iteration counts in the results included. The CG is warm-started from v* - dt/2 a (the velocity before the half kick),
