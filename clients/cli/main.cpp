@@ -14,6 +14,7 @@
 // Exit codes: 0 success, 1 usage or I/O error, 2 invalid case, 3 unstable run, 4 cancelled,
 // 5 suspended.
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -152,14 +153,30 @@ int main(int argc, char** argv) {
     }
     else if (!std::strcmp(argv[i], "--quiet")) quiet = true;
     else if (!std::strcmp(argv[i], "--checkpoint") && i + 1 < argc) control.checkpoint_path = argv[++i];
-    else if (!std::strcmp(argv[i], "--checkpoint-every") && i + 1 < argc) control.checkpoint_every_s = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--checkpoint-every") && i + 1 < argc) {
+      // read whole: std::atof took "abc", "-1" and "nan" as 0, never, unannounced
+      const char* every = argv[++i];
+      char* end = nullptr;
+      const double s = std::strtod(every, &end);
+      if (end == every || *end != '\0' || !std::isfinite(s) || s <= 0) {
+        std::fprintf(stderr,
+                     "--checkpoint-every takes the wall-clock seconds between checkpoints, a number > 0, not '%s'\n",
+                     every);
+        return kExitUsage;
+      }
+      control.checkpoint_every_s = s;
+    }
     else if (!std::strcmp(argv[i], "--resume")) resume = true;
     else if (!std::strcmp(argv[i], "--set") && i + 1 < argc) settings.push_back(argv[++i]);
     else if (!std::strcmp(argv[i], "--cases-dir") && i + 1 < argc) cases_dir = argv[++i];
     else if (!std::strcmp(argv[i], "--events") && i + 1 < argc) events_path = argv[++i];
     else return usage();
   }
-  if ((resume || control.checkpoint_every_s > 0) && control.checkpoint_path.empty()) return usage();
+  if ((resume || control.checkpoint_every_s > 0) && control.checkpoint_path.empty()) {
+    std::fprintf(stderr, "%s needs --checkpoint FILE: the checkpoint to %s\n", resume ? "--resume" : "--checkpoint-every",
+                 resume ? "resume from" : "write");
+    return usage();
+  }
   if (command != "run" && command != "validate") return usage();
   {
     std::string error;

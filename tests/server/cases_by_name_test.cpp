@@ -133,6 +133,22 @@ TEST(CasesByName, TheCliRefusesWhatItCannotRunBeforeItWritesAnything) {
     expected.append(bad).append("'");
     EXPECT_NE(r.out.find(expected), std::string::npos) << r.out;
   }
+  // a checkpoint interval that is not a number of seconds > 0 (std::atof took each as never)
+  for (const char* bad : {"abc", "-1", "0", "nan", "5s"}) {
+    const auto r =
+        run_shell(run + " --checkpoint " + (root / "c.ckpt").string() + " --checkpoint-every " + bad + " 2>&1");
+    EXPECT_EQ(r.exit_code, 1) << bad << ": " << r.out;
+    std::string expected = "--checkpoint-every takes the wall-clock seconds between checkpoints, a number > 0, not '";
+    expected.append(bad).append("'");
+    EXPECT_NE(r.out.find(expected), std::string::npos) << r.out;
+  }
+  // --resume without the checkpoint it would resume from: said so, above the usage
+  {
+    const auto r = run_shell(run + " --resume 2>&1");
+    EXPECT_EQ(r.exit_code, 1) << r.out;
+    EXPECT_NE(r.out.find("--resume needs --checkpoint FILE: the checkpoint to resume from"), std::string::npos)
+        << r.out;
+  }
   auto r = run_shell("OMP_NUM_THREADS=99999 " + run + " 2>&1");
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_NE(r.out.find("OpenMP would start 99999 threads (OMP_NUM_THREADS); a run takes at most 4096"),
