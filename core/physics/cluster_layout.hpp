@@ -33,17 +33,18 @@ void prepare_cluster_layout(ClusterPairs<D>& cp, const CellGrid<D>& grid, const 
 
 // Called by every thread of the region (orphaned worksharing: its barriers and singles bind
 // to the caller's region). sized(total) runs once, on one thread, with the clusters counted
-// and the arrays sized, before any write; write(slot, i) fills slot `slot` with particle i
-// (ClusterPairs::kPad in the padding, written only when the layout is formed). Returns the
+// and the arrays sized, before any write; where the layout is kept (cp.keep) the caller
+// calls sized(cp.clusters()) itself before the region, which saves a single's barrier on
+// most steps (each costs tens of microseconds with OMP_WAIT_POLICY=passive, issue 15).
+// write(slot, i) fills slot `slot` with particle i (ClusterPairs::kPad in the padding,
+// written only when the layout is formed). Returns the
 // owners' count; owner k's list is cp.lists[thread].entries[cp.begin[k], cp.end[k]) for the
 // thread that takes k in an `omp for schedule(static)` over the owners. radius2 is the
 // support's square; the lists reach the epoch's skin further.
 template <int D, class Sized, class Write>
 std::int64_t form_cluster_layout(ClusterPairs<D>& cp, const CellGrid<D>& step_grid, const ParticleSet<D>& P,
                                  double radius2, const PairListEpoch<D>& epoch, Sized&& sized, Write&& write) {
-  if (cp.keep) {  // the epoch's clusters and lists, with this step's fields
-#pragma omp single
-    sized(cp.clusters());
+  if (cp.keep) {  // the epoch's clusters and lists, with this step's fields (sized by the caller)
     const std::int64_t slots = static_cast<std::int64_t>(cp.slots());
 #pragma omp for schedule(static)
     for (std::int64_t k = 0; k < slots; ++k)

@@ -88,23 +88,24 @@ void cluster_pair_forces(PairContext<D>& c) {
   prepare_cluster_layout(cp, grid, c.list_epoch, P.size());
   const std::int64_t n = static_cast<std::int64_t>(fluid.size());
   double* __restrict F = nullptr;
+  // the clusters' arrays sized, and the partial sums with them
+  auto sized = [&](std::size_t total) {
+    const std::size_t slots = W * total;
+    s.fields.resize(slots * FS);
+    if (s.partial_slots < slots || s.partial_sums != SS) {  // zero, as the loop leaves them
+      s.partial_slots = std::max(s.partial_slots, slots + slots / 4);
+      s.partial_sums = SS;
+      for (auto& p : s.partial) p.assign(s.partial_slots * SS, 0.0);
+    }
+    for (auto& p : s.partial)
+      if (p.size() != s.partial_slots * SS) p.assign(s.partial_slots * SS, 0.0);
+    F = s.fields.data();
+  };
+  if (cp.keep) sized(cp.clusters());  // here, not in the region: one barrier fewer
 
 #pragma omp parallel
   {
     const int t = omp_get_thread_num(), threads = omp_get_num_threads();
-    // the clusters' arrays sized, and the partial sums with them
-    auto sized = [&](std::size_t total) {
-      const std::size_t slots = W * total;
-      s.fields.resize(slots * FS);
-      if (s.partial_slots < slots || s.partial_sums != SS) {  // zero, as the loop leaves them
-        s.partial_slots = std::max(s.partial_slots, slots + slots / 4);
-        s.partial_sums = SS;
-        for (auto& p : s.partial) p.assign(s.partial_slots * SS, 0.0);
-      }
-      for (auto& p : s.partial)
-        if (p.size() != s.partial_slots * SS) p.assign(s.partial_slots * SS, 0.0);
-      F = s.fields.data();
-    };
     // a slot's field or sum f: cluster by cluster, each field's W lanes side by side
     auto at = [](std::size_t slot, int f, int count) { return (slot / W * count + f) * W + slot % W; };
     // the fields in slot order (the padding far away, massless and not fluid)

@@ -51,23 +51,25 @@ void cluster_strain_rate(PrePassContext<D>& c) {
   prepare_cluster_layout(cp, grid, c.list_epoch, P.size());
   const std::int64_t n = static_cast<std::int64_t>(targets.size());
   double* __restrict F = nullptr;
+  // the clusters' arrays sized, and the partial sums with them
+  auto sized = [&](std::size_t total) {
+    const std::size_t slots = W * total;
+    s.fields.resize(slots * FS);
+    if (s.partial_slots < slots) {  // zero, as the pass leaves them
+      s.partial_slots = slots + slots / 4;
+      for (auto& p : s.partial) p.assign(s.partial_slots * SS, 0.0);
+    }
+    for (auto& p : s.partial)
+      if (p.size() != s.partial_slots * SS) p.assign(s.partial_slots * SS, 0.0);
+    F = s.fields.data();
+  };
+  if (cp.keep) sized(cp.clusters());  // here, not in the region: one barrier fewer
 
 #pragma omp parallel
   {
     const int t = omp_get_thread_num(), threads = omp_get_num_threads();
     // a slot's field or sum f: cluster by cluster, each field's W lanes side by side
     auto at = [](std::size_t slot, int f, int count) { return (slot / W * count + f) * W + slot % W; };
-    auto sized = [&](std::size_t total) {
-      const std::size_t slots = W * total;
-      s.fields.resize(slots * FS);
-      if (s.partial_slots < slots) {  // zero, as the pass leaves them
-        s.partial_slots = slots + slots / 4;
-        for (auto& p : s.partial) p.assign(s.partial_slots * SS, 0.0);
-      }
-      for (auto& p : s.partial)
-        if (p.size() != s.partial_slots * SS) p.assign(s.partial_slots * SS, 0.0);
-      F = s.fields.data();
-    };
     auto write = [&](std::size_t k, std::uint32_t i) {
       double* __restrict out = F + at(k, 0, FS);
       auto field = [&](int f) { return out + W * f; };
