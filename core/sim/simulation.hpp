@@ -70,6 +70,12 @@ class ModuleClock {
     timing_.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     ++timing_.calls;
   }
+  // One call of `seconds`, timed by the caller: a module that shares a parallel region with
+  // another, timed on the region's master thread (Simulation::step, the kick and monitors)
+  void add(double seconds) {
+    timing_.seconds += seconds;
+    ++timing_.calls;
+  }
   const ModuleTiming& timing() const { return timing_; }
   void restore(const ModuleTiming& t) {  // a resumed run's clock goes on from its checkpoint
     timing_.seconds = t.seconds;
@@ -281,6 +287,7 @@ class Simulation {
   }
   std::string settling_summary_;
   long steps_ = 0;
+  static constexpr int kReorderInterval = 16;  // the fewest steps between memory reorders by cell
   // The step whose memory reorder (reorder_by_cell) was the last: the next comes at least
   // kReorderInterval steps later, on a step where the pair lists' epoch ends anyway (the
   // reorder permutes the slots the lists name), so that it forms no list of its own.

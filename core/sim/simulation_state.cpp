@@ -106,9 +106,9 @@ void Simulation<D>::load_state(const CheckpointReader& in) {
   time_ = in.get_f64("sim.time");
   time_carry_ = in.has("sim.time_carry") ? in.get_f64("sim.time_carry") : 0.0;  // absent before 2026-12-25
   steps_ = static_cast<long>(in.get_i64("sim.steps"));
-  // absent before 2026-12-25, when the reorder came on every 16th step
-  last_reorder_step_ =
-      in.has("sim.last_reorder_step") ? static_cast<long>(in.get_i64("sim.last_reorder_step")) : steps_ - steps_ % 16;
+  // absent before 2026-12-25, when the reorder came on every kReorderInterval-th step
+  last_reorder_step_ = in.has("sim.last_reorder_step") ? static_cast<long>(in.get_i64("sim.last_reorder_step"))
+                                                       : steps_ - steps_ % kReorderInterval;
   last_dt_ = in.get_f64("sim.last_dt");
   dt_clamp_ = in.get_f64("sim.dt_clamp");
   MonitorValues& m = monitors_;

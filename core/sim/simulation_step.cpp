@@ -1,5 +1,8 @@
 // Simulation<D>: one time step (see simulation.hpp for the scheme) and its time-step control.
+#include <omp.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -8,10 +11,6 @@
 #include "core/sim/simulation.hpp"
 
 namespace liqsph {
-
-namespace {
-constexpr int kReorderInterval = 16;  // steps between memory reorders by cell
-}  // namespace
 
 // A new epoch of the pair lists where none runs (the first evaluation, or the slots
 // permuted: reorder_by_cell), or where a particle has moved half the skin since the epoch's
@@ -243,17 +242,69 @@ std::optional<StopReason> Simulation<D>::step() {
   apply_base_motion(time_ + dt);  // the forces below are those at t^{n+1}
   evaluate_forces();
 
-  kick_.run([&] {
-#pragma omp parallel for schedule(static) if (n >= kLightLoopMinParallel)
-    for (std::int64_t k = 0; k < n; ++k) {
-      const auto i = fluid_[k];
-      P_.v[i] += half * P_.a[i];
-      if (continuity) P_.rho[i] += half * P_.drho[i];
-      else P_.rho[i] = P_.rho_eval[i];
-      P_.v_eval[i] = P_.v[i];
-      P_.rho_eval[i] = P_.rho[i];
+  // v^{n+1} = v^{n+1/2} + dt/2 a^{n+1}, and the density likewise (continuity)
+  auto kick = [&](std::uint32_t i) {
+    P_.v[i] += half * P_.a[i];
+    if (continuity)
+      P_.rho[i] += half * P_.drho[i];
+    else
+      P_.rho[i] = P_.rho_eval[i];
+    P_.v_eval[i] = P_.v[i];
+    P_.rho_eval[i] = P_.rho[i];
+  };
+  // The stability monitors' parts of particle i, into the loop's own copies of the
+  // reductions (passed in: a lambda's capture would be the shared ones)
+  auto watch = [&](std::uint32_t i, double& dev, double& speed2, double& acc2, double& cmax, double& numax, long& bad,
+                   long& outside) {
+    const double r = P_.rho[i];
+    if (!std::isfinite(r) || !P_.x[i].allFinite() || !P_.v[i].allFinite()) {
+      ++bad;
+      return;
     }
-  });
+    dev = std::max(dev, std::abs(r / P_.rho0[i] - 1.0));
+    speed2 = std::max(speed2, P_.v[i].squaredNorm());
+    acc2 = std::max(acc2, P_.a[i].squaredNorm());
+    cmax = std::max(cmax, P_.c0[i]);
+    numax = std::max(numax, P_.mu[i] / r);
+    for (int d = 0; d < D; ++d)
+      if (!spec_.periodic[d] && (P_.x[i][d] < lo_[d] || P_.x[i][d] > hi_[d])) {
+        ++outside;
+        break;
+      }
+  };
+  double dev = 0, speed2 = 0, acc2 = 0, cmax = 0, numax = 0;
+  long bad = 0, outside = 0;
+  // Where nothing between the kick and the monitors moves the particles (no implicit solve,
+  // XSPH velocity, strain history or shifting) and the loops are worth a team, both share
+  // one parallel region: each thread watches the particles it has just kicked (the same
+  // static schedule), so they need no barrier between them, and the team is woken once
+  // fewer per step, which costs tens of microseconds with OMP_WAIT_POLICY=passive
+  // (issue 15). Both clocks are read on the master thread: the monitors' then includes the
+  // wait at the region's end for the other threads.
+  const bool kick_and_watch = !implicit_ && !xsph_velocity_ && !strain_history_ && !shifting_ &&
+                              n >= kLightLoopMinParallel && omp_get_max_threads() > 1;
+  if (kick_and_watch) {
+    using Clock = std::chrono::steady_clock;
+    const auto t0 = Clock::now();
+    auto t1 = t0;
+#pragma omp parallel
+    {
+#pragma omp for schedule(static) nowait
+      for (std::int64_t k = 0; k < n; ++k) kick(fluid_[k]);
+#pragma omp master
+      t1 = Clock::now();
+      // (nowait: the region's end is the barrier after which the reductions hold)
+#pragma omp for schedule(static) nowait reduction(max : dev, speed2, acc2, cmax, numax) reduction(+ : bad, outside)
+      for (std::int64_t k = 0; k < n; ++k) watch(fluid_[k], dev, speed2, acc2, cmax, numax, bad, outside);
+    }
+    kick_.add(std::chrono::duration<double>(t1 - t0).count());
+    monitor_clock_.add(std::chrono::duration<double>(Clock::now() - t1).count());
+  } else {
+    kick_.run([&] {
+#pragma omp parallel for schedule(static) if (n >= kLightLoopMinParallel)
+      for (std::int64_t k = 0; k < n; ++k) kick(fluid_[k]);
+    });
+  }
   if (implicit_) {  // the second viscous half step, at x^{n+1} with mu_eff of this step
     implicit_clock_->run([&] {
       implicit_->solve(implicit_ctx_, half);
@@ -283,28 +334,21 @@ std::optional<StopReason> Simulation<D>::step() {
   ++steps_;
   last_dt_ = dt;
 
-  monitor_clock_.run([&] {
-    double dev = 0, speed2 = 0, acc2 = 0, cmax = 0, numax = 0;
-    long bad = 0, outside = 0;
-#pragma omp parallel for schedule(static) if (n >= kLightLoopMinParallel) reduction(max : dev, speed2, acc2, cmax, numax) reduction(+ : bad, outside)
-    for (std::int64_t k = 0; k < n; ++k) {
-      const auto i = fluid_[k];
-      const double r = P_.rho[i];
-      if (!std::isfinite(r) || !P_.x[i].allFinite() || !P_.v[i].allFinite()) { ++bad; continue; }
-      dev = std::max(dev, std::abs(r / P_.rho0[i] - 1.0));
-      speed2 = std::max(speed2, P_.v[i].squaredNorm());
-      acc2 = std::max(acc2, P_.a[i].squaredNorm());
-      cmax = std::max(cmax, P_.c0[i]);
-      numax = std::max(numax, P_.mu[i] / r);
-      for (int d = 0; d < D; ++d)
-        if (!spec_.periodic[d] && (P_.x[i][d] < lo_[d] || P_.x[i][d] > hi_[d])) { ++outside; break; }
-    }
-    monitors_ = {dev, std::sqrt(speed2), std::sqrt(acc2), cmax, numax, bad, outside,
-                 last_crossing_.count};
+  auto publish = [&] {
+    monitors_ = {dev, std::sqrt(speed2), std::sqrt(acc2), cmax, numax, bad, outside, last_crossing_.count};
     // A fixed dt against the explicit viscous limit h^2 / nu_max (adaptive steps obey it).
     // (not with the implicit solve, which has no such limit)
     if (!spec_.time_step.adaptive && !implicit_) monitors_.viscous_dt_ratio = dt * numax / (h_ * h_);
-  });
+  };
+  if (kick_and_watch) {
+    publish();
+  } else {
+    monitor_clock_.run([&] {
+#pragma omp parallel for schedule(static) if (n >= kLightLoopMinParallel) reduction(max : dev, speed2, acc2, cmax, numax) reduction(+ : bad, outside)
+      for (std::int64_t k = 0; k < n; ++k) watch(fluid_[k], dev, speed2, acc2, cmax, numax, bad, outside);
+      publish();
+    });
+  }
   return check_limits(monitors_, spec_.limits, time_, steps_);
 }
 

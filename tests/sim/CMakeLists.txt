@@ -32,6 +32,11 @@ liqsph_test(sim_strain_symmetry_test LABEL unit
   SOURCES strain_symmetry_test.cpp
   LIBS liqsph_core liqsph_api)
 
+# Issue 15: the kick and the monitors in one parallel region on a team.
+liqsph_test(sim_shared_region_test LABEL unit
+  SOURCES shared_region_test.cpp
+  LIBS liqsph_core liqsph_api)
+
 # Issue 15: the cluster loops' pair lists kept across steps within a skin.
 liqsph_test(sim_pair_list_epoch_test LABEL unit
   SOURCES pair_list_epoch_test.cpp
