@@ -35,7 +35,9 @@ bool decode(std::string_view in, std::string& out) {
   return true;
 }
 
-bool parse_query(std::string_view q, std::map<std::string, std::string>& out) {
+// Every parameter the routes read takes one value: one given twice (?dismissed=true&dismissed=false)
+// is refused, not settled by whichever came last. Returns what is wrong, or "".
+std::string parse_query(std::string_view q, std::map<std::string, std::string>& out) {
   while (!q.empty()) {
     const auto amp = q.find('&');
     const auto part = q.substr(0, amp);
@@ -43,11 +45,11 @@ bool parse_query(std::string_view q, std::map<std::string, std::string>& out) {
     if (part.empty()) continue;
     const auto eq = part.find('=');
     std::string k, v;
-    if (!decode(part.substr(0, eq), k)) return false;
-    if (eq != std::string_view::npos && !decode(part.substr(eq + 1), v)) return false;
-    out[k] = v;
+    if (!decode(part.substr(0, eq), k)) return "a %-escape is invalid";
+    if (eq != std::string_view::npos && !decode(part.substr(eq + 1), v)) return "a %-escape is invalid";
+    if (!out.emplace(k, v).second) return "'" + k + "' is given more than once; each parameter takes one value";
   }
-  return true;
+  return "";
 }
 
 // Constant time in the secret's content (only its length can leak through timing).
@@ -239,8 +241,10 @@ Reply route_checked(Service& svc, const Request& req) {
       return problem(http::status::bad_request, "bad-request", "Bad request target", "the target must be a path");
     const auto qpos = target.find('?');
     Ctx c{svc, req, target.substr(0, qpos), {}, {}, {}};
-    if (qpos != std::string::npos && !parse_query(std::string_view(target).substr(qpos + 1), c.query))
-      return problem(http::status::bad_request, "bad-query", "Malformed query string", "a %-escape is invalid");
+    if (qpos != std::string::npos) {
+      const std::string bad = parse_query(std::string_view(target).substr(qpos + 1), c.query);
+      if (!bad.empty()) return problem(http::status::bad_request, "bad-query", "Malformed query string", bad);
+    }
     std::string_view p = c.path;
     while (!p.empty()) {
       p.remove_prefix(1);

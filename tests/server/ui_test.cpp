@@ -93,6 +93,11 @@ TEST(Dashboard, StudiesAreListedNewestFirstWithTheirProgress) {
   const auto yes = d.get("/studies?dismissed=yes");  // was taken as false
   EXPECT_EQ(yes.status, 400);
   EXPECT_NE(yes.body.find("dismissed must be true or false"), std::string::npos) << yes.body;
+  // a parameter given twice is refused, not settled by the last (it was taken as false)
+  const auto twice = d.get("/studies?dismissed=true&dismissed=false");
+  EXPECT_EQ(twice.status, 400);
+  EXPECT_NE(twice.body.find("'dismissed' is given more than once"), std::string::npos) << twice.body;
+  EXPECT_EQ(d.get("/studies?limit=1&limit=1").status, 400);
   EXPECT_EQ(d.terminate(), 0);
   fs::remove_all(root);
 }
