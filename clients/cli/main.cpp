@@ -13,6 +13,8 @@
 // 4), which is how the daemon's Slurm executor cancels a run for its client.
 // Exit codes: 0 success, 1 usage or I/O error, 2 invalid case, 3 unstable run, 4 cancelled,
 // 5 suspended.
+#include <omp.h>
+
 #include <atomic>
 #include <cmath>
 #include <csignal>
@@ -53,6 +55,24 @@ extern "C" void request_suspend(int) { g_suspend = 1; }
 std::atomic<int> g_cancel{0};
 extern "C" void request_cancel(int) { g_cancel = 1; }
 static_assert(std::atomic<int>::is_always_lock_free);
+
+// A resumed run is bit for bit the uninterrupted one only on the team that wrote the
+// checkpoint (core/sim/CHECKPOINTS.md): the pair loop's partial sums add in another order on
+// another thread count. Says so on stderr, and goes on. A checkpoint it cannot read, or one
+// written before it held run.threads, is left for the resume itself to judge.
+void warn_of_another_team(const std::filesystem::path& checkpoint, int threads) {
+  try {
+    liqsph::CheckpointReader in(checkpoint);
+    if (!in.has("run.threads")) return;
+    const auto before = in.get_i64("run.threads");
+    if (before == threads) return;
+    std::fprintf(stderr,
+                 "warning: the checkpoint was written by a run on %lld thread(s); this one takes %d, so it will not be "
+                 "bit for bit the uninterrupted run (use --threads %lld for that)\n",
+                 static_cast<long long>(before), threads, static_cast<long long>(before));
+  } catch (const std::exception&) {  // unreadable: the resume itself says why
+  }
+}
 
 #ifndef LIQSPH_VERSION
 #define LIQSPH_VERSION "unknown"
@@ -209,6 +229,7 @@ int main(int argc, char** argv) {
       return kExitUsage;
     }
   }
+  if (resume) warn_of_another_team(control.checkpoint_path, spec.threads > 0 ? spec.threads : omp_get_max_threads());
   if (out_dir.empty()) out_dir = "out/" + spec.name;
   try {
     liqsph::io::Hdf5ResultWriter writer(out_dir);

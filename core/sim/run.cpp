@@ -158,6 +158,7 @@ RunSummary run_dim(const CaseSpec& spec, ResultSink& sink, const ProgressFn& pro
     out.put("run.wall_seconds", wall_so_far());
     out.put("run.cpu_seconds", cpu_so_far());
     out.put("run.setup_seconds", earlier_setup_s + setup_s);
+    out.put("run.threads", static_cast<std::int64_t>(summary.threads));  // for a resume's warning (CLI)
     out.put("run.resume_count", static_cast<std::int64_t>(summary.resume_count));
     out.put_array("run.probe_particle_ids", probes.tracked_ids());
     sink.checkpoint(out);

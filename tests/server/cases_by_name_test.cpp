@@ -120,6 +120,28 @@ TEST(CasesByName, TheCliRunsAShippedCaseWithSettings) {
   EXPECT_NE(r.out.find("lateral-spreading-case1"), std::string::npos) << r.out;
 }
 
+// A resume on another thread count goes on, and says that it will not be bit for bit the
+// uninterrupted run (core/sim/CHECKPOINTS.md): it went on silently. The finished run keeps
+// the checkpoint it wrote on its way.
+TEST(CasesByName, AResumeOnAnotherTeamSaysItIsNotBitForBit) {
+  auto root = make_temp_dir("by-name-resume-team");
+  const std::string cases = std::string(LIQSPH_SOURCE_DIR) + "/cases";
+  const std::string ckpt = (root / "c.ckpt").string();
+  const std::string run = std::string(LIQSPH_CLI) + " run poiseuille --cases-dir " + cases + " --quiet --out " +
+                          (root / "out").string() + " --set numerics.end_time=0.002 --checkpoint " + ckpt;
+  auto r = run_shell(run + " --threads 1 --checkpoint-every 0.000001 2>&1");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  ASSERT_TRUE(fs::exists(ckpt)) << r.out;
+  const std::string warning = "warning: the checkpoint was written by a run on 1 thread(s); this one takes 2";
+  r = run_shell(run + " --threads 2 --resume 2>&1");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find(warning), std::string::npos) << r.out;
+  r = run_shell(run + " --threads 1 --resume 2>&1");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_EQ(r.out.find("warning: the checkpoint was written"), std::string::npos) << r.out;
+  fs::remove_all(root);
+}
+
 TEST(CasesByName, TheCliRefusesWhatItCannotRunBeforeItWritesAnything) {
   auto root = make_temp_dir("by-name-refusals");
   const std::string cases = std::string(LIQSPH_SOURCE_DIR) + "/cases";
