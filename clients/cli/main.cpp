@@ -58,11 +58,13 @@ static_assert(std::atomic<int>::is_always_lock_free);
 
 // A resumed run is bit for bit the uninterrupted one only on the team that wrote the
 // checkpoint (core/sim/CHECKPOINTS.md): the pair loop's partial sums add in another order on
-// another thread count. Says so on stderr, and goes on. A checkpoint it cannot read, or one
-// written before it held run.threads, is left for the resume itself to judge.
-void warn_of_another_team(const std::filesystem::path& checkpoint, int threads) {
+// another thread count. Says so on stderr, and goes on. A checkpoint it cannot read, one of
+// another case, or one written before it held run.threads, is left for the resume itself to
+// judge (it refuses the first two, saying why).
+void warn_of_another_team(const std::filesystem::path& checkpoint, const liqsph::CaseSpec& spec, int threads) {
   try {
     liqsph::CheckpointReader in(checkpoint);
+    in.require_case(spec);
     if (!in.has("run.threads")) return;
     const auto before = in.get_i64("run.threads");
     if (before == threads) return;
@@ -229,7 +231,8 @@ int main(int argc, char** argv) {
       return kExitUsage;
     }
   }
-  if (resume) warn_of_another_team(control.checkpoint_path, spec.threads > 0 ? spec.threads : omp_get_max_threads());
+  if (resume)
+    warn_of_another_team(control.checkpoint_path, spec, spec.threads > 0 ? spec.threads : omp_get_max_threads());
   if (out_dir.empty()) out_dir = "out/" + spec.name;
   try {
     liqsph::io::Hdf5ResultWriter writer(out_dir);

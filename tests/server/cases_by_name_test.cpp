@@ -139,6 +139,12 @@ TEST(CasesByName, AResumeOnAnotherTeamSaysItIsNotBitForBit) {
   r = run_shell(run + " --threads 1 --resume 2>&1");
   EXPECT_EQ(r.exit_code, 0) << r.out;
   EXPECT_EQ(r.out.find("warning: the checkpoint was written"), std::string::npos) << r.out;
+  // a checkpoint of another version of the case (another end time) is refused, with no word of a resume
+  // that does not happen
+  r = run_shell(run + " --set numerics.end_time=0.003 --threads 2 --resume 2>&1");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("was written for another version of case 'poiseuille'"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("warning: the checkpoint was written"), std::string::npos) << r.out;
   fs::remove_all(root);
 }
 
