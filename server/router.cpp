@@ -47,6 +47,7 @@ std::string parse_query(std::string_view q, std::map<std::string, std::string>& 
     std::string k, v;
     if (!decode(part.substr(0, eq), k)) return "a %-escape is invalid";
     if (eq != std::string_view::npos && !decode(part.substr(eq + 1), v)) return "a %-escape is invalid";
+    if (k.empty()) continue;  // "=x" names no parameter
     if (!out.emplace(k, v).second) return "'" + k + "' is given more than once; each parameter takes one value";
   }
   return "";

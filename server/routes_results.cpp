@@ -315,9 +315,26 @@ Reply probe_history(Ctx& c, const std::string& id, const std::string& raw) {
   if (!row) return no_such_job(id);
   if (auto refused = no_results(*row)) return std::move(*refused);
   std::string name = raw;
-  bool csv = c.query.count("format") && c.query["format"] == "csv";
-  if (name.ends_with(".csv")) name.resize(name.size() - 4), csv = true;
-  else if (name.ends_with(".json")) name.resize(name.size() - 5);
+  // the format from ?format= or the name's .csv or .json, which must not disagree (an unknown
+  // ?format= was taken as JSON, and .csv?format=json as CSV)
+  std::string format;
+  if (const auto f = c.query.find("format"); f != c.query.end()) {
+    format = f->second;
+    if (format != "json" && format != "csv")
+      return problem(http::status::bad_request, "bad-query", "Unknown format",
+                     "a probe's format is json (default) or csv, not '" + format + "'");
+  }
+  std::string suffix;
+  for (const char* known : {"csv", "json"})
+    if (name.ends_with(std::string(".") + known)) {
+      name.resize(name.size() - 1 - std::string(known).size());
+      suffix = known;
+      break;
+    }
+  if (!suffix.empty() && !format.empty() && suffix != format)
+    return problem(http::status::bad_request, "bad-query", "Conflicting format",
+                   "the name asks for ." + suffix + " and ?format= for " + format);
+  const bool csv = (suffix.empty() ? format : suffix) == "csv";
   auto all = probe_histories(c, *row);
   const auto it = all.find(name);
   if (it == all.end()) return problem(http::status::not_found, "no-such-probe", "No such probe", "no probe '" + name + "'");

@@ -220,8 +220,13 @@ Reply study_list(Ctx& c) {
     s.erase("table");
     studies.push_back(std::move(s));
   }
+  // the self link keeps the query that chose the list (it dropped it)
+  std::string self = c.base() + "/studies";
+  std::string query = with_dismissed ? "dismissed=true" : "";
+  if (c.query.count("limit")) query += (query.empty() ? "" : "&") + std::string("limit=") + std::to_string(limit);
+  if (!query.empty()) self += "?" + query;
   return json_reply({{"studies", studies},
-                     {"links", json::array({{{"href", c.base() + "/studies"}, {"rel", "self"}, {"type", "application/json"}}})}});
+                     {"links", json::array({{{"href", self}, {"rel", "self"}, {"type", "application/json"}}})}});
 }
 
 Reply study_table_csv(Ctx& c, const std::string& id) {

@@ -116,6 +116,11 @@ std::vector<Case> corpus(const std::string& id, const std::string& tiny_text) {
       {"huge snapshot index", req("GET", J + "/results/snapshots/184467440737095516160"), 404,
        "/problems/no-such-snapshot"},
       {"unknown probe", req("GET", J + "/results/probes/nope"), 404, "/problems/no-such-probe"},
+      // an unknown probe format was taken as JSON, and .csv?format=json as CSV
+      {"unknown probe format", req("GET", J + "/results/probes/nope?format=xml"), 400, "/problems/bad-query"},
+      {"probe formats that disagree", req("GET", J + "/results/probes/nope.csv?format=json"), 400,
+       "/problems/bad-query"},
+      {"a parameter given twice", req("GET", "/jobs?limit=1&limit=2"), 400, "/problems/bad-query"},
       {"unsatisfiable range", req("GET", J + "/results/results.h5", "", {{"Range", "bytes=999999999-"}}), 416,
        "/problems/range-not-satisfiable"},
       // submissions

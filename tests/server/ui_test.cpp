@@ -98,6 +98,12 @@ TEST(Dashboard, StudiesAreListedNewestFirstWithTheirProgress) {
   EXPECT_EQ(twice.status, 400);
   EXPECT_NE(twice.body.find("'dismissed' is given more than once"), std::string::npos) << twice.body;
   EXPECT_EQ(d.get("/studies?limit=1&limit=1").status, 400);
+  EXPECT_EQ(d.get("/studies?=x&=y").status, 200);  // an empty name names no parameter
+  // the self link keeps the query that chose the list
+  const std::string self = d.get("/studies?dismissed=true&limit=5").json()["links"][0]["href"];
+  EXPECT_TRUE(self.ends_with("/studies?dismissed=true&limit=5")) << self;
+  const std::string plain = d.get("/studies").json()["links"][0]["href"];
+  EXPECT_TRUE(plain.ends_with("/studies")) << plain;
   EXPECT_EQ(d.terminate(), 0);
   fs::remove_all(root);
 }
