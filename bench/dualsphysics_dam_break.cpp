@@ -93,12 +93,31 @@ nlohmann::ordered_json dam_break_case(double dp, double end_time, bool ddt, cons
   return c;
 }
 
-std::vector<double> parse_list(const std::string& s) {
-  std::vector<double> out;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');) out.push_back(std::atof(item.c_str()));
-  return out;
+// A number > 0, read whole ("abc", "0" and "5s" are refused: std::atof took them as 0)
+bool positive_number(const std::string& text, double& out) {
+  char* end = nullptr;
+  out = std::strtod(text.c_str(), &end);
+  return !text.empty() && end == text.c_str() + text.size() && std::isfinite(out) && out > 0;
 }
+
+// A comma-separated list of such numbers; false when an item is not one
+bool parse_list(const std::string& s, std::vector<double>& out) {
+  out.clear();
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');) {
+    double v = 0;
+    if (!positive_number(item, v)) return false;
+    out.push_back(v);
+  }
+  return !out.empty();
+}
+
+constexpr const char* kUsage =
+    "usage: bench_dualsphysics_dam_break [--dp 0.005,0.001] [--end 0.1] [--threads 1,2] [--repeats 1]\n"
+    "           [--out bench-out] [--ddt on|off] [--pair-loop auto|scalar] [--skin S]\n"
+    "           [--dsph-bin PATH --dsph-case PATH [--dsph-args \"...\"]]\n"
+    "Defaults: dp 0.005 to 2 s and 0.001 to 0.1 s on 1 and 2 threads (issue 15's table); --end overrides the\n"
+    "end time; each case is written to --out. See the header of bench/dualsphysics_dam_break.cpp.\n";
 
 double mean_neighbours(const Simulation<2>& sim) {
   const auto& P = sim.particles();
@@ -171,22 +190,49 @@ int main(int argc, char** argv) {
   int repeats = 1;
   bool ddt = true;
   std::string out_dir = "bench-out", dsph_bin, dsph_case, dsph_args, pair_loop = "auto";
-  for (int k = 1; k + 1 < argc; k += 2) {
-    const std::string key = argv[k], value = argv[k + 1];
-    if (key == "--dp") spacings = parse_list(value);
-    else if (key == "--end") end_override = std::atof(value.c_str());
-    else if (key == "--threads") thread_counts = parse_list(value);
-    else if (key == "--repeats") repeats = std::max(1, std::atoi(value.c_str()));
-    else if (key == "--out") out_dir = value;
-    else if (key == "--ddt") ddt = value != "off";
-    else if (key == "--pair-loop") pair_loop = value;
-    else if (key == "--skin")
-      skin = std::atof(value.c_str());
-    else if (key == "--dsph-bin") dsph_bin = value;
-    else if (key == "--dsph-case") dsph_case = value;
-    else if (key == "--dsph-args") dsph_args = value;
-    else {
-      std::fprintf(stderr, "unknown option %s (see the header of bench/dualsphysics_dam_break.cpp)\n", key.c_str());
+  for (int k = 1; k < argc; k += 2) {
+    const std::string key = argv[k];
+    if (key == "--help" || key == "-h") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+    if (k + 1 >= argc) {  // it used to be dropped, and the whole default sweep ran
+      std::fprintf(stderr, "%s needs a value\n%s", key.c_str(), kUsage);
+      return 2;
+    }
+    const std::string value = argv[k + 1];
+    double number = 0;
+    auto bad = [&](const char* what) {
+      std::fprintf(stderr, "%s takes %s, not '%s'\n", key.c_str(), what, value.c_str());
+      return 2;
+    };
+    if (key == "--dp") {
+      if (!parse_list(value, spacings)) return bad("spacings in m > 0, separated by commas");
+    } else if (key == "--end") {
+      if (!positive_number(value, end_override)) return bad("an end time in s > 0");
+    } else if (key == "--threads") {
+      if (!parse_list(value, thread_counts)) return bad("thread counts > 0, separated by commas");
+    } else if (key == "--repeats") {
+      if (!positive_number(value, number) || number != std::floor(number)) return bad("a whole number > 0");
+      repeats = static_cast<int>(number);
+    } else if (key == "--out") {
+      out_dir = value;
+    } else if (key == "--ddt") {
+      ddt = value != "off";
+    } else if (key == "--pair-loop") {
+      pair_loop = value;
+    } else if (key == "--skin") {
+      char* end = nullptr;
+      skin = std::strtod(value.c_str(), &end);
+      if (value.empty() || end != value.c_str() + value.size() || !(skin >= 0)) return bad("a skin >= 0");
+    } else if (key == "--dsph-bin") {
+      dsph_bin = value;
+    } else if (key == "--dsph-case") {
+      dsph_case = value;
+    } else if (key == "--dsph-args") {
+      dsph_args = value;
+    } else {
+      std::fprintf(stderr, "unknown option %s\n%s", key.c_str(), kUsage);
       return 2;
     }
   }
