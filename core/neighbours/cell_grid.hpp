@@ -119,6 +119,7 @@ class CellGrid {
   // The first place in sorted() of a cell's particles; cell_start(cell_count()) is the size.
   std::uint32_t cell_start(std::uint32_t cell) const { return cell_start_[cell]; }
   bool periodic(int d) const { return periodic_[d]; }
+  const V& lower() const { return lo_; }  // the box's lower corner
   const V& lengths() const { return length_; }
   // A cell's coordinates from its linear index.
   std::array<int, D> coordinates(std::uint32_t cell) const {

@@ -85,7 +85,7 @@ void cluster_pair_forces(PairContext<D>& c) {
   if (s.partial.size() < static_cast<std::size_t>(omp_get_max_threads())) s.partial.resize(omp_get_max_threads());
   [[maybe_unused]] HydrostaticSeries series;
   if (fourtakas) series = HydrostaticSeries(P.gamma[fluid.front()] - 1.0);
-  prepare_cluster_layout(cp, grid, c.list_epoch, P.size());
+  prepare_cluster_layout(cp, c.list_epoch, P.size());
   const std::int64_t n = static_cast<std::int64_t>(fluid.size());
   double* __restrict F = nullptr;
   // the clusters' arrays sized, and the partial sums with them

@@ -48,7 +48,7 @@ void cluster_strain_rate(PrePassContext<D>& c) {
   [[maybe_unused]] const double beta_max = c.beta_max;
   const Vec<D>* vel = c.viscous_velocity ? c.viscous_velocity : P.v_eval.data();
   if (s.partial.size() < static_cast<std::size_t>(omp_get_max_threads())) s.partial.resize(omp_get_max_threads());
-  prepare_cluster_layout(cp, grid, c.list_epoch, P.size());
+  prepare_cluster_layout(cp, c.list_epoch, P.size());
   const std::int64_t n = static_cast<std::int64_t>(targets.size());
   double* __restrict F = nullptr;
   // the clusters' arrays sized, and the partial sums with them

@@ -265,9 +265,9 @@ class Simulation {
   double epoch_moved2_ = -1.0;
   bool pair_list_epoch_ends() const;  // by epoch_moved2_, before the evaluation
   void advance_pair_list_epoch();     // at each evaluation, after the grid (simulation_step.cpp)
-  // the epoch into both cluster loops' contexts; fresh: it starts at this evaluation, on
-  // the step's grid (else a resume inside it: the loops form it on a grid of their own)
-  void publish_pair_list_epoch(bool fresh);
+  // the epoch into both cluster loops' contexts (at each evaluation, and at a resume inside
+  // an epoch, whose lists the loops form again from the saved first positions)
+  void publish_pair_list_epoch();
 
   double time_ = 0.0, last_dt_ = 0.0, dt_clamp_ = 0.0;
   // The round-off the sum of the steps has not yet put into time_ (Kahan 1965's compensated

@@ -139,13 +139,13 @@ void Simulation<D>::load_state(const CheckpointReader& in) {
   grid_.build(P_.x, wall_marks());
   // The epoch of the pair lists goes on from the saved first positions (P_.x_list): the
   // lists formed at construction are another epoch's, and the next evaluation forms them
-  // again from x_list, on a grid of their own, to the lists the run had.
+  // again from x_list, to the lists the run had.
   list_epoch_running_ = list_skin_ > 0;
   ++list_epoch_.epoch;
   // The contexts carry it at once: a loop run before the next step (a force probe's pass;
   // run_case takes no outputs there today) forms the lists from x_list too, not keeping the
   // constructor's.
-  if (list_epoch_running_) publish_pair_list_epoch(false);
+  if (list_epoch_running_) publish_pair_list_epoch();
   apply_base_motion(time_);  // the body force of the saved state's last evaluation
 
   ModuleClock* clocks[] = {&kick_drift_, &neighbours_, summation_ ? &*summation_ : nullptr,
@@ -190,9 +190,6 @@ std::size_t Simulation<D>::state_bytes() const {
     bytes += StrainClusterScratch<D>::estimated_bytes(P_.size(), threads, pre_ctx_.wall_extrapolation);
   else if (strain_)
     bytes += P_.size() * threads * sizeof(Mat<D>);
-  // a run resumed inside a pair-list epoch forms each cluster loop's lists on a grid of its
-  // own (ClusterPairs::own_grid, cluster_layout.hpp): a copy of the grid above for each
-  if (list_skin_ > 0) bytes += grid_bytes * (strain_ ? 2 : 1);
   // the reorder's scratch: one buffer of the widest element type
   bytes += P_.size() * sizeof(Mat<D>);
   return bytes;

@@ -45,14 +45,12 @@ void Simulation<D>::advance_pair_list_epoch() {
     ++list_epoch_.epoch;
     list_epoch_running_ = true;
   }
-  publish_pair_list_epoch(starts);
+  publish_pair_list_epoch();
 }
 
 template <int D>
-void Simulation<D>::publish_pair_list_epoch(bool fresh) {
-  list_epoch_.fresh = fresh;
+void Simulation<D>::publish_pair_list_epoch() {
   list_epoch_.x = &P_.x_list;
-  list_epoch_.marks = wall_marks();
   list_epoch_.skin = list_skin_;
   pair_ctx_.list_epoch = list_epoch_;
   pre_ctx_.list_epoch = list_epoch_;
@@ -360,7 +358,7 @@ std::optional<StopReason> Simulation<D>::step() {
   template TimeStepBounds Simulation<D>::time_step_bounds() const; \
   template double Simulation<D>::next_dt() const;                  \
   template std::optional<StopReason> Simulation<D>::step();        \
-  template void Simulation<D>::publish_pair_list_epoch(bool);      \
+  template void Simulation<D>::publish_pair_list_epoch();          \
   template bool Simulation<D>::pair_list_epoch_ends() const;
 LIQSPH_STEP_MEMBERS(2)
 LIQSPH_STEP_MEMBERS(3)

@@ -4,9 +4,8 @@
 // half the skin: the pair loop and the strain-rate pass on the kept lists must then agree
 // with the loops that search the moved positions afresh to 1e-10, as the cluster loops do
 // on lists of their own step (cluster_pair_test.cpp, strain_symmetry_test.cpp). A run
-// resumed inside an epoch forms the lists again from the epoch's first positions, on a grid
-// of its own: the same lists, so the same bits. Without the skin the same moves lose pairs,
-// which these tests see.
+// resumed inside an epoch forms the lists again from the epoch's first positions: the same
+// lists, so the same bits. Without the skin, moves lose pairs, which these tests see.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -94,7 +93,7 @@ void check_pair_loop(const std::string& file, int steps, double speed, int threa
 
   std::vector<Vec<D>> first = state.x;
   PairListEpoch<D> epoch;
-  epoch.x = &first, epoch.marks = marks_of(state), epoch.epoch = 1, epoch.fresh = true, epoch.skin = skin;
+  epoch.x = &first, epoch.epoch = 1, epoch.skin = skin;
   // formed on the epoch's first step, then kept for the moved state
   ParticleSet<D> kept = state;
   PairContext<D> ck = pair_context(sim, kept, sim.grid(), K::support());
@@ -102,7 +101,6 @@ void check_pair_loop(const std::string& file, int steps, double speed, int threa
   cluster_pair_forces<D, K, kMask>(ck);
   kept = moved;
   ck.grid = &moved_grid;
-  ck.list_epoch.fresh = false;
   cluster_pair_forces<D, K, kMask>(ck);
   EXPECT_EQ(ck.clusters_scratch.pairs.formed, 1) << file << ": the lists were kept";
 
@@ -115,7 +113,6 @@ void check_pair_loop(const std::string& file, int steps, double speed, int threa
   ParticleSet<D> resumed = moved;
   PairContext<D> cs = pair_context(sim, resumed, moved_grid, K::support());
   cs.list_epoch = epoch;
-  cs.list_epoch.fresh = false;
   cluster_pair_forces<D, K, kMask>(cs);
   EXPECT_EQ(cs.clusters_scratch.pairs.formed, 1);
   for (auto i : sim.fluid_slots()) {
@@ -124,15 +121,23 @@ void check_pair_loop(const std::string& file, int steps, double speed, int threa
     ASSERT_EQ(resumed.xsph[i], kept.xsph[i]) << file << " slot " << i;
   }
 
-  // the same lists kept without the skin lose the pairs the moves brought into reach
+  // The same lists kept without the skin lose the pairs that moves bring into reach. The
+  // boxes' gap is a lower bound of their particles' distances, so that on a near lattice
+  // (the vortex's) moves of half the skin may lose none; a quarter of the support does.
+  const ParticleSet<D> far = moved_by(state, 0.25 * support);
+  CellGrid<D> far_grid = sim.grid();
+  far_grid.build(far.x, marks_of(far));
+  ParticleSet<D> far_ref = far;
+  PairContext<D> cf = pair_context(sim, far_ref, far_grid, K::support());
+  testing::reference_pair_forces<D, K, kMask>(cf);
   ParticleSet<D> bare = state;
   PairContext<D> cb = pair_context(sim, bare, sim.grid(), K::support());
   cb.list_epoch = epoch;
   cb.list_epoch.skin = 0.0;
   cluster_pair_forces<D, K, kMask>(cb);
-  bare = moved;
+  bare = far;
   cluster_pair_forces<D, K, kMask>(cb);
-  EXPECT_GT(pair_difference(sim, bare, ref), 1e-6) << file << ": a lost pair shows";
+  EXPECT_GT(pair_difference(sim, bare, far_ref), 1e-6) << file << ": a lost pair shows";
   omp_set_num_threads(1);
 }
 
@@ -176,8 +181,7 @@ TEST(PairListEpoch, KeptListsHoldEveryPairOfTheStrainRatePass) {
         c.kernel = sim.spec().kernel;
         c.h = sim.smoothing_length();
         c.clusters = clusters;
-        c.list_epoch.x = &first, c.list_epoch.marks = marks_of(state), c.list_epoch.epoch = 7;
-        c.list_epoch.fresh = true, c.list_epoch.skin = skin;
+        c.list_epoch.x = &first, c.list_epoch.epoch = 7, c.list_epoch.skin = skin;
         return c;
       };
       ParticleSet<2> kept = state, ref = moved;
@@ -185,7 +189,6 @@ TEST(PairListEpoch, KeptListsHoldEveryPairOfTheStrainRatePass) {
       strain_rate<2>(ck);
       kept = moved;
       ck.grid = &moved_grid;
-      ck.list_epoch.fresh = false;
       strain_rate<2>(ck);
       EXPECT_EQ(ck.strain_clusters.pairs.formed, 1);
       PrePassContext<2> cr = context(ref, moved_grid, false);
