@@ -91,8 +91,8 @@ Agreement compare(const Simulation<D>& sim, const ParticleSet<D>& state, bool fo
   ParticleSet<D> again = state;
   cf.particles = &again;
   cluster_pair_forces<D, K, Mask, I>(cf);
-  // A grid without the wall marks makes the list scan the runs below a cluster that hold
-  // no wall, which it otherwise skips: the same lists, so the same bits.
+  // A grid built without the wall marks: the clusters and lists follow the positions
+  // alone (ClusterPairs::form), so the same bits.
   CellGrid<D> unmarked = sim.grid();
   unmarked.build(state.x);
   ParticleSet<D> plain = state;
@@ -276,6 +276,45 @@ TEST(ClusterPairs, ThePairLoopOptionPicksTheLoopAndBothAgree) {
   EXPECT_GT(vmax, 0.05);  // the column is falling
   EXPECT_LT(dx, 1e-12 * spec.spacing * 1e3);
   EXPECT_LT(dv, 1e-9 * vmax);
+}
+
+// The clusters are cut square from strips (ClusterPairs::form): on the lattice of the dam
+// break's column at rest, a cluster of W = 4 is a 2 x 2 block of neighbours, and one of 2 a
+// pair; each spans one spacing along each axis. A cluster of W particles along a row (the
+// layout before, 3 spacings for W = 4) lists more cluster pairs within a support.
+TEST(ClusterPairs, ClustersAreSquareBlocksOfTheLattice) {
+  CaseSpec spec = bare_case("dam-break.json");
+  Simulation<2> sim(spec);
+  ParticleSet<2> P = sim.particles();
+  using K = kernels::WendlandC2<2>;
+  PairContext<2> c = context_for(sim, P, K::support(), false);
+  cluster_pair_forces<2, K, kContinuity>(c);
+  const ClusterPairs<2>& cp = c.clusters_scratch.pairs;
+  ASSERT_GT(cp.clusters(), 0u);
+  const double dp = spec.spacing;
+  constexpr int W = ClusterPairs<2>::W;
+  // the side of a square of W mean particle volumes m / rho0 (the masses hold the column's
+  // hydrostatic compression, a few parts in 10^3)
+  EXPECT_NEAR(cp.width, std::sqrt(double(W)) * dp, 0.01 * dp);
+  std::size_t full = 0, square = 0;
+  double widest = 0;
+  for (std::size_t k = 0; k < cp.clusters(); ++k) {
+    if (cp.count[k] != W || cp.has_wall[k]) continue;
+    ++full;
+    const Vec<2> extent = cp.hi[k] - cp.lo[k];
+    widest = std::max(widest, extent.maxCoeff());
+    if (extent.maxCoeff() < 1.01 * dp) ++square;
+  }
+  ASSERT_GT(full, 100u);
+  // every fluid cluster no wider than its strip; nearly all one spacing on a side (a strip
+  // whose border falls on a row to round-off may hold one row more)
+  EXPECT_LT(widest, cp.width + 1e-9 * dp);
+  EXPECT_GT(static_cast<double>(square), 0.95 * static_cast<double>(full)) << square << " of " << full;
+  // the fluid particles fill their clusters: few slots of padding
+  std::size_t fluid_slots = 0, fluid_particles = 0;
+  for (std::size_t k = 0; k < cp.clusters(); ++k)
+    if (cp.has_fluid[k] && !cp.has_wall[k]) fluid_slots += W, fluid_particles += cp.count[k];
+  EXPECT_LT(static_cast<double>(fluid_slots), 1.1 * static_cast<double>(fluid_particles));
 }
 
 }  // namespace
