@@ -226,6 +226,10 @@ int main(int argc, char** argv) {
   // run on (its affinity), not per core of the machine.
   if (spec.threads <= 0 && !std::getenv("OMP_NUM_THREADS")) spec.threads = liqsph::available_cores();
   if (spec.threads <= 0) {  // OMP_NUM_THREADS chooses: refused before any output exists
+    if (std::string problem = liqsph::cli::omp_num_threads_problem(); !problem.empty()) {
+      std::fprintf(stderr, "error: %s\n", problem.c_str());
+      return kExitUsage;
+    }
     if (const std::string problem = liqsph::team_size_problem(); !problem.empty()) {
       std::fprintf(stderr, "error: %s\n", problem.c_str());
       return kExitUsage;

@@ -224,6 +224,13 @@ int run_study_command(int argc, char** argv) {
     for (const auto& n : m.notes) std::printf("    note: %s\n", n.c_str());
   }
   if (dry_run) return kExitOk;
+  // a member whose team OMP_NUM_THREADS chooses: refused before any output exists
+  if (const std::string problem = omp_num_threads_problem(); !problem.empty() && threads < 0)
+    for (const auto& member : study.members)
+      if (member.spec.threads <= 0) {
+        std::fprintf(stderr, "error: %s\n", problem.c_str());
+        return kExitUsage;
+      }
   if (out_dir.empty()) out_dir = "out/" + study.name;
   int exit_code = kExitOk;
   try {

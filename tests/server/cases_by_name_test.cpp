@@ -183,6 +183,24 @@ TEST(CasesByName, TheCliRefusesWhatItCannotRunBeforeItWritesAnything) {
             std::string::npos)
       << r.out;
   EXPECT_FALSE(fs::exists(root / "out")) << "refused before its output was made";
+  // an OMP_NUM_THREADS libgomp cannot read: it warned and took every core; refused, naming it
+  const std::string libgomp_refuses = "libgomp: Invalid value for environment variable OMP_NUM_THREADS";
+  for (const char* bad : {"abc", "0", "2x", "4,", "-2"}) {
+    r = run_shell(std::string("OMP_NUM_THREADS='") + bad + "' " + run + " 2>&1");
+    EXPECT_EQ(r.exit_code, 1) << bad << ": " << r.out;
+    EXPECT_NE(r.out.find(libgomp_refuses), std::string::npos) << "libgomp reads " << bad << ": " << r.out;
+    EXPECT_NE(r.out.find(std::string("error: OMP_NUM_THREADS='") + bad + "' is not a thread count"), std::string::npos)
+        << r.out;
+    EXPECT_FALSE(fs::exists(root / "out")) << bad;
+  }
+  // what libgomp reads is taken: a list (the outer team first), spaces around the numbers, a sign
+  for (const char* good : {" 1 , 1", "+1"}) {
+    r = run_shell(std::string("OMP_NUM_THREADS='") + good + "' " + run + " 2>&1");
+    EXPECT_EQ(r.exit_code, 0) << good << ": " << r.out;
+    EXPECT_EQ(r.out.find("not a thread count"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find(libgomp_refuses), std::string::npos) << r.out;
+    fs::remove_all(root / "out");
+  }
   // a body smaller than one spacing: refused by validate, as by run, at the body's pointer
   r = run_shell(std::string(LIQSPH_CLI) + " validate dam-break --cases-dir " + cases + " --set spacing=1 2>&1");
   EXPECT_EQ(r.exit_code, 2) << r.out;
